@@ -1,0 +1,47 @@
+# dempc: DEM periodic-cell toolkit for elastic homogenisation and calibration of bonded-particle models.
+cmake_minimum_required(VERSION 3.18)
+project(dempc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DEM_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(DEM_BUILD_APPS "Build the dempc program" ON)
+option(DEM_USE_OPENMP "Parallelise the core with OpenMP" ON)
+option(DEM_NATIVE "Optimise for this machine's CPU (-march=native); the binary is then not portable" OFF)
+option(DEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(SQLite3 REQUIRED)
+if(DEM_USE_OPENMP)
+  find_package(OpenMP REQUIRED)
+endif()
+
+add_compile_options($<$<CXX_COMPILER_ID:GNU,Clang>:-Wall$<SEMICOLON>-Wextra$<SEMICOLON>-Wpedantic>)
+if(DEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(DEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The version string that cache keys and saved files carry.
+add_compile_definitions(DEM_VERSION="${PROJECT_VERSION}")
+
+add_subdirectory(core)
+add_subdirectory(surrogate)
+add_subdirectory(calibrate)
+if(DEM_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(DEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

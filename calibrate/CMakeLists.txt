@@ -1,0 +1,9 @@
+file(GLOB DEM_CALIBRATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT DEM_CALIBRATE_SOURCES)
+  return()  # the calibration layer is not written yet
+endif()
+add_library(dem_calibrate ${DEM_CALIBRATE_SOURCES})
+add_library(dem::calibrate ALIAS dem_calibrate)
+target_include_directories(dem_calibrate PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dem_calibrate PUBLIC dem::core dem::surrogate
+                      PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json SQLite::SQLite3)

@@ -1,0 +1,30 @@
+// Local (particle-scale) parameters of the elastic flat-joint bond and how two phases combine.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <string>
+
+namespace dem {
+
+/// Local parameters of one bond material (the elastic part of PFC's flat-joint model).
+struct BondMaterial {
+  double E_star = 1.0e9;        ///< local modulus E* [Pa]: normal stiffness per area k_n = E*/L
+  double K_star = 2.5;          ///< stiffness ratio K* = k_n / k_s [-]
+  double radius_factor = 1.0;   ///< lambda: interface radius R_b = lambda * min(R_1, R_2) [-]
+};
+
+/// How a bond between spheres of two different phases gets its stiffness.
+enum class InterfaceRule {
+  matrix,  ///< the paper's rule: an interface bond is a bond of the lower phase index (the matrix)
+  series,  ///< two half-bonds in series: 1/k = R_1/(E*_1) + R_2/(E*_2) per unit area (likewise k_s)
+};
+
+/// Name used in scene files and results ("matrix", "series").
+std::string to_string(InterfaceRule rule);
+/// @throws InputError naming `field` for an unknown name.
+InterfaceRule interface_rule_from_string(const std::string& name, const std::string& field);
+
+/// @throws InputError naming `field` (e.g. "materials.glass") when a parameter is out of range:
+/// E* > 0 and finite, K* > 0 and finite, lambda in (0, 1].
+void validate(const BondMaterial& material, const std::string& field);
+
+}  // namespace dem

@@ -1,0 +1,51 @@
+// Exact quasi-static homogenisation: the stiffness tensor of a linear bond network in a periodic
+// cell from the equilibrium under the six unit macro strains, with no time stepping.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/bond_operator.hpp"
+
+namespace dem {
+
+/// Which macro strains to impose.
+enum class LoadCases {
+  all,     ///< the six Voigt cases: the full 6x6 C
+  normal,  ///< eps_11, eps_22, eps_33 only: the normal 3x3 block (enough for E and nu), half cost
+};
+
+struct StaticSolverOptions {
+  /// Stop when the estimated remaining error of every computed diagonal entry of C, relative to
+  /// the largest one, is below this [-]. The off-diagonal error is bounded by the diagonal ones.
+  double tolerance = 1.0e-6;
+  int max_iterations = 20000;
+  LoadCases cases = LoadCases::all;
+};
+
+/// Equilibrium of the network under unit macro strains.
+struct StaticSolution {
+  /// Stiffness in Voigt order 11, 22, 33, 23, 13, 12 with engineering shear strains, stress
+  /// tension positive [Pa]. With LoadCases::normal only the top-left 3x3 block is set, the rest 0.
+  Matrix6d C = Matrix6d::Zero();
+  int cases = 6;                  ///< load cases computed (6 or 3)
+  bool converged = false;         ///< the error estimate met the tolerance
+  int iterations = 0;             ///< conjugate-gradient iterations (all cases run in lockstep)
+  double estimated_error = 0.0;   ///< estimated relative error of C at exit [-]
+  double relative_residual = 0.0; ///< max over cases of |K q + f| / |f| at exit [-]
+  double asymmetry = 0.0;         ///< max |C - C^T| / max |C| before symmetrisation [-]
+  /// Fluctuation w [m] and rotation theta [rad] of each loaded sphere per load case, with the
+  /// mean translation of every spanning component removed.
+  std::vector<std::vector<Eigen::Vector3d>> w, theta;
+};
+
+/// Solves K q = -f for every load case by conjugate gradients with a 6x6 block-Jacobi
+/// preconditioner, the cases run in lockstep so each sweep over the bonds serves all of them.
+/// C is the energy of the equilibrium state, C_kl = (1/V)(A_kl + f_k.q_l + q_k.f_l + q_k.K q_l),
+/// which equals the Love-Weber stress of the equilibrium (paper Eq. 1) and whose error is
+/// quadratic in the solver error. The stopping test estimates the remaining energy decrease
+/// from the observed convergence rate. The translations of each spanning component (the null
+/// space of K) are harmless: the loads are orthogonal to them.
+StaticSolution solve_static(const BondOperator& op, const StaticSolverOptions& options = {});
+
+}  // namespace dem

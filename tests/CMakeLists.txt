@@ -1,0 +1,22 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One test executable per layer; each links only the layer it tests (and that layer's dependencies).
+function(dem_add_test_layer layer)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${layer} ${CMAKE_CURRENT_SOURCE_DIR}/catch_main.cpp ${sources})
+  target_link_libraries(test_${layer} PRIVATE Catch2::Catch2 ${ARGN})
+  target_compile_definitions(test_${layer} PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(test_${layer} TEST_PREFIX "${layer}: " PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+endfunction()
+
+dem_add_test_layer(core dem::core nlohmann_json::nlohmann_json)
+dem_add_test_layer(surrogate dem::surrogate nlohmann_json::nlohmann_json)
+dem_add_test_layer(calibrate dem::calibrate nlohmann_json::nlohmann_json)
+
+# The folders are the architecture: core may not include the layers above it.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                               -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
