@@ -1,0 +1,57 @@
+// Versioned JSON files of polynomial surrogates ("format": "dempc-surrogate", "version": 1).
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <stdexcept>
+#include <string>
+
+#include "surrogate/polynomial_model.hpp"
+
+namespace dem::surrogate {
+
+/// A model file that cannot be read or written, or whose content is invalid. what() names the
+/// source (path or "<string>"), the offending key (e.g. "outputs[1].coefficients[3]") and why.
+class ModelFileError : public std::runtime_error {
+ public:
+  ModelFileError(std::string source, std::string key, const std::string& reason);
+
+  const std::string& source() const { return source_; }  ///< file path or "<string>"
+  const std::string& key() const { return key_; }        ///< JSON path; empty for I/O failures
+
+ private:
+  std::string source_;
+  std::string key_;
+};
+
+/// Format tag and version written and accepted.
+inline constexpr const char* kModelFormat = "dempc-surrogate";
+inline constexpr int kModelFormatVersion = 1;
+
+/// The model as JSON text (2-space indent). Doubles are written in shortest round-trip form, so
+/// model_from_json(model_to_json(m)) evaluates bit-for-bit like m. Layout:
+///   { "format": "dempc-surrogate", "version": 1, "writer": "dempc <version>",
+///     "inputs":  [ {"name", "transform": "identity"|"log", "lower", "upper"} ... ],
+///     "outputs": [ {"name", "degree", "coefficients": [term_count(d, degree) numbers],
+///                   "report": {"term_count", "training_rms", "cv_rms", "cv_max_abs_error",
+///                              "training_min", "training_max"}} ... ],
+///     "basis": {"type": "legendre-total-degree", "degree", "exponents": [[a_1..a_d] ...]},
+///     "cross_validation": {"method": "none"|"k-fold"|"leave-one-out", "folds", "seed",
+///                          "sample_count", "degrees_tried", "cv_rms_by_degree": [[per output]]},
+///     "metadata": {string: string} }
+/// cv_rms and cv_max_abs_error are null exactly when the method is "none".
+std::string model_to_json(const PolynomialModel& model);
+
+/// Parses and validates model_to_json() text: format and version must match, every key listed
+/// above must be present and no other key may appear, sizes must agree, numbers must be finite,
+/// the stored basis exponents must equal PolynomialBasis' order.
+/// @throws ModelFileError naming `source` and the key otherwise.
+PolynomialModel model_from_json(const std::string& text, const std::string& source = "<string>");
+
+/// Writes model_to_json(model) atomically: to a temporary file in the same directory, then
+/// std::rename over `path`, so readers never see a half-written model.
+/// @throws ModelFileError naming the path if any step fails (the temporary file is removed).
+void save_model(const PolynomialModel& model, const std::string& path);
+
+/// Reads a file written by save_model(). @throws ModelFileError (unreadable file or bad content).
+PolynomialModel load_model(const std::string& path);
+
+}  // namespace dem::surrogate
