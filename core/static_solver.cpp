@@ -74,18 +74,16 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
   std::vector<Matrix6d> inverse = op.diagonal_blocks();
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < spheres; ++b) inverse[b] = invert_block(inverse[b]);
-  auto precondition = [&]() {
-#pragma omp parallel for schedule(static)
-    for (std::size_t b = 0; b < spheres; ++b) {
-      Eigen::Map<const Eigen::Matrix<double, 6, R, Eigen::RowMajor>> rb(&res[b * 6 * R]);
-      Eigen::Map<Eigen::Matrix<double, 6, R, Eigen::RowMajor>> zb(&z[b * 6 * R]);
-      zb.noalias() = inverse[b] * rb;
-    }
+  auto precondition_block = [&](std::size_t b) {
+    Eigen::Map<const Eigen::Matrix<double, 6, R, Eigen::RowMajor>> rb(&res[b * 6 * R]);
+    Eigen::Map<Eigen::Matrix<double, 6, R, Eigen::RowMajor>> zb(&z[b * 6 * R]);
+    zb.noalias() = inverse[b] * rb;
   };
 
   const Matrix6d affine = op.affine_stiffness();
   const std::array<double, R> load_norm2 = dots<R>(load, load, spheres);
-  precondition();
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < spheres; ++b) precondition_block(b);
   p = z;
   std::array<double, R> rz = dots<R>(res, z, spheres);
   std::array<ErrorEstimate, R> estimate;
@@ -118,14 +116,20 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
       alpha[r] = rz[r] / ps[r];
       estimate[r].decreases.push_back(alpha[r] * rz[r] / volume);
     }
-#pragma omp parallel for schedule(static)
-    for (std::size_t b = 0; b < spheres * 6; ++b)
-      for (int r = 0; r < R; ++r) {
-        q[b * R + r] += alpha[r] * p[b * R + r];
-        res[b * R + r] -= alpha[r] * s[b * R + r];
-      }
-    precondition();
-    const std::array<double, R> rz_new = dots<R>(res, z, spheres);
+    // One fused pass: update q and the residual, precondition, and form r.z per case.
+    const std::vector<double> rz_sum = deterministic_sum(spheres, R, [&](std::size_t b, double* acc) {
+      const std::size_t row = b * 6 * R;
+      for (int d = 0; d < 6; ++d)
+        for (int r = 0; r < R; ++r) {
+          q[row + d * R + r] += alpha[r] * p[row + d * R + r];
+          res[row + d * R + r] -= alpha[r] * s[row + d * R + r];
+        }
+      precondition_block(b);
+      for (int d = 0; d < 6; ++d)
+        for (int r = 0; r < R; ++r) acc[r] += res[row + d * R + r] * z[row + d * R + r];
+    });
+    std::array<double, R> rz_new;
+    std::copy(rz_sum.begin(), rz_sum.end(), rz_new.begin());
     std::array<double, R> beta{};
     for (int r = 0; r < R; ++r) beta[r] = (rz[r] > 0.0) ? rz_new[r] / rz[r] : 0.0;
     rz = rz_new;

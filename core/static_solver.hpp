@@ -18,7 +18,7 @@ enum class LoadCases {
 struct StaticSolverOptions {
   /// Stop when the estimated remaining error of every computed diagonal entry of C, relative to
   /// the largest one, is below this [-]. The off-diagonal error is bounded by the diagonal ones.
-  double tolerance = 1.0e-6;
+  double tolerance = 1.0e-5;
   int max_iterations = 20000;
   LoadCases cases = LoadCases::all;
 };

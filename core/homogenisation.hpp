@@ -1,0 +1,46 @@
+// One elastic homogenisation run: bonds, topology, static equilibrium, lab tests, with timings.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/bond_network.hpp"
+#include "core/elastic_tensor.hpp"
+#include "core/network_topology.hpp"
+#include "core/packing.hpp"
+#include "core/static_solver.hpp"
+
+namespace dem {
+
+/// A bonded-particle sample: packing, phase of each sphere, bond material per phase.
+struct Sample {
+  Packing packing;
+  std::vector<int> phase;                ///< per sphere; 0 = matrix
+  std::vector<BondMaterial> materials;   ///< per phase
+  std::vector<std::string> phase_names;  ///< per phase, for reports
+  BondingOptions bonding;
+};
+
+/// Everything a run reports. Stresses tension positive, C in Voigt order with engineering shear.
+struct Homogenisation {
+  StaticSolution solution;
+  LabTests tests;                     ///< uniaxial (lateral stress free) and simple-shear tests
+  IsotropicModuli isotropic;          ///< lab-test averages (paper's E, nu, G)
+  IsotropicModuli voigt, reuss, hill; ///< isotropic projections of C (full C only)
+  Matrix6d cubic = Matrix6d::Zero();  ///< paper Eq. 3 from the lab averages
+  Matrix6d orthotropic = Matrix6d::Zero();  ///< paper Eq. 4 from the nine lab values
+  double zener = 0.0, anisotropy_index = 0.0, isotropy_distance = 0.0;
+  std::size_t bonds = 0;             ///< bonds installed [-]
+  std::size_t loaded_bonds = 0;      ///< bonds in the load-carrying network [-]
+  double coordination = 0.0;         ///< 2 * loaded bonds / loaded spheres [-]
+  NetworkTopology topology;
+  double seconds_bonding = 0.0, seconds_setup = 0.0, seconds_solve = 0.0;  ///< wall [s]
+};
+
+/// Installs the bonds of `sample`, solves the static equilibrium under the requested load cases
+/// and derives the lab tests. With LoadCases::normal only E and nu are set (no G, projections).
+/// @throws InputError for bad materials or a gap that bonds nothing; NumericalError for a network
+/// that does not span the cell.
+Homogenisation homogenise(const Sample& sample, const StaticSolverOptions& solver);
+
+}  // namespace dem

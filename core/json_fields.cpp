@@ -1,0 +1,120 @@
+// Checked JSON member access and atomic file writes.
+// SPDX-License-Identifier: MIT
+#include "core/json_fields.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace dem {
+
+JsonFields::JsonFields(const nlohmann::json& object, std::string where)
+    : object_(object), where_(std::move(where)) {
+  if (!object_.is_object()) throw InputError(where_ + " must be a JSON object");
+}
+
+std::string JsonFields::path(const std::string& key) const { return where_ + "." + key; }
+
+void JsonFields::fail(const std::string& key, const std::string& what) const {
+  throw InputError(path(key) + " " + what);
+}
+
+bool JsonFields::has(const std::string& key) const { return object_.contains(key); }
+
+const nlohmann::json& JsonFields::member(const std::string& key) {
+  if (!object_.contains(key)) fail(key, "is required but missing");
+  read_.insert(key);
+  return object_.at(key);
+}
+
+double JsonFields::number(const std::string& key, double min, double max) {
+  const nlohmann::json& v = member(key);
+  if (!v.is_number()) fail(key, "must be a number, got " + v.dump());
+  const double x = v.get<double>();
+  if (!std::isfinite(x) || x < min || x > max) {
+    std::ostringstream msg;
+    msg << "must be a finite number in [" << min << ", " << max << "], got " << x;
+    fail(key, msg.str());
+  }
+  return x;
+}
+
+double JsonFields::number_or(const std::string& key, double fallback, double min, double max) {
+  return has(key) ? number(key, min, max) : fallback;
+}
+
+std::int64_t JsonFields::integer(const std::string& key, std::int64_t min, std::int64_t max) {
+  const nlohmann::json& v = member(key);
+  if (!v.is_number_integer()) fail(key, "must be a whole number, got " + v.dump());
+  const std::int64_t x = v.get<std::int64_t>();
+  if (x < min || x > max) {
+    fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
+                  std::to_string(x));
+  }
+  return x;
+}
+
+std::int64_t JsonFields::integer_or(const std::string& key, std::int64_t fallback,
+                                    std::int64_t min, std::int64_t max) {
+  return has(key) ? integer(key, min, max) : fallback;
+}
+
+std::string JsonFields::text(const std::string& key) {
+  const nlohmann::json& v = member(key);
+  if (!v.is_string()) fail(key, "must be a string, got " + v.dump());
+  return v.get<std::string>();
+}
+
+std::string JsonFields::text_or(const std::string& key, const std::string& fallback) {
+  return has(key) ? text(key) : fallback;
+}
+
+bool JsonFields::flag_or(const std::string& key, bool fallback) {
+  if (!has(key)) return fallback;
+  const nlohmann::json& v = member(key);
+  if (!v.is_boolean()) fail(key, "must be true or false, got " + v.dump());
+  return v.get<bool>();
+}
+
+void JsonFields::expect(const std::string& key, const std::string& expected) {
+  const std::string got = text(key);
+  if (got != expected) fail(key, "must be \"" + expected + "\", got \"" + got + "\"");
+}
+
+void JsonFields::finish() const {
+  for (const auto& item : object_.items()) {
+    if (!read_.count(item.key())) {
+      throw InputError(path(item.key()) + " is not a known key");
+    }
+  }
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open for reading");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string temp = path + ".tmp." + std::to_string(::getpid());
+  std::FILE* f = std::fopen(temp.c_str(), "wb");
+  if (!f) throw InputError(path + ": cannot write (folder missing or not writable)");
+  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
+                       std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    throw InputError(path + ": write failed (disk full or not writable)");
+  }
+}
+
+}  // namespace dem

@@ -1,0 +1,31 @@
+// A scene: what to build (packing, bonds, materials) and what to compute, read from versioned JSON.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <map>
+#include <optional>
+#include <string>
+
+#include "core/bond_network.hpp"
+#include "core/packing.hpp"
+#include "core/static_solver.hpp"
+
+namespace dem {
+
+/// Contents of a scene file (format "dempc-scene", version 1; keys documented in data/README.md).
+struct Scene {
+  std::string source;                     ///< file it was read from (for messages)
+  std::optional<PackingSpec> generate;    ///< packing to generate, or
+  std::string packing_file;               ///< a saved packing (path resolved against the scene)
+  BondingOptions bonding;
+  std::map<std::string, BondMaterial> materials;  ///< by name
+  std::string matrix;                     ///< name of the material of the single phase
+  StaticSolverOptions solver;
+};
+
+/// Reads and validates a scene. Unknown keys, missing keys and out-of-range values are
+/// InputErrors naming the key, the value and the allowed range.
+Scene load_scene(const std::string& path);
+/// The same from JSON text; relative packing paths resolve against `base_dir`.
+Scene parse_scene(const std::string& text, const std::string& source, const std::string& base_dir);
+
+}  // namespace dem

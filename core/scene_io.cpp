@@ -1,0 +1,117 @@
+// Scene files: parsing and validation.
+// SPDX-License-Identifier: MIT
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "core/json_fields.hpp"
+#include "core/packing_generator.hpp"
+#include "core/scene.hpp"
+
+namespace dem {
+namespace {
+
+PackingSpec read_packing_spec(JsonFields& f) {
+  PackingSpec spec;
+  spec.particles = static_cast<std::size_t>(f.integer("particles", 1, 100000000));
+  spec.mean_radius = f.number_or("mean_radius", spec.mean_radius, 1e-300, 1e300);
+  spec.radius_ratio = f.number_or("radius_ratio", spec.radius_ratio, 1.0, 10.0);
+  spec.packing_fraction =
+      f.number_or("packing_fraction", spec.packing_fraction, 1e-6, kMaxPackingFraction);
+  spec.seed = static_cast<std::uint64_t>(f.integer_or("seed", 1, 0, INT64_MAX));
+  return spec;
+}
+
+BondMaterial read_material(JsonFields& f) {
+  BondMaterial m;
+  m.E_star = f.number("E_star", 1e-300, 1e300);
+  m.K_star = f.number("K_star", 1e-300, 1e300);
+  m.radius_factor = f.number_or("radius_factor", 1.0, 1e-6, 1.0);
+  return m;
+}
+
+StaticSolverOptions read_solver(JsonFields& f) {
+  StaticSolverOptions s;
+  const std::string type = f.text_or("type", "static");
+  if (type != "static") {
+    throw InputError(f.path("type") + " must be \"static\" (the only solver of this version), got \"" +
+                     type + "\"");
+  }
+  s.tolerance = f.number_or("tolerance", s.tolerance, 1e-14, 0.1);
+  s.max_iterations = static_cast<int>(f.integer_or("max_iterations", s.max_iterations, 1, 10000000));
+  const std::string cases = f.text_or("load_cases", "all");
+  if (cases == "all") {
+    s.cases = LoadCases::all;
+  } else if (cases == "normal") {
+    s.cases = LoadCases::normal;
+  } else {
+    throw InputError(f.path("load_cases") + " must be \"all\" or \"normal\", got \"" + cases + "\"");
+  }
+  return s;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source, const std::string& base_dir) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(source + ": not valid JSON (" + e.what() + ")");
+  }
+  Scene scene;
+  scene.source = source;
+  JsonFields top(doc, source);
+  top.expect("format", "dempc-scene");
+  const std::int64_t version = top.integer("version", 1, 1);
+  (void)version;
+  top.expect("units", "SI");
+
+  JsonFields packing(top.member("packing"), top.path("packing"));
+  if (packing.has("file")) {
+    const std::filesystem::path file = packing.text("file");
+    scene.packing_file = file.is_absolute() ? file.string() : (base_dir / file).string();
+  } else {
+    scene.generate = read_packing_spec(packing);
+  }
+  packing.finish();
+
+  if (top.has("bonding")) {
+    JsonFields bonding(top.member("bonding"), top.path("bonding"));
+    scene.bonding.gap_ratio = bonding.number_or("gap_ratio", 0.4, 0.0, 10.0);
+    scene.bonding.interface_rule =
+        interface_rule_from_string(bonding.text_or("interface_rule", "matrix"),
+                                   bonding.path("interface_rule"));
+    bonding.finish();
+  }
+
+  JsonFields materials(top.member("materials"), top.path("materials"));
+  for (const auto& item : top.member("materials").items()) {
+    JsonFields m(materials.member(item.key()), materials.path(item.key()));
+    scene.materials[item.key()] = read_material(m);
+    m.finish();
+    validate(scene.materials[item.key()], materials.path(item.key()));
+  }
+  materials.finish();
+  if (scene.materials.empty()) throw InputError(top.path("materials") + " names no material");
+
+  scene.matrix = top.text("matrix");
+  if (!scene.materials.count(scene.matrix)) {
+    throw InputError(top.path("matrix") + " = \"" + scene.matrix +
+                     "\" is not one of the materials of the scene");
+  }
+  if (top.has("solver")) {
+    JsonFields solver(top.member("solver"), top.path("solver"));
+    scene.solver = read_solver(solver);
+    solver.finish();
+  }
+  top.finish();
+  return scene;
+}
+
+Scene load_scene(const std::string& path) {
+  const nlohmann::json doc = read_json_file(path);
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  return parse_scene(doc.dump(), path, dir.string());
+}
+
+}  // namespace dem
