@@ -13,6 +13,7 @@ std::string to_string(InterfaceRule rule) {
   switch (rule) {
     case InterfaceRule::matrix: return "matrix";
     case InterfaceRule::series: return "series";
+    case InterfaceRule::split: return "split";
   }
   return "unknown";
 }
@@ -20,8 +21,9 @@ std::string to_string(InterfaceRule rule) {
 InterfaceRule interface_rule_from_string(const std::string& name, const std::string& field) {
   if (name == "matrix") return InterfaceRule::matrix;
   if (name == "series") return InterfaceRule::series;
+  if (name == "split") return InterfaceRule::split;
   throw InputError(field + ": unknown interface rule \"" + name +
-                   "\" (allowed: \"matrix\", \"series\")");
+                   "\" (allowed: \"matrix\", \"series\", \"split\")");
 }
 
 void validate(const BondMaterial& material, const std::string& field) {

@@ -16,9 +16,14 @@ struct BondMaterial {
 enum class InterfaceRule {
   matrix,  ///< the paper's rule: an interface bond is a bond of the lower phase index (the matrix)
   series,  ///< two half-bonds in series: 1/k = R_1/(E*_1) + R_2/(E*_2) per unit area (likewise k_s)
+  /// The bond is cut where its centre-to-centre segment crosses an inclusion surface and the parts
+  /// act in series, each with the compliance of the phase it lies in per unit length:
+  /// 1/k = (R_1 + R_2) (s_m / E*_m + s_i / E*_i), s the fractions of the segment in each phase.
+  /// Needs the inclusion geometry: only the RVE builder (core/rve_builder.hpp) installs it.
+  split,
 };
 
-/// Name used in scene files and results ("matrix", "series").
+/// Name used in scene files and results ("matrix", "series", "split").
 std::string to_string(InterfaceRule rule);
 /// @throws InputError naming `field` for an unknown name.
 InterfaceRule interface_rule_from_string(const std::string& name, const std::string& field);

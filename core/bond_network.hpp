@@ -41,8 +41,9 @@ Bond flat_joint_bond(double r1, const BondMaterial& m1, double r2, const BondMat
 /// Sphere p belongs to phase `phase[p]` (0 = matrix) and phase k uses `materials[k]`; an
 /// interface bond takes its stiffness per `options.interface_rule` (for `matrix`, the material of
 /// the lower phase index).
-/// @throws InputError for a negative or non-finite gap ratio, a phase without material, or a
-/// network with no bond at all ("gap_ratio ... bonds nothing").
+/// @throws InputError for a negative or non-finite gap ratio, a phase without material, a
+/// network with no bond at all ("gap_ratio ... bonds nothing"), or the `split` rule on more than
+/// one phase (it needs inclusion geometry: see build_rve_bonds in core/rve_builder.hpp).
 std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
                               const std::vector<BondMaterial>& materials,
                               const BondingOptions& options);

@@ -21,10 +21,19 @@ Homogenisation homogenise(const Sample& sample, const StaticSolverOptions& solve
                                                            : "phase " + std::to_string(k);
     validate(sample.materials[k], "materials." + name);
   }
-  Homogenisation h;
-  auto start = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   const std::vector<Bond> bonds =
       build_bonds(sample.packing, sample.phase, sample.materials, sample.bonding);
+  const double seconds_bonding = seconds_since(start);
+  Homogenisation h = homogenise(sample, bonds, solver);
+  h.seconds_bonding += seconds_bonding;
+  return h;
+}
+
+Homogenisation homogenise(const Sample& sample, const std::vector<Bond>& bonds,
+                          const StaticSolverOptions& solver) {
+  Homogenisation h;
+  auto start = std::chrono::steady_clock::now();
   h.topology = analyse_topology(sample.packing.x.size(), bonds);
   h.bonds = bonds.size();
   h.seconds_bonding = seconds_since(start);

@@ -43,4 +43,9 @@ struct Homogenisation {
 /// that does not span the cell.
 Homogenisation homogenise(const Sample& sample, const StaticSolverOptions& solver);
 
+/// The same for a bond network the caller installed (an RVE whose interface rule needs the
+/// inclusion geometry, or one network reused with new stiffnesses); sample.bonding is not used.
+Homogenisation homogenise(const Sample& sample, const std::vector<Bond>& bonds,
+                          const StaticSolverOptions& solver);
+
 }  // namespace dem

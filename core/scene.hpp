@@ -7,9 +7,25 @@
 
 #include "core/bond_network.hpp"
 #include "core/packing.hpp"
+#include "core/rve_builder.hpp"
 #include "core/static_solver.hpp"
 
 namespace dem {
+
+/// A two-phase or porous RVE in the scene's packing (scene key "inclusions").
+struct RveScene {
+  InclusionSpec spec;
+  std::string material;  ///< name of the inclusion material (solid inclusions; "" for pores)
+  /// bonding.interface_rule (default "series") and bonding.pore_rule (default "segment").
+  RveRules rules{InterfaceRule::series, PoreRule::segment};
+};
+
+/// Published values to print next to a result (scene key "reference"): a case of a
+/// "dempc-reference" file.
+struct SceneReference {
+  std::string file;  ///< path resolved against the scene
+  std::string name;  ///< case name in that file
+};
 
 /// Contents of a scene file (format "dempc-scene", version 1; keys documented in data/README.md).
 struct Scene {
@@ -20,6 +36,8 @@ struct Scene {
   std::map<std::string, BondMaterial> materials;  ///< by name
   std::string matrix;                     ///< name of the material of the single phase
   StaticSolverOptions solver;
+  std::optional<RveScene> rve;               ///< inclusions or pores, if any
+  std::optional<SceneReference> reference;   ///< published values to compare with, if any
 };
 
 /// Reads and validates a scene. Unknown keys, missing keys and out-of-range values are

@@ -49,6 +49,28 @@ StaticSolverOptions read_solver(JsonFields& f) {
   return s;
 }
 
+RveScene read_inclusions(JsonFields& f) {
+  RveScene rve;
+  InclusionSpec& spec = rve.spec;
+  spec.layout = inclusion_layout_from_string(f.text_or("layout", "fcc"), f.path("layout"));
+  spec.kind = inclusion_kind_from_string(f.text_or("kind", "solid"), f.path("kind"));
+  spec.fraction = f.number("fraction", 0.0, close_packing_fraction(spec.layout));
+  spec.cells = static_cast<int>(f.integer_or("cells", 1, 1, 64));
+  spec.count = static_cast<std::size_t>(f.integer_or("count", 8, 1, 100000));
+  spec.seed = static_cast<std::uint64_t>(f.integer_or("seed", 1, 0, INT64_MAX));
+  spec.min_gap = f.number_or("min_gap", spec.min_gap, 0.0, 1.0);
+  if (f.has("offset")) {
+    const nlohmann::json& o = f.member("offset");
+    if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() ||
+        !o[2].is_number()) {
+      throw InputError(f.path("offset") + " must be three numbers (fractions of the cell edges)");
+    }
+    spec.offset = Eigen::Vector3d(o[0].get<double>(), o[1].get<double>(), o[2].get<double>());
+  }
+  if (spec.kind == InclusionKind::solid) rve.material = f.text("material");
+  return rve;
+}
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& source, const std::string& base_dir) {
@@ -75,13 +97,32 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
   packing.finish();
 
+  std::string interface_rule, pore_rule;
   if (top.has("bonding")) {
     JsonFields bonding(top.member("bonding"), top.path("bonding"));
     scene.bonding.gap_ratio = bonding.number_or("gap_ratio", 0.4, 0.0, 10.0);
-    scene.bonding.interface_rule =
-        interface_rule_from_string(bonding.text_or("interface_rule", "matrix"),
-                                   bonding.path("interface_rule"));
+    interface_rule = bonding.text_or("interface_rule", "");
+    scene.bonding.interface_rule = interface_rule_from_string(
+        interface_rule.empty() ? "matrix" : interface_rule, bonding.path("interface_rule"));
+    pore_rule = bonding.text_or("pore_rule", "");
+    if (!pore_rule.empty()) pore_rule_from_string(pore_rule, bonding.path("pore_rule"));
     bonding.finish();
+  }
+  if (top.has("inclusions")) {
+    JsonFields inclusions(top.member("inclusions"), top.path("inclusions"));
+    scene.rve = read_inclusions(inclusions);
+    inclusions.finish();
+    if (!interface_rule.empty()) scene.rve->rules.interface = scene.bonding.interface_rule;
+    if (!pore_rule.empty()) {
+      scene.rve->rules.pore = pore_rule_from_string(pore_rule, top.path("bonding.pore_rule"));
+    }
+  }
+  if (top.has("reference")) {
+    JsonFields reference(top.member("reference"), top.path("reference"));
+    const std::filesystem::path file = reference.text("file");
+    scene.reference = SceneReference{
+        file.is_absolute() ? file.string() : (base_dir / file).string(), reference.text("case")};
+    reference.finish();
   }
 
   JsonFields materials(top.member("materials"), top.path("materials"));
@@ -98,6 +139,15 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   if (!scene.materials.count(scene.matrix)) {
     throw InputError(top.path("matrix") + " = \"" + scene.matrix +
                      "\" is not one of the materials of the scene");
+  }
+  if (scene.rve && scene.rve->spec.kind == InclusionKind::solid) {
+    if (!scene.materials.count(scene.rve->material)) {
+      throw InputError(top.path("inclusions.material") + " = \"" + scene.rve->material +
+                       "\" is not one of the materials of the scene");
+    }
+    if (scene.rve->material == scene.matrix) {
+      throw InputError(top.path("inclusions.material") + " must differ from the matrix");
+    }
   }
   if (top.has("solver")) {
     JsonFields solver(top.member("solver"), top.path("solver"));

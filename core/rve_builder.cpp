@@ -1,0 +1,360 @@
+// Inclusion sites, phase assignment, interface and pore rules, fragment removal.
+// SPDX-License-Identifier: MIT
+#include "core/rve_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "core/network_topology.hpp"
+
+namespace dem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Flat-joint stiffnesses from per-area moduli and the interface radius (as in bond_network.cpp).
+Bond bond_with_moduli(double normal_per_area, double shear_per_area, double interface_radius) {
+  const double area = kPi * interface_radius * interface_radius;
+  const double inertia = 0.25 * area * interface_radius * interface_radius;
+  Bond b;
+  b.normal = normal_per_area * area;
+  b.shear = shear_per_area * area;
+  b.bending = normal_per_area * inertia;
+  b.twisting = shear_per_area * 2.0 * inertia;
+  return b;
+}
+
+// Length fraction of the segment a + t l, t in [0, 1], inside the sphere (c, R).
+double chord_fraction(const Eigen::Vector3d& a, const Eigen::Vector3d& l, const Eigen::Vector3d& c,
+                      double R) {
+  const Eigen::Vector3d d = a - c;
+  const double qa = l.squaredNorm();
+  const double qb = 2.0 * d.dot(l);
+  const double qc = d.squaredNorm() - R * R;
+  const double disc = qb * qb - 4.0 * qa * qc;
+  if (!(disc > 0.0) || !(qa > 0.0)) return 0.0;
+  const double root = std::sqrt(disc);
+  const double t0 = std::max(0.0, (-qb - root) / (2.0 * qa));
+  const double t1 = std::min(1.0, (-qb + root) / (2.0 * qa));
+  return std::max(0.0, t1 - t0);
+}
+
+// The image of c nearest to x, and the 26 around it, visited while f returns false.
+template <typename F>
+void for_each_image(const Cell& cell, const Eigen::Vector3d& c, const Eigen::Vector3d& x, F f) {
+  const Eigen::Vector3d s = cell.fractional(x - c);
+  const Eigen::Vector3d base = c + cell.h() * s.array().round().matrix();
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k) f(base + cell.h() * Eigen::Vector3d(i, j, k));
+}
+
+void require_cube(const Cell& cell, const char* what) {
+  const Eigen::Matrix3d& h = cell.h();
+  const double a = h(0, 0);
+  const Eigen::Matrix3d cube = a * Eigen::Matrix3d::Identity();
+  if (!((h - cube).cwiseAbs().maxCoeff() <= 1e-9 * a)) {
+    throw InputError(std::string(what) + " needs a cubic cell (diagonal edges of equal length)");
+  }
+}
+
+}  // namespace
+
+std::string to_string(InclusionLayout layout) {
+  switch (layout) {
+    case InclusionLayout::fcc: return "fcc";
+    case InclusionLayout::sc: return "sc";
+    case InclusionLayout::bcc: return "bcc";
+    case InclusionLayout::random: return "random";
+  }
+  return "unknown";
+}
+
+std::string to_string(InclusionKind kind) {
+  return kind == InclusionKind::solid ? "solid" : "pore";
+}
+
+std::string to_string(PoreRule rule) {
+  switch (rule) {
+    case PoreRule::centre: return "centre";
+    case PoreRule::contact: return "contact";
+    case PoreRule::segment: return "segment";
+  }
+  return "unknown";
+}
+
+InclusionLayout inclusion_layout_from_string(const std::string& name, const std::string& field) {
+  if (name == "fcc") return InclusionLayout::fcc;
+  if (name == "sc") return InclusionLayout::sc;
+  if (name == "bcc") return InclusionLayout::bcc;
+  if (name == "random") return InclusionLayout::random;
+  throw InputError(field + ": unknown inclusion layout \"" + name +
+                   "\" (allowed: \"fcc\", \"sc\", \"bcc\", \"random\")");
+}
+
+InclusionKind inclusion_kind_from_string(const std::string& name, const std::string& field) {
+  if (name == "solid") return InclusionKind::solid;
+  if (name == "pore") return InclusionKind::pore;
+  throw InputError(field + ": unknown inclusion kind \"" + name +
+                   "\" (allowed: \"solid\", \"pore\")");
+}
+
+PoreRule pore_rule_from_string(const std::string& name, const std::string& field) {
+  if (name == "centre") return PoreRule::centre;
+  if (name == "contact") return PoreRule::contact;
+  if (name == "segment") return PoreRule::segment;
+  throw InputError(field + ": unknown pore rule \"" + name +
+                   "\" (allowed: \"centre\", \"contact\", \"segment\")");
+}
+
+std::vector<Eigen::Vector3d> lattice_sites(InclusionLayout layout, double edge, int cells) {
+  if (cells < 1) throw std::invalid_argument("lattice_sites: cells must be >= 1");
+  std::vector<Eigen::Vector3d> basis;
+  switch (layout) {
+    case InclusionLayout::fcc:
+      basis = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+      break;
+    case InclusionLayout::sc: basis = {{0, 0, 0}}; break;
+    case InclusionLayout::bcc: basis = {{0, 0, 0}, {0.5, 0.5, 0.5}}; break;
+    case InclusionLayout::random:
+      throw std::invalid_argument("lattice_sites: the random layout has no lattice sites");
+  }
+  const double a = edge / cells;
+  std::vector<Eigen::Vector3d> sites;
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j)
+      for (int k = 0; k < cells; ++k)
+        for (const Eigen::Vector3d& b : basis) sites.push_back(a * (Eigen::Vector3d(i, j, k) + b));
+  return sites;
+}
+
+double close_packing_fraction(InclusionLayout layout) {
+  switch (layout) {
+    case InclusionLayout::fcc: return kPi / (3.0 * std::sqrt(2.0));
+    case InclusionLayout::sc: return kPi / 6.0;
+    case InclusionLayout::bcc: return kPi * std::sqrt(3.0) / 8.0;
+    case InclusionLayout::random: return 0.38;
+  }
+  return 0.0;
+}
+
+double radius_from_fraction(double fraction, std::size_t count, double volume) {
+  if (count == 0 || !(volume > 0.0) || !(fraction >= 0.0)) {
+    throw std::invalid_argument("radius_from_fraction: needs count > 0, volume > 0, fraction >= 0");
+  }
+  return std::cbrt(3.0 * fraction * volume / (4.0 * kPi * static_cast<double>(count)));
+}
+
+Inclusions place_inclusions(const Cell& cell, const InclusionSpec& spec) {
+  const double limit = close_packing_fraction(spec.layout);
+  if (!(spec.fraction >= 0.0) || !(spec.fraction <= limit)) {
+    std::ostringstream msg;
+    msg << "inclusions.fraction must be in [0, " << limit << "] for the " << to_string(spec.layout)
+        << " layout (above it the inclusions overlap), got " << spec.fraction;
+    throw InputError(msg.str());
+  }
+  Inclusions inc;
+  if (spec.layout != InclusionLayout::random) {
+    require_cube(cell, "a lattice inclusion layout");
+    if (spec.cells < 1) throw InputError("inclusions.cells must be >= 1");
+    inc.centre = lattice_sites(spec.layout, cell.h()(0, 0), spec.cells);
+    for (Eigen::Vector3d& c : inc.centre) c = cell.wrap(c + cell.h() * spec.offset);
+    inc.radius = radius_from_fraction(spec.fraction, inc.centre.size(), cell.volume());
+    if (spec.fraction == 0.0) inc.centre.clear();
+    return inc;
+  }
+  if (spec.count == 0) throw InputError("inclusions.count must be >= 1 for the random layout");
+  inc.radius = radius_from_fraction(spec.fraction, spec.count, cell.volume());
+  if (spec.fraction == 0.0) return inc;
+  const double min_distance = (2.0 + spec.min_gap) * inc.radius;
+  std::mt19937_64 rng(spec.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const std::size_t max_attempts = 200000 * spec.count;
+  for (std::size_t attempt = 0; inc.centre.size() < spec.count; ++attempt) {
+    if (attempt == max_attempts) {
+      std::ostringstream msg;
+      msg << "random inclusions: placed only " << inc.centre.size() << " of " << spec.count
+          << " non-overlapping spheres of fraction " << spec.fraction
+          << " (min gap " << spec.min_gap << " R) after " << max_attempts
+          << " attempts; lower the fraction or the gap";
+      throw InputError(msg.str());
+    }
+    const Eigen::Vector3d x = cell.h() * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    bool free = true;
+    for (const Eigen::Vector3d& c : inc.centre) {
+      for_each_image(cell, c, x, [&](const Eigen::Vector3d& image) {
+        if ((image - x).norm() < min_distance) free = false;
+      });
+      if (!free) break;
+    }
+    if (free) inc.centre.push_back(x);
+  }
+  return inc;
+}
+
+double geometric_fraction(const Cell& cell, const Inclusions& inclusions) {
+  const double r = inclusions.radius;
+  return static_cast<double>(inclusions.centre.size()) * 4.0 / 3.0 * kPi * r * r * r /
+         cell.volume();
+}
+
+bool inside_inclusion(const Cell& cell, const Inclusions& inclusions, const Eigen::Vector3d& x) {
+  const double r2 = inclusions.radius * inclusions.radius;
+  for (const Eigen::Vector3d& c : inclusions.centre) {
+    bool inside = false;
+    for_each_image(cell, c, x, [&](const Eigen::Vector3d& image) {
+      if ((image - x).squaredNorm() < r2) inside = true;
+    });
+    if (inside) return true;
+  }
+  return false;
+}
+
+double segment_fraction_inside(const Cell& cell, const Inclusions& inclusions,
+                               const Eigen::Vector3d& a, const Eigen::Vector3d& l) {
+  const Eigen::Vector3d mid = a + 0.5 * l;
+  const double reach = inclusions.radius + 0.5 * l.norm();
+  double inside = 0.0;
+  for (const Eigen::Vector3d& c : inclusions.centre) {
+    for_each_image(cell, c, mid, [&](const Eigen::Vector3d& image) {
+      if ((image - mid).squaredNorm() < reach * reach) {
+        inside += chord_fraction(a, l, image, inclusions.radius);
+      }
+    });
+  }
+  return std::min(1.0, inside);
+}
+
+RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& base_bonds,
+                             const Inclusions& inclusions, const InclusionSpec& spec,
+                             const std::vector<BondMaterial>& materials, const RveRules& rules) {
+  const bool pores = spec.kind == InclusionKind::pore;
+  if (materials.empty() || (!pores && materials.size() < 2)) {
+    throw InputError(pores ? "a porous RVE needs the matrix material"
+                           : "a two-phase RVE needs a matrix and an inclusion material");
+  }
+  const std::size_t n = packing.x.size();
+  RveNetwork rve;
+  rve.inclusions = inclusions;
+  rve.spec = spec;
+  rve.base_bonds = base_bonds.size();
+  rve.phase.assign(n, 0);
+  rve.removed.assign(n, 0);
+  for (std::size_t p = 0; p < n; ++p) {
+    if (inside_inclusion(packing.cell, inclusions, packing.x[p])) rve.phase[p] = 1;
+  }
+  std::vector<char> had_bond(n, 0);
+  for (const Bond& b : base_bonds) had_bond[b.i] = had_bond[b.j] = 1;
+
+  const BondMaterial& matrix = materials[0];
+  std::vector<Bond> bonds;
+  bonds.reserve(base_bonds.size());
+  for (const Bond& base : base_bonds) {
+    const double ri = packing.radius[base.i], rj = packing.radius[base.j];
+    const Eigen::Vector3d& xi = packing.x[base.i];
+    const Eigen::Vector3d l = packing.cell.branch(xi, packing.x[base.j], base.image);
+    const int pi = rve.phase[base.i], pj = rve.phase[base.j];
+    Bond b;
+    if (pores) {
+      double keep = 1.0;
+      switch (rules.pore) {
+        case PoreRule::centre:
+          keep = (pi == 0 && pj == 0) ? 1.0 : 0.0;
+          break;
+        case PoreRule::contact: {
+          const double length = l.norm();
+          const double gap = length - ri - rj;
+          const Eigen::Vector3d contact = xi + (ri + 0.5 * gap) / length * l;
+          keep = inside_inclusion(packing.cell, inclusions, contact) ? 0.0 : 1.0;
+          break;
+        }
+        case PoreRule::segment:
+          keep = 1.0 - segment_fraction_inside(packing.cell, inclusions, xi, l);
+          if (keep < 1e-9) keep = 0.0;
+          break;
+      }
+      if (keep == 0.0) continue;
+      b = flat_joint_bond(ri, matrix, rj, matrix);
+      if (keep < 1.0) {
+        b.normal *= keep;
+        b.shear *= keep;
+        b.bending *= keep;
+        b.twisting *= keep;
+      }
+    } else {
+      const BondMaterial& inclusion = materials[1];
+      if (pi == pj && rules.interface != InterfaceRule::split) {
+        const BondMaterial& m = materials[pi];
+        b = flat_joint_bond(ri, m, rj, m);
+      } else {
+        switch (rules.interface) {
+          case InterfaceRule::matrix: b = flat_joint_bond(ri, matrix, rj, matrix); break;
+          case InterfaceRule::series:
+            b = flat_joint_bond(ri, materials[pi], rj, materials[pj]);
+            break;
+          case InterfaceRule::split: {
+            const double s = segment_fraction_inside(packing.cell, inclusions, xi, l);
+            const double length = ri + rj;
+            const double k_n =
+                1.0 / (length * ((1.0 - s) / matrix.E_star + s / inclusion.E_star));
+            const double k_s = 1.0 / (length * ((1.0 - s) * matrix.K_star / matrix.E_star +
+                                                s * inclusion.K_star / inclusion.E_star));
+            const double lambda = std::min(matrix.radius_factor, inclusion.radius_factor);
+            b = bond_with_moduli(k_n, k_s, lambda * std::min(ri, rj));
+            break;
+          }
+        }
+      }
+    }
+    b.i = base.i;
+    b.j = base.j;
+    b.image = base.image;
+    bonds.push_back(b);
+  }
+
+  if (pores) {
+    // Clusters cut loose by the pores go, counted; base rattlers are left alone.
+    const NetworkTopology topo = analyse_topology(n, bonds);
+    if (topo.spanning_components == 0) {
+      std::ostringstream msg;
+      msg << "pores of fraction " << spec.fraction
+          << " leave no bonded network spanning the cell (the pores percolate)";
+      throw InputError(msg.str());
+    }
+    std::vector<char> bonded(n, 0);
+    for (const Bond& b : bonds) bonded[b.i] = bonded[b.j] = 1;
+    std::size_t isolated_outside = 0;
+    for (std::size_t p = 0; p < n; ++p) {
+      if (!had_bond[p] || topo.component[p] >= 0) continue;
+      rve.removed[p] = 1;
+      const double r = packing.radius[p];
+      rve.removed_sphere_volume += 4.0 / 3.0 * kPi * r * r * r;
+      if (rve.phase[p] == 1 && !bonded[p]) {
+        ++rve.pore_spheres;
+      } else {
+        ++rve.fragment_spheres;
+        if (!bonded[p]) ++isolated_outside;
+      }
+    }
+    // Floating clusters with bonds, plus matrix spheres left with no bond at all.
+    rve.fragment_clusters = topo.floating_clusters + isolated_outside;
+    bonds.erase(std::remove_if(bonds.begin(), bonds.end(),
+                               [&](const Bond& b) { return rve.removed[b.i] != 0; }),
+                bonds.end());
+  }
+  rve.removed_bonds = base_bonds.size() - bonds.size();
+  rve.bond_class.reserve(bonds.size());
+  for (const Bond& b : bonds) {
+    const int pi = rve.phase[b.i], pj = rve.phase[b.j];
+    rve.bond_class.push_back(pi != pj ? BondClass::interface
+                                      : (pi == 0 ? BondClass::matrix : BondClass::inclusion));
+  }
+  rve.bonds = std::move(bonds);
+  return rve;
+}
+
+}  // namespace dem

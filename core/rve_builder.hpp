@@ -1,0 +1,148 @@
+// Two-phase and porous RVEs on a periodic packing: inclusion sites, phases, pores and fragments.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/bond_material.hpp"
+#include "core/bond_network.hpp"
+#include "core/cell.hpp"
+#include "core/packing.hpp"
+
+namespace dem {
+
+/// Where the spherical inclusions (or pores) sit in the periodic cube.
+enum class InclusionLayout {
+  fcc,     ///< face-centred cubic: 4 sites per unit cell, corners and face centres (the paper's)
+  sc,      ///< simple cubic: 1 site per unit cell, at the corner
+  bcc,     ///< body-centred cubic: 2 sites per unit cell, corner and centre
+  random,  ///< `count` random non-overlapping sites (random sequential addition)
+};
+
+/// What the inclusions are made of.
+enum class InclusionKind {
+  solid,  ///< a second phase (e.g. alumina in glass)
+  pore,   ///< voids: spheres and bonds inside are removed
+};
+
+/// How a pore cuts the bond network.
+enum class PoreRule {
+  /// Spheres whose centre lies in a pore are removed with all their bonds (the paper's building
+  /// procedure). Every bond that crosses the pore surface goes, so the pore acts about half a bond
+  /// length too large all round: too soft by O(r / R_pore) ~ N^(-1/3).
+  centre,
+  /// A bond is removed when its contact point (mid-gap on the centre line) lies in a pore; a
+  /// sphere goes only when it has no bond left. Unbiased to first order in the bond length.
+  contact,
+  /// A bond keeps the fraction s of its centre-to-centre segment that lies in the matrix: all four
+  /// stiffnesses are scaled by s (a bond stands for the material along its segment); bonds with
+  /// s = 0 are removed, and spheres left without bonds.
+  segment,
+};
+
+std::string to_string(InclusionLayout layout);
+std::string to_string(InclusionKind kind);
+std::string to_string(PoreRule rule);
+/// @throws InputError naming `field` for an unknown name.
+InclusionLayout inclusion_layout_from_string(const std::string& name, const std::string& field);
+InclusionKind inclusion_kind_from_string(const std::string& name, const std::string& field);
+PoreRule pore_rule_from_string(const std::string& name, const std::string& field);
+
+/// The inclusions of an RVE.
+struct InclusionSpec {
+  InclusionLayout layout = InclusionLayout::fcc;
+  InclusionKind kind = InclusionKind::solid;
+  /// Target geometric volume fraction of the inclusions or pores: their total volume over the
+  /// cell volume [-], in [0, the layout's close-packing fraction].
+  double fraction = 0.0;
+  int cells = 1;            ///< lattice layouts: unit cells per cube edge [-]
+  /// Lattice layouts: shift of the lattice origin as a fraction of the cell edges [-]; the
+  /// result's statistics over shifts measure the discretisation noise of one packing.
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  std::size_t count = 8;    ///< random layout: number of inclusions [-]
+  std::uint64_t seed = 1;   ///< random layout: seed
+  /// Random layout: smallest surface gap between two inclusions, relative to their radius [-].
+  double min_gap = 0.05;
+};
+
+/// Spherical inclusions of one radius in a periodic cell.
+struct Inclusions {
+  std::vector<Eigen::Vector3d> centre;  ///< [m], in the primary cell
+  double radius = 0.0;                  ///< [m]
+};
+
+/// Sites of a lattice layout in a cube of edge `edge` with `cells` unit cells per edge [m]:
+/// fcc 4, sc 1, bcc 2 per unit cell, the first one at the origin.
+/// @throws std::invalid_argument for the random layout or cells < 1.
+std::vector<Eigen::Vector3d> lattice_sites(InclusionLayout layout, double edge, int cells);
+
+/// Largest fraction a layout reaches with touching spheres: fcc pi/(3 sqrt 2) = 0.7405,
+/// bcc pi sqrt(3)/8 = 0.6802, sc pi/6 = 0.5236; random: 0.38 (random sequential addition jams at
+/// about 0.38, well below the lattices) [-].
+double close_packing_fraction(InclusionLayout layout);
+
+/// Radius of n equal spheres filling the fraction f of a volume V: R = (3 f V / (4 pi n))^(1/3) [m].
+/// @throws std::invalid_argument if n == 0, V <= 0 or f < 0.
+double radius_from_fraction(double fraction, std::size_t count, double volume);
+
+/// Inclusion centres and radius for a spec in a cubic cell.
+/// @throws InputError if the fraction is out of [0, close packing] (overlapping inclusions), the
+/// cell is not a cube for a lattice layout, or random addition cannot place `count` inclusions.
+Inclusions place_inclusions(const Cell& cell, const InclusionSpec& spec);
+
+/// Exact geometric volume fraction of non-overlapping inclusions: n (4/3) pi R^3 / V [-].
+double geometric_fraction(const Cell& cell, const Inclusions& inclusions);
+
+/// True if the point lies in an inclusion (any periodic image).
+bool inside_inclusion(const Cell& cell, const Inclusions& inclusions, const Eigen::Vector3d& x);
+
+/// Fraction of the segment from a to a + l that lies inside the inclusions (any periodic image)
+/// [-]. Exact for non-overlapping inclusions whose radius plus |l| is below half the cell width.
+double segment_fraction_inside(const Cell& cell, const Inclusions& inclusions,
+                               const Eigen::Vector3d& a, const Eigen::Vector3d& l);
+
+/// Which phases a bond joins.
+enum class BondClass : std::uint8_t {
+  matrix = 0,     ///< both spheres in the matrix
+  inclusion = 1,  ///< both spheres in an inclusion
+  interface = 2,  ///< one sphere in each
+};
+
+/// An RVE's bond network and its bookkeeping. Spheres are those of the base packing (same
+/// indices); removed spheres simply keep no bond, so one packing serves a whole sweep.
+struct RveNetwork {
+  Inclusions inclusions;
+  InclusionSpec spec;
+  std::vector<int> phase;              ///< per sphere: 0 matrix, 1 inclusion (by centre)
+  std::vector<char> removed;           ///< per sphere: 1 if removed (pore or fragment)
+  std::vector<Bond> bonds;             ///< the installed bonds, stiffness per rule
+  std::vector<BondClass> bond_class;   ///< per installed bond (by sphere centres)
+  std::size_t base_bonds = 0;          ///< bonds of the full packing before any removal [-]
+  std::size_t removed_bonds = 0;       ///< base bonds deleted by pores and fragments [-]
+  std::size_t pore_spheres = 0;        ///< spheres removed by the pores [-]
+  std::size_t fragment_clusters = 0;   ///< clusters cut loose by the pores and removed [-]
+  std::size_t fragment_spheres = 0;    ///< spheres in them [-]
+  double removed_sphere_volume = 0.0;  ///< volume of all removed spheres [m^3]
+};
+
+/// How an RVE's bonds get their stiffness.
+struct RveRules {
+  InterfaceRule interface = InterfaceRule::split;  ///< solid inclusions
+  PoreRule pore = PoreRule::contact;               ///< pores
+};
+
+/// Builds an RVE network on a packing from its base bonds (build_bonds on the one-phase packing:
+/// only i, j and image are used). Phase by sphere centre. Solid inclusions: materials[0] is the
+/// matrix, materials[1] the inclusion; bonds inside one phase take its flat-joint law, interface
+/// bonds follow `rules.interface` (`split` uses the segment geometry). Pores: materials[0] only;
+/// bonds and spheres are removed per `rules.pore`, then every cluster that no longer spans the
+/// cell in three directions is removed and counted (spheres of the base packing that never had a
+/// bond are rattlers, not fragments, and are not counted).
+/// @throws InputError if a material is missing, or the pores leave no spanning network.
+RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& base_bonds,
+                             const Inclusions& inclusions, const InclusionSpec& spec,
+                             const std::vector<BondMaterial>& materials, const RveRules& rules);
+
+}  // namespace dem
