@@ -1,0 +1,191 @@
+// dempc bench: packing, bonding, set-up and static solve times against N, with memory and counts.
+// SPDX-License-Identifier: MIT
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "apps/report.hpp"
+#include "core/homogenisation.hpp"
+#include "core/json_fields.hpp"
+#include "core/packing_generator.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace dem::app {
+namespace {
+
+struct BenchOptions {
+  std::vector<std::size_t> sizes{5000, 20000, 68000};
+  bool large = false;
+  int repeats = 3;
+  double tolerance = 1e-5;
+  double K_star = 5.6;
+  double gap_ratio = 0.4;
+  std::size_t sweep_particles = 0;  ///< > 0: also sweep the solver tolerance at this N
+  std::string out = "bench.json";
+  std::string csv = "bench.csv";
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
+  PackingSpec spec;
+  spec.particles = n;
+  auto start = std::chrono::steady_clock::now();
+  Sample sample;
+  sample.packing = generate_packing(spec);
+  const double packing = seconds_since(start);
+  sample.phase.assign(n, 0);
+  sample.materials = {{1.0e11, options.K_star, 1.0}};
+  sample.bonding.gap_ratio = options.gap_ratio;
+  StaticSolverOptions solver;
+  solver.tolerance = options.tolerance;
+  std::vector<double> bonding, setup, solve;
+  Homogenisation h;
+  for (int r = 0; r < options.repeats; ++r) {
+    h = homogenise(sample, solver);
+    bonding.push_back(h.seconds_bonding);
+    setup.push_back(h.seconds_setup);
+    solve.push_back(h.seconds_solve);
+  }
+  const double total = packing + median(bonding) + median(setup) + median(solve);
+  nlohmann::json row = {{"particles", n},
+                        {"bonds", h.bonds},
+                        {"coordination_number", h.coordination},
+                        {"packing_s", packing},
+                        {"bonding_s", median(bonding)},
+                        {"setup_s", median(setup)},
+                        {"solve_s", median(solve)},
+                        {"total_s", total},
+                        {"iterations", h.solution.iterations},
+                        {"estimated_error", h.solution.estimated_error},
+                        {"relative_residual", h.solution.relative_residual},
+                        {"E_over_Estar", h.isotropic.E / 1.0e11},
+                        {"nu", h.isotropic.nu},
+                        {"G_over_Estar", h.isotropic.G / 1.0e11},
+                        {"peak_memory_bytes", peak_memory_bytes()}};
+  std::fprintf(stderr,
+               "bench: N=%zu pack %.2fs bond %.3fs setup %.3fs solve %.3fs (%d it) total %.2fs "
+               "peak %.0f MB  nu=%.5f E/E*=%.5f\n",
+               n, packing, median(bonding), median(setup), median(solve),
+               h.solution.iterations, total, peak_memory_bytes() / 1e6, h.isotropic.nu,
+               h.isotropic.E / 1e11);
+  return row;
+}
+
+// The digits a tolerance buys: C, E and nu at tolerances 1e-3 .. 1e-10 against the tightest.
+nlohmann::json tolerance_sweep(const BenchOptions& options) {
+  PackingSpec spec;
+  spec.particles = options.sweep_particles;
+  Sample sample;
+  sample.packing = generate_packing(spec);
+  sample.phase.assign(spec.particles, 0);
+  sample.materials = {{1.0e11, options.K_star, 1.0}};
+  sample.bonding.gap_ratio = options.gap_ratio;
+  const std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-10};
+  std::vector<Homogenisation> runs;
+  for (double t : tolerances) {
+    StaticSolverOptions solver;
+    solver.tolerance = t;
+    runs.push_back(homogenise(sample, solver));
+  }
+  const Homogenisation& best = runs.back();
+  const double c_scale = best.solution.C.cwiseAbs().maxCoeff();
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Homogenisation& h = runs[k];
+    const double c_error = (h.solution.C - best.solution.C).cwiseAbs().maxCoeff() / c_scale;
+    rows.push_back({{"tolerance", tolerances[k]},
+                    {"iterations", h.solution.iterations},
+                    {"solve_s", h.seconds_solve},
+                    {"estimated_error", h.solution.estimated_error},
+                    {"C_error_vs_tightest", c_error},
+                    {"E", h.isotropic.E},
+                    {"nu", h.isotropic.nu},
+                    {"G", h.isotropic.G}});
+    std::fprintf(stderr,
+                 "sweep: N=%zu tol %.0e: %3d it %.3fs  est %.1e  max|dC|/max|C| %.1e  "
+                 "E/E* %.7f nu %.7f G/E* %.7f\n",
+                 spec.particles, tolerances[k], h.solution.iterations, h.seconds_solve,
+                 h.solution.estimated_error, c_error, h.isotropic.E / 1e11, h.isotropic.nu,
+                 h.isotropic.G / 1e11);
+  }
+  return rows;
+}
+
+void write_csv(const nlohmann::json& rows, const std::string& path) {
+  std::string text =
+      "particles,bonds,coordination_number,packing_s,bonding_s,setup_s,solve_s,total_s,"
+      "iterations,estimated_error,nu,E_over_Estar,peak_memory_bytes\n";
+  char line[512];
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3e,%.6f,%.6f,%.0f\n",
+                  r["particles"].get<std::size_t>(), r["bonds"].get<std::size_t>(),
+                  r["coordination_number"].get<double>(), r["packing_s"].get<double>(),
+                  r["bonding_s"].get<double>(), r["setup_s"].get<double>(),
+                  r["solve_s"].get<double>(), r["total_s"].get<double>(),
+                  r["iterations"].get<int>(), r["estimated_error"].get<double>(),
+                  r["nu"].get<double>(), r["E_over_Estar"].get<double>(),
+                  r["peak_memory_bytes"].get<double>());
+    text += line;
+  }
+  write_file_atomically(path, text);
+}
+
+void bench(BenchOptions options) {
+  if (options.large) options.sizes.push_back(200000);
+  std::sort(options.sizes.begin(), options.sizes.end());  // so peak memory is per size
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t n : options.sizes) rows.push_back(bench_size(n, options));
+  int threads = 1;
+#ifdef _OPENMP
+  threads = omp_get_max_threads();
+#endif
+  nlohmann::json doc = {
+      {"format", "dempc-bench"},
+      {"version", 1},
+      {"threads", threads},
+      {"tolerance", options.tolerance},
+      {"K_star", options.K_star},
+      {"gap_ratio", options.gap_ratio},
+      {"note", "times are medians of the repeats (packing once); solve = all 6 load cases to the "
+               "tolerance on C; peak memory is the process peak after this size (sizes run in "
+               "increasing order)"},
+      {"rows", rows}};
+  if (options.sweep_particles > 0) doc["tolerance_sweep"] = tolerance_sweep(options);
+  emit_json(doc, options.out);
+  write_csv(rows, options.csv);
+  std::cout << doc.dump(2) << "\n";
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto options = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand("bench", "Time packing, bonding and the static solve");
+  cmd->add_option("--sizes", options->sizes, "Particle counts")->delimiter(',');
+  cmd->add_flag("--large", options->large, "Also run N = 200000");
+  cmd->add_option("--repeats", options->repeats, "Repeats per size (median)")->check(CLI::Range(1, 100));
+  cmd->add_option("--tolerance", options->tolerance, "Relative error target on C")
+      ->check(CLI::Range(1e-14, 0.1));
+  cmd->add_option("--tolerance-sweep", options->sweep_particles,
+                  "Also sweep the solver tolerance 1e-3..1e-10 on a cell of this many spheres");
+  cmd->add_option("--out", options->out, "JSON output file");
+  cmd->add_option("--csv", options->csv, "CSV output file");
+  cmd->callback([options]() { bench(*options); });
+}
+
+}  // namespace dem::app

@@ -1,0 +1,73 @@
+// dempc run SCENE.json: the elastic stiffness of one scene by the static solver.
+// SPDX-License-Identifier: MIT
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "apps/report.hpp"
+#include "apps/sample_builder.hpp"
+#include "core/scene.hpp"
+
+namespace dem::app {
+namespace {
+
+struct RunOptions {
+  std::string scene;
+  std::string out;
+};
+
+void print_summary(const Homogenisation& h, std::ostream& os) {
+  char line[256];
+  const StaticSolution& s = h.solution;
+  os << "C [GPa], Voigt order 11 22 33 23 13 12, engineering shear:\n";
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      std::snprintf(line, sizeof line, "%9.3f", s.C(i, j) / 1e9);
+      os << line;
+    }
+    os << "\n";
+  }
+  std::snprintf(line, sizeof line,
+                "isotropic (lab-test means): E = %.4f GPa, nu = %.5f (uniaxial -eps_lat/eps_ax), "
+                "G = %.4f GPa\n",
+                h.isotropic.E / 1e9, h.isotropic.nu, h.isotropic.G / 1e9);
+  os << line;
+  std::snprintf(line, sizeof line,
+                "network: %zu bonds, coordination %.3f, %zu rattlers, %zu floating spheres; "
+                "solver: %d iterations, error %.1e\n",
+                h.bonds, h.coordination, h.topology.rattlers, h.topology.floating_spheres,
+                s.iterations, s.estimated_error);
+  os << line;
+}
+
+void run(const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scene scene = load_scene(options.scene);
+  Packing packing = scene_packing(scene);
+  const double seconds_packing =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const Homogenisation h = homogenise(scene_sample(scene, std::move(packing)), scene.solver);
+  nlohmann::json report = homogenisation_report(h);
+  report["scene"] = options.scene;
+  report["timings"]["packing"] = seconds_packing;
+  report["timings"]["total"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report["peak_memory_bytes"] = peak_memory_bytes();
+  emit_json(report, options.out);
+  print_summary(h, options.out.empty() || options.out == "-" ? std::cerr : std::cout);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Stiffness tensor and lab tests of one scene");
+  cmd->add_option("scene", options->scene, "Scene file (dempc-scene JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out,-o", options->out, "Result JSON file (default: stdout)");
+  cmd->callback([options]() { run(*options); });
+}
+
+}  // namespace dem::app

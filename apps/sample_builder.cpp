@@ -1,0 +1,28 @@
+// Scene to sample.
+// SPDX-License-Identifier: MIT
+#include "apps/sample_builder.hpp"
+
+#include <iostream>
+
+#include "core/packing_generator.hpp"
+#include "core/packing_io.hpp"
+
+namespace dem::app {
+
+Packing scene_packing(const Scene& scene) {
+  if (!scene.generate) return load_packing(scene.packing_file);
+  return generate_packing(*scene.generate,
+                          [](const std::string& line) { std::cerr << "packing: " << line << "\n"; });
+}
+
+Sample scene_sample(const Scene& scene, Packing packing) {
+  Sample sample;
+  sample.phase.assign(packing.x.size(), 0);
+  sample.packing = std::move(packing);
+  sample.materials = {scene.materials.at(scene.matrix)};
+  sample.phase_names = {scene.matrix};
+  sample.bonding = scene.bonding;
+  return sample;
+}
+
+}  // namespace dem::app
