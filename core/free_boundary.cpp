@@ -208,7 +208,8 @@ FreeBoundaryResult free_boundary_tests(const Packing& packing, const std::vector
       const double beta = rz[r] > 0.0 ? rz_new[r] / rz[r] : 0.0;
       rz[r] = rz_new[r];
 #pragma omp parallel for schedule(static)
-      for (std::size_t b = 0; b < spheres * 6; ++b) p[b * R + r] = z[b * R + r] + beta * p[b * R + r];
+      for (std::size_t b = 0; b < spheres * 6; ++b)
+        p[b * R + r] = z[b * R + r] + beta * p[b * R + r];
     }
   }
   result.iterations = it;

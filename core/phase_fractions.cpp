@@ -6,18 +6,24 @@ namespace dem {
 
 std::string to_string(FractionDefinition definition) {
   switch (definition) {
-    case FractionDefinition::geometric: return "geometric";
-    case FractionDefinition::sphere_volume: return "sphere_volume";
-    case FractionDefinition::bond_count: return "bond_count";
+    case FractionDefinition::geometric:
+      return "geometric";
+    case FractionDefinition::sphere_volume:
+      return "sphere_volume";
+    case FractionDefinition::bond_count:
+      return "bond_count";
   }
   return "unknown";
 }
 
 double fraction_of(const PhaseFractions& fractions, FractionDefinition definition) {
   switch (definition) {
-    case FractionDefinition::geometric: return fractions.geometric;
-    case FractionDefinition::sphere_volume: return fractions.sphere_volume;
-    case FractionDefinition::bond_count: return fractions.bond_count;
+    case FractionDefinition::geometric:
+      return fractions.geometric;
+    case FractionDefinition::sphere_volume:
+      return fractions.sphere_volume;
+    case FractionDefinition::bond_count:
+      return fractions.bond_count;
   }
   return 0.0;
 }
@@ -42,9 +48,9 @@ PhaseFractions phase_fractions(const Packing& packing, const RveNetwork& rve) {
     f.sphere_volume = total > 0.0 ? inclusion / total : 0.0;
     std::size_t inside = 0;
     for (BondClass c : rve.bond_class) inside += c == BondClass::inclusion ? 1 : 0;
-    f.bond_count = rve.bond_class.empty() ? 0.0
-                                          : static_cast<double>(inside) /
-                                                static_cast<double>(rve.bond_class.size());
+    f.bond_count = rve.bond_class.empty()
+                       ? 0.0
+                       : static_cast<double>(inside) / static_cast<double>(rve.bond_class.size());
   }
   return f;
 }

@@ -66,10 +66,14 @@ void require_cube(const Cell& cell, const char* what) {
 
 std::string to_string(InclusionLayout layout) {
   switch (layout) {
-    case InclusionLayout::fcc: return "fcc";
-    case InclusionLayout::sc: return "sc";
-    case InclusionLayout::bcc: return "bcc";
-    case InclusionLayout::random: return "random";
+    case InclusionLayout::fcc:
+      return "fcc";
+    case InclusionLayout::sc:
+      return "sc";
+    case InclusionLayout::bcc:
+      return "bcc";
+    case InclusionLayout::random:
+      return "random";
   }
   return "unknown";
 }
@@ -80,9 +84,12 @@ std::string to_string(InclusionKind kind) {
 
 std::string to_string(PoreRule rule) {
   switch (rule) {
-    case PoreRule::centre: return "centre";
-    case PoreRule::contact: return "contact";
-    case PoreRule::segment: return "segment";
+    case PoreRule::centre:
+      return "centre";
+    case PoreRule::contact:
+      return "contact";
+    case PoreRule::segment:
+      return "segment";
   }
   return "unknown";
 }
@@ -118,8 +125,12 @@ std::vector<Eigen::Vector3d> lattice_sites(InclusionLayout layout, double edge, 
     case InclusionLayout::fcc:
       basis = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
       break;
-    case InclusionLayout::sc: basis = {{0, 0, 0}}; break;
-    case InclusionLayout::bcc: basis = {{0, 0, 0}, {0.5, 0.5, 0.5}}; break;
+    case InclusionLayout::sc:
+      basis = {{0, 0, 0}};
+      break;
+    case InclusionLayout::bcc:
+      basis = {{0, 0, 0}, {0.5, 0.5, 0.5}};
+      break;
     case InclusionLayout::random:
       throw std::invalid_argument("lattice_sites: the random layout has no lattice sites");
   }
@@ -134,10 +145,14 @@ std::vector<Eigen::Vector3d> lattice_sites(InclusionLayout layout, double edge, 
 
 double close_packing_fraction(InclusionLayout layout) {
   switch (layout) {
-    case InclusionLayout::fcc: return kPi / (3.0 * std::sqrt(2.0));
-    case InclusionLayout::sc: return kPi / 6.0;
-    case InclusionLayout::bcc: return kPi * std::sqrt(3.0) / 8.0;
-    case InclusionLayout::random: return 0.38;
+    case InclusionLayout::fcc:
+      return kPi / (3.0 * std::sqrt(2.0));
+    case InclusionLayout::sc:
+      return kPi / 6.0;
+    case InclusionLayout::bcc:
+      return kPi * std::sqrt(3.0) / 8.0;
+    case InclusionLayout::random:
+      return 0.38;
   }
   return 0.0;
 }
@@ -178,8 +193,8 @@ Inclusions place_inclusions(const Cell& cell, const InclusionSpec& spec) {
     if (attempt == max_attempts) {
       std::ostringstream msg;
       msg << "random inclusions: placed only " << inc.centre.size() << " of " << spec.count
-          << " non-overlapping spheres of fraction " << spec.fraction
-          << " (min gap " << spec.min_gap << " R) after " << max_attempts
+          << " non-overlapping spheres of fraction " << spec.fraction << " (min gap "
+          << spec.min_gap << " R) after " << max_attempts
           << " attempts; lower the fraction or the gap";
       throw InputError(msg.str());
     }
@@ -292,15 +307,16 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
         b = flat_joint_bond(ri, m, rj, m);
       } else {
         switch (rules.interface) {
-          case InterfaceRule::matrix: b = flat_joint_bond(ri, matrix, rj, matrix); break;
+          case InterfaceRule::matrix:
+            b = flat_joint_bond(ri, matrix, rj, matrix);
+            break;
           case InterfaceRule::series:
             b = flat_joint_bond(ri, materials[pi], rj, materials[pj]);
             break;
           case InterfaceRule::split: {
             const double s = segment_fraction_inside(packing.cell, inclusions, xi, l);
             const double length = ri + rj;
-            const double k_n =
-                1.0 / (length * ((1.0 - s) / matrix.E_star + s / inclusion.E_star));
+            const double k_n = 1.0 / (length * ((1.0 - s) / matrix.E_star + s / inclusion.E_star));
             const double k_s = 1.0 / (length * ((1.0 - s) * matrix.K_star / matrix.E_star +
                                                 s * inclusion.K_star / inclusion.E_star));
             const double lambda = std::min(matrix.radius_factor, inclusion.radius_factor);
@@ -350,8 +366,8 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
   rve.bond_class.reserve(bonds.size());
   for (const Bond& b : bonds) {
     const int pi = rve.phase[b.i], pj = rve.phase[b.j];
-    rve.bond_class.push_back(pi != pj ? BondClass::interface
-                                      : (pi == 0 ? BondClass::matrix : BondClass::inclusion));
+    rve.bond_class.push_back(
+        pi != pj ? BondClass::interface : (pi == 0 ? BondClass::matrix : BondClass::inclusion));
   }
   rve.bonds = std::move(bonds);
   return rve;

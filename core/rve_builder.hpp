@@ -57,12 +57,12 @@ struct InclusionSpec {
   /// Target geometric volume fraction of the inclusions or pores: their total volume over the
   /// cell volume [-], in [0, the layout's close-packing fraction].
   double fraction = 0.0;
-  int cells = 1;            ///< lattice layouts: unit cells per cube edge [-]
+  int cells = 1;  ///< lattice layouts: unit cells per cube edge [-]
   /// Lattice layouts: shift of the lattice origin as a fraction of the cell edges [-]; the
   /// result's statistics over shifts measure the discretisation noise of one packing.
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  std::size_t count = 8;    ///< random layout: number of inclusions [-]
-  std::uint64_t seed = 1;   ///< random layout: seed
+  std::size_t count = 8;   ///< random layout: number of inclusions [-]
+  std::uint64_t seed = 1;  ///< random layout: seed
   /// Random layout: smallest surface gap between two inclusions, relative to their radius [-].
   double min_gap = 0.05;
 };
@@ -83,7 +83,8 @@ std::vector<Eigen::Vector3d> lattice_sites(InclusionLayout layout, double edge, 
 /// about 0.38, well below the lattices) [-].
 double close_packing_fraction(InclusionLayout layout);
 
-/// Radius of n equal spheres filling the fraction f of a volume V: R = (3 f V / (4 pi n))^(1/3) [m].
+/// Radius of n equal spheres filling the fraction f of a volume V: R = (3 f V / (4 pi n))^(1/3)
+/// [m].
 /// @throws std::invalid_argument if n == 0, V <= 0 or f < 0.
 double radius_from_fraction(double fraction, std::size_t count, double volume);
 
@@ -128,9 +129,11 @@ struct RveNetwork {
 };
 
 /// How an RVE's bonds get their stiffness.
+/// The defaults are the most accurate rules measured against the continuum (FFT) tensors of the
+/// FCC cells (50 % alumina, 30 % pores) at the geometric fraction; see data/reference/README.md.
 struct RveRules {
-  InterfaceRule interface = InterfaceRule::split;  ///< solid inclusions
-  PoreRule pore = PoreRule::contact;               ///< pores
+  InterfaceRule interface = InterfaceRule::series;  ///< solid inclusions
+  PoreRule pore = PoreRule::segment;                ///< pores
 };
 
 /// Builds an RVE network on a packing from its base bonds (build_bonds on the one-phase packing:

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/bond_network.hpp"
+#include "core/elastic_tensor.hpp"
 #include "core/packing.hpp"
 #include "core/rve_builder.hpp"
 #include "core/static_solver.hpp"
@@ -36,6 +37,9 @@ struct Scene {
   std::map<std::string, BondMaterial> materials;  ///< by name
   std::string matrix;                     ///< name of the material of the single phase
   StaticSolverOptions solver;
+  /// Continuum moduli a material was calibrated to (optional material keys "E" [Pa], "nu" [-]);
+  /// the Hashin-Shtrikman bounds use them, or measure the phase on the packing when absent.
+  std::map<std::string, IsotropicModuli> moduli;
   std::optional<RveScene> rve;               ///< inclusions or pores, if any
   std::optional<SceneReference> reference;   ///< published values to compare with, if any
 };

@@ -129,6 +129,11 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   for (const auto& item : top.member("materials").items()) {
     JsonFields m(materials.member(item.key()), materials.path(item.key()));
     scene.materials[item.key()] = read_material(m);
+    if (m.has("E") || m.has("nu")) {
+      const double E = m.number("E", 1e-300, 1e300);
+      const double nu = m.number("nu", -0.999, 0.499);
+      scene.moduli[item.key()] = from_bulk_shear(E / (3.0 * (1.0 - 2.0 * nu)), E / (2.0 * (1.0 + nu)));
+    }
     m.finish();
     validate(scene.materials[item.key()], materials.path(item.key()));
   }

@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: MIT
 #include "core/vtk_export.hpp"
 
+#include <Eigen/Geometry>
 #include <sstream>
 #include <stdexcept>
 
@@ -28,7 +29,8 @@ void cells_block(std::ostringstream& os, std::size_t cells, int points_per_cell,
   for (std::size_t c = 0; c < cells * points_per_cell; ++c) os << c << (c % 12 == 11 ? "\n" : " ");
   os << "\n        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" "
         "format=\"ascii\">\n";
-  for (std::size_t c = 0; c < cells; ++c) os << (c + 1) * points_per_cell << (c % 12 == 11 ? "\n" : " ");
+  for (std::size_t c = 0; c < cells; ++c)
+    os << (c + 1) * points_per_cell << (c % 12 == 11 ? "\n" : " ");
   os << "\n        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" "
         "format=\"ascii\">\n";
   for (std::size_t c = 0; c < cells; ++c) os << vtk_type << (c % 24 == 23 ? "\n" : " ");
@@ -60,7 +62,8 @@ std::vector<std::string> write_vtk(const std::string& stem, const Packing& packi
                                    const VtkExportOptions& options) {
   const std::size_t n = packing.x.size();
   if (phase.size() != n || (!removed.empty() && removed.size() != n) ||
-      topology.component.size() != n || (!bond_class.empty() && bond_class.size() != bonds.size())) {
+      topology.component.size() != n ||
+      (!bond_class.empty() && bond_class.size() != bonds.size())) {
     throw std::invalid_argument("write_vtk: per-sphere or per-bond arrays differ in size");
   }
   if (options.load_case < 0 || options.load_case >= solution.cases) {
@@ -88,9 +91,9 @@ std::vector<std::string> write_vtk(const std::string& stem, const Packing& packi
     radius.push_back(packing.radius[p]);
     phases.push_back(phase[p]);
     loaded.push_back(dof[p] >= 0 ? 1 : 0);
-    displacement.push_back(G * packing.x[p] +
-                           (dof[p] >= 0 ? Eigen::Vector3d(options.strain * w[dof[p]])
-                                        : Eigen::Vector3d::Zero()));
+    displacement.push_back(G * packing.x[p] + (dof[p] >= 0
+                                                   ? Eigen::Vector3d(options.strain * w[dof[p]])
+                                                   : Eigen::Vector3d::Zero()));
   }
   std::ostringstream sp;
   sp.precision(9);

@@ -1,0 +1,245 @@
+// RVE builder: inclusion sites, radius from fraction, segment geometry, interface and pore rules.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/bond_network.hpp"
+#include "core/error.hpp"
+#include "core/network_topology.hpp"
+#include "core/packing_generator.hpp"
+#include "core/rve_builder.hpp"
+#include "lattices.hpp"
+
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::vector<dem::Bond> one_phase_bonds(const dem::Packing& p, double gap_ratio) {
+  dem::BondingOptions options;
+  options.gap_ratio = gap_ratio;
+  return dem::build_bonds(p, std::vector<int>(p.x.size(), 0), {dem::BondMaterial{}}, options);
+}
+
+const dem::Packing& small_packing() {
+  static const dem::Packing p = [] {
+    dem::PackingSpec spec;
+    spec.particles = 1500;
+    spec.seed = 3;
+    return dem::generate_packing(spec);
+  }();
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("FCC sites are the corners and face centres of each unit cell", "[core][rve]") {
+  const double a = 2.0;
+  const std::vector<Eigen::Vector3d> one = dem::lattice_sites(dem::InclusionLayout::fcc, a, 1);
+  REQUIRE(one.size() == 4);
+  CHECK(one[0].isApprox(Eigen::Vector3d(0, 0, 0)));
+  CHECK(one[1].isApprox(Eigen::Vector3d(1, 1, 0)));
+  CHECK(one[2].isApprox(Eigen::Vector3d(1, 0, 1)));
+  CHECK(one[3].isApprox(Eigen::Vector3d(0, 1, 1)));
+  // Every site has 12 nearest neighbours at a / sqrt(2) (periodic images included).
+  for (const Eigen::Vector3d& s : one) {
+    int neighbours = 0;
+    for (const Eigen::Vector3d& t : one)
+      for (int i = -1; i <= 1; ++i)
+        for (int j = -1; j <= 1; ++j)
+          for (int k = -1; k <= 1; ++k) {
+            const double d = (t + a * Eigen::Vector3d(i, j, k) - s).norm();
+            if (std::abs(d - a / std::sqrt(2.0)) < 1e-12) ++neighbours;
+          }
+    CHECK(neighbours == 12);
+  }
+  CHECK(dem::lattice_sites(dem::InclusionLayout::fcc, a, 2).size() == 32);
+  CHECK(dem::lattice_sites(dem::InclusionLayout::sc, a, 3).size() == 27);
+  CHECK(dem::lattice_sites(dem::InclusionLayout::bcc, a, 1).size() == 2);
+  CHECK_THROWS_AS(dem::lattice_sites(dem::InclusionLayout::random, a, 1), std::invalid_argument);
+}
+
+TEST_CASE("Inclusion radius follows from the target fraction", "[core][rve]") {
+  // Four spheres of radius R in a cube of edge a fill f = 16 pi R^3 / (3 a^3).
+  const double a = 1.5e-3, f = 0.5;
+  const double R = dem::radius_from_fraction(f, 4, a * a * a);
+  CHECK_THAT(16.0 * kPi * R * R * R / (3.0 * a * a * a), WithinRel(f, 1e-14));
+  dem::InclusionSpec spec;
+  spec.fraction = f;
+  const dem::Cell cell = dem::Cell::cube(a);
+  const dem::Inclusions inc = dem::place_inclusions(cell, spec);
+  CHECK(inc.centre.size() == 4);
+  CHECK_THAT(inc.radius, WithinRel(R, 1e-14));
+  CHECK_THAT(dem::geometric_fraction(cell, inc), WithinRel(f, 1e-14));
+  // At the close-packing fraction pi / (3 sqrt 2) neighbouring FCC inclusions just touch.
+  spec.fraction = dem::close_packing_fraction(dem::InclusionLayout::fcc);
+  CHECK_THAT(dem::place_inclusions(cell, spec).radius,
+             WithinRel(a / (2.0 * std::sqrt(2.0)), 1e-12));
+  spec.fraction = 0.75;
+  CHECK_THROWS_AS(dem::place_inclusions(cell, spec), dem::InputError);
+  const Eigen::Vector3d edges(1, 1, 2);
+  const Eigen::Matrix3d box = edges.asDiagonal();
+  CHECK_THROWS_AS(dem::place_inclusions(dem::Cell(box), {}), dem::InputError);
+}
+
+TEST_CASE("Random inclusions do not overlap and fill the target fraction", "[core][rve]") {
+  const dem::Cell cell = dem::Cell::cube(1.0);
+  dem::InclusionSpec spec;
+  spec.layout = dem::InclusionLayout::random;
+  spec.count = 10;
+  spec.fraction = 0.2;
+  spec.seed = 5;
+  const dem::Inclusions inc = dem::place_inclusions(cell, spec);
+  REQUIRE(inc.centre.size() == 10);
+  CHECK_THAT(dem::geometric_fraction(cell, inc), WithinRel(0.2, 1e-12));
+  for (std::size_t i = 0; i < inc.centre.size(); ++i)
+    for (std::size_t j = i + 1; j < inc.centre.size(); ++j) {
+      const Eigen::Vector3d s = cell.fractional(inc.centre[j] - inc.centre[i]);
+      const Eigen::Vector3d d = cell.h() * (s - s.array().round().matrix());
+      CHECK(d.norm() >= (2.0 + spec.min_gap) * inc.radius);
+    }
+  spec.fraction = 0.37;
+  spec.count = 3;
+  spec.min_gap = 0.9;  // three spheres this large and this far apart do not fit
+  CHECK_THROWS_AS(dem::place_inclusions(cell, spec), dem::InputError);
+}
+
+TEST_CASE("Segment fraction inside an inclusion, across the periodic faces", "[core][rve]") {
+  const dem::Cell cell = dem::Cell::cube(1.0);
+  dem::Inclusions inc;
+  inc.centre = {Eigen::Vector3d(0.0, 0.5, 0.5)};  // on the face x = 0: half of it is an image
+  inc.radius = 0.1;
+  // From x = 0.8 to x = 1.2 through the centre's image at x = 1: 0.2 of 0.4 inside.
+  CHECK_THAT(dem::segment_fraction_inside(cell, inc, Eigen::Vector3d(0.8, 0.5, 0.5),
+                                          Eigen::Vector3d(0.4, 0, 0)),
+             WithinAbs(0.5, 1e-12));
+  // A chord at distance 0.06 from the centre has half-length 0.08.
+  CHECK_THAT(dem::segment_fraction_inside(cell, inc, Eigen::Vector3d(-0.2, 0.56, 0.5),
+                                          Eigen::Vector3d(0.4, 0, 0)),
+             WithinAbs(0.16 / 0.4, 1e-12));
+  // Starting inside: from the centre outwards over 0.2, half inside.
+  CHECK_THAT(dem::segment_fraction_inside(cell, inc, Eigen::Vector3d(0.0, 0.5, 0.5),
+                                          Eigen::Vector3d(0, 0.2, 0)),
+             WithinAbs(0.5, 1e-12));
+  CHECK(dem::inside_inclusion(cell, inc, Eigen::Vector3d(0.95, 0.5, 0.5)));
+  CHECK_FALSE(dem::inside_inclusion(cell, inc, Eigen::Vector3d(0.85, 0.5, 0.5)));
+}
+
+TEST_CASE("The interface rule changes only interface bonds", "[core][rve][physics]") {
+  const dem::Packing& p = small_packing();
+  const std::vector<dem::Bond> base = one_phase_bonds(p, 0.4);
+  dem::InclusionSpec spec;
+  spec.fraction = 0.4;
+  const dem::Inclusions inc = dem::place_inclusions(p.cell, spec);
+  const dem::BondMaterial glass{1.0e11, 5.7, 1.0}, alumina{5.0e11, 12.2, 1.0};
+  dem::RveRules rules;
+  rules.interface = dem::InterfaceRule::matrix;
+  const dem::RveNetwork paper = dem::build_rve_network(p, base, inc, spec, {glass, alumina}, rules);
+  rules.interface = dem::InterfaceRule::series;
+  const dem::RveNetwork series =
+      dem::build_rve_network(p, base, inc, spec, {glass, alumina}, rules);
+  rules.interface = dem::InterfaceRule::split;
+  const dem::RveNetwork split = dem::build_rve_network(p, base, inc, spec, {glass, alumina}, rules);
+  REQUIRE(paper.bonds.size() == base.size());
+  REQUIRE(series.bonds.size() == base.size());
+  std::size_t interface = 0, inclusion = 0;
+  for (std::size_t b = 0; b < base.size(); ++b) {
+    REQUIRE(paper.bonds[b].i == series.bonds[b].i);
+    const bool is_interface = paper.bond_class[b] == dem::BondClass::interface;
+    interface += is_interface ? 1 : 0;
+    inclusion += paper.bond_class[b] == dem::BondClass::inclusion ? 1 : 0;
+    if (is_interface) {
+      // Two half-bonds in series with one alumina half are stiffer than an all-glass bond.
+      CHECK(series.bonds[b].normal > paper.bonds[b].normal);
+      CHECK(split.bonds[b].normal > paper.bonds[b].normal);
+    } else {
+      CHECK(series.bonds[b].normal == paper.bonds[b].normal);
+      CHECK(series.bonds[b].shear == paper.bonds[b].shear);
+      CHECK(series.bonds[b].bending == paper.bonds[b].bending);
+      CHECK(series.bonds[b].twisting == paper.bonds[b].twisting);
+      // Split keeps same-phase bonds, except matrix bonds whose segment clips an inclusion.
+      const dem::Bond& s = split.bonds[b];
+      const double frac = dem::segment_fraction_inside(p.cell, inc, p.x[s.i],
+                                                       p.cell.branch(p.x[s.i], p.x[s.j], s.image));
+      if (frac == 0.0 || frac == 1.0) CHECK_THAT(s.normal, WithinRel(paper.bonds[b].normal, 1e-12));
+    }
+  }
+  CHECK(interface > 0);
+  CHECK(inclusion > 0);
+  // Phase by centre.
+  for (std::size_t q = 0; q < p.x.size(); ++q)
+    CHECK(paper.phase[q] == (dem::inside_inclusion(p.cell, inc, p.x[q]) ? 1 : 0));
+}
+
+TEST_CASE("A pore RVE removes the fragments it cuts loose and counts them", "[core][rve]") {
+  // Simple cubic lattice of spacing a: each sphere bonds to its six face neighbours. Pores of
+  // radius 0.3 a centred on the ten lattice sites around the pair (2,2,2)-(3,2,2) remove those
+  // spheres (centre rule) and leave the pair bonded only to each other: one 2-sphere fragment.
+  const double a = 1.0e-3;
+  const int n = 6;
+  const dem::Packing p = dem::testing::simple_cubic(a, n);
+  const std::vector<dem::Bond> base = one_phase_bonds(p, 0.1);
+  REQUIRE(base.size() == 3u * n * n * n);
+  auto site = [&](int i, int j, int k) -> Eigen::Vector3d {
+    return a * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+  };
+  auto index = [&](int i, int j, int k) { return static_cast<std::size_t>((i * n + j) * n + k); };
+  dem::Inclusions pores;
+  pores.radius = 0.3 * a;
+  pores.centre = {site(1, 2, 2), site(4, 2, 2), site(2, 1, 2), site(2, 3, 2), site(2, 2, 1),
+                  site(2, 2, 3), site(3, 1, 2), site(3, 3, 2), site(3, 2, 1), site(3, 2, 3)};
+  dem::InclusionSpec spec;
+  spec.kind = dem::InclusionKind::pore;
+  dem::RveRules rules;
+  rules.pore = dem::PoreRule::centre;
+  const dem::RveNetwork rve =
+      dem::build_rve_network(p, base, pores, spec, {dem::BondMaterial{}}, rules);
+  CHECK(rve.pore_spheres == 10);
+  CHECK(rve.fragment_clusters == 1);
+  CHECK(rve.fragment_spheres == 2);
+  CHECK(rve.removed[index(2, 2, 2)] == 1);
+  CHECK(rve.removed[index(3, 2, 2)] == 1);
+  CHECK(rve.removed[index(1, 2, 2)] == 1);
+  CHECK(rve.removed[index(0, 0, 0)] == 0);
+  // Removed: 6 bonds at each of the 10 pore spheres, less the 4 bonds joining two pore spheres
+  // ((2,1,2)-(3,1,2) and its three like), plus the pair's own bond: 60 - 4 + 1.
+  CHECK(rve.removed_bonds == 57);
+  CHECK(rve.bonds.size() == base.size() - 57);
+  for (const dem::Bond& b : rve.bonds) CHECK((rve.removed[b.i] == 0 && rve.removed[b.j] == 0));
+  const dem::NetworkTopology topo = dem::analyse_topology(p.x.size(), rve.bonds);
+  CHECK(topo.spanning_components == 1);
+  CHECK(topo.floating_clusters == 0);
+  CHECK(rve.removed_sphere_volume ==
+        Approx(12 * 4.0 / 3.0 * kPi * std::pow(0.5 * a, 3)).epsilon(1e-12));
+}
+
+TEST_CASE("Pore rules: centre removes most, segment keeps partial bonds", "[core][rve][physics]") {
+  const dem::Packing& p = small_packing();
+  const std::vector<dem::Bond> base = one_phase_bonds(p, 0.4);
+  dem::InclusionSpec spec;
+  spec.kind = dem::InclusionKind::pore;
+  spec.fraction = 0.3;
+  const dem::Inclusions inc = dem::place_inclusions(p.cell, spec);
+  const dem::BondMaterial glass{1.0e11, 5.7, 1.0};
+  std::size_t removed[3];
+  for (int k = 0; k < 3; ++k) {
+    dem::RveRules rules;
+    rules.pore = static_cast<dem::PoreRule>(k);
+    const dem::RveNetwork rve = dem::build_rve_network(p, base, inc, spec, {glass}, rules);
+    removed[k] = rve.removed_bonds;
+    if (rules.pore == dem::PoreRule::segment) {
+      bool partial = false;
+      for (const dem::Bond& b : rve.bonds) {
+        const dem::Bond full = dem::flat_joint_bond(p.radius[b.i], glass, p.radius[b.j], glass);
+        CHECK(b.normal <= full.normal * (1.0 + 1e-12));
+        partial = partial || b.normal < 0.999 * full.normal;
+      }
+      CHECK(partial);
+    }
+  }
+  CHECK(removed[0] > removed[1]);
+  CHECK(removed[1] > removed[2]);
+  CHECK_THROWS_AS(dem::build_rve_network(p, base, inc, dem::InclusionSpec{}, {glass}, {}),
+                  dem::InputError);
+}
