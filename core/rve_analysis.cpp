@@ -76,6 +76,10 @@ RveResult analyse_rve(const Packing& packing, const std::vector<Bond>& base_bond
     const IsotropicModuli& ref = r.reference_is_upper ? c.bounds.upper : c.bounds.lower;
     c.E_deviation = relative_deviation(r.periodic.isotropic.E, ref.E);
     c.nu_deviation = relative_deviation(r.periodic.isotropic.nu, ref.nu);
+    if (r.periodic.solution.cases == 6) {
+      c.E_deviation_hill = relative_deviation(r.periodic.hill.E, ref.E);
+      c.nu_deviation_hill = relative_deviation(r.periodic.hill.nu, ref.nu);
+    }
     if (r.free_boundary) {
       c.E_deviation_fbc = relative_deviation(r.free_boundary->isotropic.E, ref.E);
       c.nu_deviation_fbc = relative_deviation(r.free_boundary->isotropic.nu, ref.nu);

@@ -38,6 +38,11 @@ struct FractionComparison {
   double nu_deviation = 0.0;      ///< [-]
   double E_deviation_fbc = 0.0;   ///< the same for the free-boundary result (if run) [-]
   double nu_deviation_fbc = 0.0;  ///< [-]
+  /// The same for E and nu of the Hill isotropic projection of C instead of the lab tests: for a
+  /// cubic cell with Zener ratio A != 1 the lab-test E (along the cube axes) and uniaxial nu are
+  /// not the isotropic values the HS bounds describe (full C only, else 0) [-].
+  double E_deviation_hill = 0.0;
+  double nu_deviation_hill = 0.0;
 };
 
 /// Everything reported for one RVE.

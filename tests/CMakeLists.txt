@@ -16,6 +16,9 @@ endfunction()
 dem_add_test_layer(core dem::core nlohmann_json::nlohmann_json)
 dem_add_test_layer(surrogate dem::surrogate nlohmann_json::nlohmann_json)
 dem_add_test_layer(calibrate dem::calibrate nlohmann_json::nlohmann_json)
+if(TARGET dempc)
+  add_subdirectory(apps)  # end-to-end checks of the program's outputs
+endif()
 
 # The folders are the architecture: core may not include the layers above it.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

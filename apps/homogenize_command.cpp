@@ -1,0 +1,119 @@
+// dempc homogenize SCENE.json: one two-phase or porous RVE, its full C against Hashin-Shtrikman,
+// the continuum and the paper's tensors, with all three fraction definitions.
+// SPDX-License-Identifier: MIT
+#include <chrono>
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "apps/report.hpp"
+#include "apps/rve_report.hpp"
+#include "core/vtk_export.hpp"
+
+namespace dem::app {
+namespace {
+
+struct HomogenizeOptions {
+  std::string scene;
+  std::string out;
+  std::string vtk;
+  std::string interface_rule, pore_rule;
+  double fraction = -1.0;
+  bool free_boundary = false;
+  bool all_rules = false;
+};
+
+void homogenize(const HomogenizeOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scene scene = load_scene(o.scene);
+  RveSetup setup = rve_setup(scene);
+  if (o.fraction >= 0.0) setup.spec.fraction = o.fraction;
+  if (!o.interface_rule.empty()) {
+    setup.options.rules.interface =
+        interface_rule_from_string(o.interface_rule, "--interface-rule");
+  }
+  if (!o.pore_rule.empty())
+    setup.options.rules.pore = pore_rule_from_string(o.pore_rule, "--pore-rule");
+  setup.options.free_boundary = o.free_boundary;
+  const bool pores = setup.spec.kind == InclusionKind::pore;
+  std::cout << "packing: " << setup.packing.x.size() << " spheres, " << setup.base_bonds.size()
+            << " bonds; phase moduli: " << setup.phase_source << "\n";
+
+  RveNetwork network;
+  const RveResult r = analyse_rve(setup.packing, setup.base_bonds, setup.spec, setup.phases,
+                                  setup.options, o.vtk.empty() ? nullptr : &network);
+  print_rve(r, setup.phases, std::cout);
+  print_reference_comparison(r, scene.reference ? &*scene.reference : nullptr, std::cout);
+
+  nlohmann::json doc = rve_result_json(r, setup.phases);
+  doc["scene"] = o.scene;
+  if (o.all_rules) {
+    std::cout
+        << "\nInterface rules (cubic means [GPa] at the geometric fraction; E, nu lab tests):\n";
+    nlohmann::json rules = nlohmann::json::array();
+    const int count = 3;
+    for (int k = 0; k < count; ++k) {
+      RveOptions options = setup.options;
+      options.free_boundary = false;
+      std::string name;
+      if (pores) {
+        options.rules.pore = static_cast<PoreRule>(k);
+        name = to_string(options.rules.pore);
+      } else {
+        options.rules.interface = static_cast<InterfaceRule>(k);
+        name = to_string(options.rules.interface);
+      }
+      const RveResult rr =
+          analyse_rve(setup.packing, setup.base_bonds, setup.spec, setup.phases, options);
+      const Eigen::Vector3d c = cubic_means(rr.periodic.solution.C) / 1e9;
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "  %-8s C11 %8.2f  C12 %7.2f  C44 %7.2f  E %7.2f  nu %.4f  f: geo %.4f, "
+                    "vol %.4f, bonds %.4f\n",
+                    name.c_str(), c[0], c[1], c[2], rr.periodic.isotropic.E / 1e9,
+                    rr.periodic.isotropic.nu, rr.fractions.geometric, rr.fractions.sphere_volume,
+                    rr.fractions.bond_count);
+      std::cout << line;
+      rules.push_back({{"rule", name},
+                       {"C11", c[0] * 1e9},
+                       {"C12", c[1] * 1e9},
+                       {"C44", c[2] * 1e9},
+                       {"E", rr.periodic.isotropic.E},
+                       {"nu", rr.periodic.isotropic.nu}});
+    }
+    doc["rules"] = rules;
+  }
+  if (!o.vtk.empty()) {
+    std::vector<int> classes;
+    for (BondClass c : network.bond_class) classes.push_back(static_cast<int>(c));
+    const std::vector<std::string> files =
+        write_vtk(o.vtk, setup.packing, network.phase, network.removed, network.bonds, classes,
+                  r.periodic.topology, r.periodic.solution);
+    std::cout << "VTK: " << files[0] << ", " << files[1] << " (load case 11, strain 1e-3)\n";
+  }
+  doc["timings"]["total"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!o.out.empty()) emit_json(doc, o.out);
+  std::printf("wall time %.2f s\n", doc["timings"]["total"].get<double>());
+}
+
+}  // namespace
+
+void add_homogenize_command(CLI::App& app) {
+  auto o = std::make_shared<HomogenizeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "homogenize", "Full C of a two-phase or porous RVE against Hashin-Shtrikman and references");
+  cmd->add_option("scene", o->scene, "RVE scene file (dempc-scene JSON with \"inclusions\")")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out,-o", o->out, "Result JSON file");
+  cmd->add_option("--vtk", o->vtk, "Write STEM_spheres.vtu and STEM_bonds.vtu for ParaView");
+  cmd->add_option("--fraction", o->fraction, "Override the scene's inclusion fraction [-]")
+      ->check(CLI::Range(0.0, 0.75));
+  cmd->add_option("--interface-rule", o->interface_rule, "matrix | series | split");
+  cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment");
+  cmd->add_flag("--fbc", o->free_boundary, "Also run the free-boundary (FBC) tension tests");
+  cmd->add_flag("--all-rules", o->all_rules, "Also compare every interface (or pore) rule");
+  cmd->callback([o]() { homogenize(*o); });
+}
+
+}  // namespace dem::app

@@ -1,0 +1,8 @@
+# End-to-end checks of the dempc program's RVE commands (outputs produced and well-formed).
+add_test(NAME apps_rve_outputs
+         COMMAND ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc>
+                 -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/rve_outputs
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.cmake)
+set_tests_properties(apps_rve_outputs
+                     PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
