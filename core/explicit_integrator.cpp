@@ -1,0 +1,384 @@
+// Leapfrog integration with local and viscous damping in a deforming periodic cell.
+// SPDX-License-Identifier: MIT
+#include "core/explicit_integrator.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/error.hpp"
+
+namespace dem {
+namespace {
+
+// Fixed work units: partial sums are formed per chunk and added in chunk order.
+constexpr std::size_t kBondChunk = 2048;
+constexpr std::size_t kSphereChunk = 1024;
+
+std::size_t chunks_of(std::size_t n, std::size_t chunk) { return (n + chunk - 1) / chunk; }
+
+// Branch-free sign: the direction of a velocity component is unpredictable.
+inline double sign(double x) {
+  return static_cast<double>(static_cast<int>(x > 0.0) - static_cast<int>(x < 0.0));
+}
+
+// Rotation matrix of the unit quaternion (w, x, y, z).
+void quaternion_to_matrix(const Eigen::Vector4d& q, Eigen::Matrix3d& R) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  R(0, 0) = 1.0 - 2.0 * (y * y + z * z);
+  R(0, 1) = 2.0 * (x * y - w * z);
+  R(0, 2) = 2.0 * (x * z + w * y);
+  R(1, 0) = 2.0 * (x * y + w * z);
+  R(1, 1) = 1.0 - 2.0 * (x * x + z * z);
+  R(1, 2) = 2.0 * (y * z - w * x);
+  R(2, 0) = 2.0 * (x * z - w * y);
+  R(2, 1) = 2.0 * (y * z + w * x);
+  R(2, 2) = 1.0 - 2.0 * (x * x + y * y);
+}
+
+// q <- exp(phi / 2) q for a rotation vector phi [rad], renormalised.
+void rotate_quaternion(Eigen::Vector4d& q, const Eigen::Vector3d& phi) {
+  const double angle = phi.norm();
+  const double half = 0.5 * angle;
+  double c, s;        // cos(half), sin(half) / angle
+  if (half < 1e-4) {  // Taylor series, exact to rounding here
+    const double h2 = half * half;
+    c = 1.0 - 0.5 * h2 + h2 * h2 * (1.0 / 24.0);
+    s = 0.5 - h2 * (1.0 / 12.0);
+  } else {
+    c = std::cos(half);
+    s = std::sin(half) / angle;
+  }
+  const double rw = c, rx = s * phi[0], ry = s * phi[1], rz = s * phi[2];
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  Eigen::Vector4d out(rw * w - rx * x - ry * y - rz * z, rw * x + rx * w + ry * z - rz * y,
+                      rw * y - rx * z + ry * w + rz * x, rw * z + rx * y - ry * x + rz * w);
+  q = out * (1.0 / std::sqrt(out.squaredNorm()));
+}
+
+Eigen::Vector3d axial_of_skew(const Eigen::Matrix3d& L) {
+  return Eigen::Vector3d(0.5 * (L(2, 1) - L(1, 2)), 0.5 * (L(0, 2) - L(2, 0)),
+                         0.5 * (L(1, 0) - L(0, 1)));
+}
+
+void build_csr(std::size_t spheres, std::size_t pairs, const std::vector<std::uint32_t>& ends_i,
+               const std::vector<std::uint32_t>& ends_j, std::vector<std::size_t>& start,
+               std::vector<std::uint32_t>& adj) {
+  start.assign(spheres + 1, 0);
+  for (std::size_t p = 0; p < pairs; ++p) {
+    ++start[ends_i[p] + 1];
+    ++start[ends_j[p] + 1];
+  }
+  for (std::size_t s = 0; s < spheres; ++s) start[s + 1] += start[s];
+  adj.resize(start[spheres]);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t p = 0; p < pairs; ++p) {
+    adj[fill[ends_i[p]]++] = static_cast<std::uint32_t>(2 * p);
+    adj[fill[ends_j[p]]++] = static_cast<std::uint32_t>(2 * p + 1);
+  }
+}
+
+}  // namespace
+
+Eigen::Matrix3d matrix_exponential(const Eigen::Matrix3d& A) {
+  const double norm = A.cwiseAbs().rowwise().sum().maxCoeff();
+  int squarings = 0;
+  if (norm > 0.5) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
+  const Eigen::Matrix3d B = A / std::ldexp(1.0, squarings);
+  Eigen::Matrix3d E = Eigen::Matrix3d::Identity(), term = Eigen::Matrix3d::Identity();
+  for (int k = 1; k <= 12; ++k) {
+    term = term * B / static_cast<double>(k);
+    E += term;
+  }
+  for (int k = 0; k < squarings; ++k) E = E * E;
+  return E;
+}
+
+ExplicitIntegrator::ExplicitIntegrator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+                                       const std::vector<double>& radius,
+                                       const std::vector<Bond>& bonds, const SphereInertia& inertia,
+                                       double dt, const DampingOptions& damping,
+                                       std::unique_ptr<ContactSet> contacts)
+    : h_(cell.h()),
+      h0_(cell.h()),
+      dt_(dt),
+      damping_(damping),
+      bonds_(cell, x, radius, bonds),
+      contacts_(std::move(contacts)),
+      radius_(radius),
+      inertia_(inertia) {
+  const std::size_t n = x.size();
+  if (!(damping.local >= 0.0 && damping.local < 1.0) ||
+      !(damping.viscous >= 0.0 && damping.viscous <= 1.0)) {
+    throw std::invalid_argument(
+        "ExplicitIntegrator: local damping must be in [0, 1) and viscous damping in [0, 1]");
+  }
+  set_inertia(inertia, dt);
+  x0_ = x;
+  frames_.resize(n);
+  for (std::size_t s = 0; s < n; ++s) frames_[s].x = x[s];
+  quaternion_.assign(n, Eigen::Vector4d(1.0, 0.0, 0.0, 0.0));
+  v_.assign(n, Eigen::Vector3d::Zero());
+  w_.assign(n, Eigen::Vector3d::Zero());
+  bond_loads_.resize(bonds_.size());
+  std::vector<std::uint32_t> ends_i(bonds_.size()), ends_j(bonds_.size());
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    ends_i[b] = bonds_.sphere_i(b);
+    ends_j[b] = bonds_.sphere_j(b);
+  }
+  build_csr(n, bonds_.size(), ends_i, ends_j, bond_start_, bond_adj_);
+  if (contacts_) {
+    rebuild_contacts();
+  } else {
+    contact_start_.assign(n + 1, 0);
+  }
+  build_adjacency();
+}
+
+void ExplicitIntegrator::build_adjacency() {
+  const std::size_t n = frames_.size();
+  has_pairs_.assign(n, false);
+  for (std::size_t s = 0; s < n; ++s) {
+    has_pairs_[s] =
+        bond_start_[s + 1] > bond_start_[s] || contact_start_[s + 1] > contact_start_[s];
+  }
+}
+
+void ExplicitIntegrator::rebuild_contacts() {
+  const std::size_t n = frames_.size();
+  contacts_->rebuild(Cell(h_), frames_);
+  contact_loads_.assign(contacts_->size(), PairLoad{});
+  std::vector<std::uint32_t> ends_i(contacts_->size()), ends_j(contacts_->size());
+  for (std::size_t c = 0; c < contacts_->size(); ++c) {
+    ends_i[c] = contacts_->sphere_i(c);
+    ends_j[c] = contacts_->sphere_j(c);
+  }
+  build_csr(n, contacts_->size(), ends_i, ends_j, contact_start_, contact_adj_);
+  x_at_rebuild_.resize(n);
+  for (std::size_t s = 0; s < n; ++s) x_at_rebuild_[s] = frames_[s].x;
+  h_at_rebuild_ = h_;
+  ++rebuilds_;
+}
+
+void ExplicitIntegrator::set_inertia(const SphereInertia& inertia, double dt) {
+  const std::size_t n = radius_.size();
+  if (inertia.mass.size() != n || inertia.inertia.size() != n) {
+    throw std::invalid_argument("ExplicitIntegrator: one mass and inertia per sphere");
+  }
+  if (!(dt > 0.0) || !std::isfinite(dt)) {
+    throw std::invalid_argument("ExplicitIntegrator: time step must be finite and > 0");
+  }
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (!(inertia.mass[s] > 0.0) || !(inertia.inertia[s] > 0.0) ||
+        !std::isfinite(inertia.mass[s]) || !std::isfinite(inertia.inertia[s])) {
+      throw std::invalid_argument("ExplicitIntegrator: masses and inertias must be finite, > 0");
+    }
+    inv_mass_[s] = 1.0 / inertia.mass[s];
+    inv_inertia_[s] = 1.0 / inertia.inertia[s];
+  }
+  inertia_ = inertia;
+  dt_ = dt;
+}
+
+void ExplicitIntegrator::reset() {
+  const std::size_t n = frames_.size();
+  h_ = h0_;
+  for (std::size_t s = 0; s < n; ++s) {
+    frames_[s].x = x0_[s];
+    frames_[s].Q.setIdentity();
+  }
+  quaternion_.assign(n, Eigen::Vector4d(1.0, 0.0, 0.0, 0.0));
+  v_.assign(n, Eigen::Vector3d::Zero());
+  w_.assign(n, Eigen::Vector3d::Zero());
+  last_L_.setZero();
+  step_ = 0;
+  time_ = 0.0;
+  measuring_ = false;
+  measurement_ = ExplicitMeasurement{};
+  if (contacts_) {
+    contacts_->clear();
+    rebuild_contacts();
+    build_adjacency();
+  }
+}
+
+void ExplicitIntegrator::set_velocities(const std::vector<Eigen::Vector3d>& v,
+                                        const std::vector<Eigen::Vector3d>& w) {
+  if (v.size() != v_.size() || w.size() != w_.size()) {
+    throw std::invalid_argument("set_velocities: one velocity per sphere");
+  }
+  v_ = v;
+  w_ = w;
+}
+
+void ExplicitIntegrator::displace(std::size_t s, const Eigen::Vector3d& dx) {
+  if (s >= frames_.size()) throw std::invalid_argument("displace: no such sphere");
+  frames_[s].x += dx;
+}
+
+std::vector<Matrix6d> ExplicitIntegrator::stiffness_blocks() const {
+  std::vector<Matrix6d> blocks(frames_.size(), Matrix6d::Zero());
+  bonds_.add_diagonal_blocks(frames_.data(), blocks);
+  if (contacts_) contacts_->add_diagonal_blocks(Cell(h_), frames_.data(), blocks);
+  return blocks;
+}
+
+Matrix6d ExplicitIntegrator::affine_stiffness() const {
+  return bonds_.affine_stiffness(frames_.data(), h_.determinant());
+}
+
+void ExplicitIntegrator::compute_forces(bool measure, bool energy) {
+  bonds_.set_cell(h_);
+  const std::size_t nb = bonds_.size();
+  const std::size_t bond_chunks = chunks_of(nb, kBondChunk);
+  const std::size_t nc = contacts_ ? contacts_->size() : 0;
+  const std::size_t contact_chunks = chunks_of(nc, kBondChunk);
+  std::vector<PairSums> partial(measure ? bond_chunks + contact_chunks : 0);
+  const SphereFrame* frames = frames_.data();
+  PairLoad* bond_out = bond_loads_.data();
+  PairLoad* contact_out = contact_loads_.data();
+  const Eigen::Matrix3d L = last_L_;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t c = 0; c < bond_chunks + contact_chunks; ++c) {
+    PairSums* sums = measure ? &partial[c] : nullptr;
+    if (c < bond_chunks) {
+      const std::size_t begin = c * kBondChunk, end = std::min(nb, begin + kBondChunk);
+      bonds_.compute(begin, end, frames, bond_out, sums, energy);
+    } else {
+      const std::size_t begin = (c - bond_chunks) * kBondChunk;
+      const std::size_t end = std::min(nc, begin + kBondChunk);
+      contacts_->compute(begin, end, h_, L, frames, v_.data(), w_.data(), dt_, contact_out, sums,
+                         energy);
+    }
+  }
+  measuring_ = measure;
+  if (measure) {
+    PairSums total;
+    for (const PairSums& p : partial) total.add(p);
+    measured_sums_ = total;
+    measurement_ = ExplicitMeasurement{};
+    measurement_.step = step_;
+    measurement_.time = time_;
+    measurement_.volume = h_.determinant();
+    measurement_.stress = total.moment / measurement_.volume;
+    measurement_.mean_pair_force =
+        total.loaded_pairs > 0.0 ? total.force_magnitude / total.loaded_pairs : 0.0;
+    measurement_.potential_energy = total.energy;
+    measurement_.active_contacts = contacts_ ? contacts_->active() : 0;
+  }
+}
+
+void ExplicitIntegrator::advance(const Eigen::Matrix3d& L) {
+  if (!L.allFinite()) throw NumericalError("explicit step: velocity gradient is not finite");
+  const Eigen::Matrix3d F = matrix_exponential(L * dt_);
+  const Eigen::Matrix3d h_next = F * h_;
+  if (!(h_next.determinant() > 0.0)) {
+    throw NumericalError("explicit step: the cell degenerates (det h <= 0)");
+  }
+  const Eigen::Vector3d spin = axial_of_skew(L);
+  const double alpha = damping_.local, c = damping_.viscous, dt = dt_;
+  const double keep = (1.0 - 0.5 * c) / (1.0 + 0.5 * c), gain = dt / (1.0 + 0.5 * c);
+  const std::size_t n = frames_.size();
+  const std::size_t chunks = chunks_of(n, kSphereChunk);
+  const bool measure = measuring_;
+  const bool track = contacts_ != nullptr;
+  // Per chunk: sum |F| and spheres with pairs, kinetic energy, largest fluctuation displacement
+  // since the contact rebuild (a max, so order-free).
+  std::vector<std::array<double, 4>> partial(chunks, {0.0, 0.0, 0.0, 0.0});
+  Eigen::Matrix3d since = Eigen::Matrix3d::Identity();
+  if (track) since = h_next * h_at_rebuild_.inverse();
+  const PairLoad* bl = bond_loads_.data();
+  const PairLoad* cl = contact_loads_.data();
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t k = 0; k < chunks; ++k) {
+    std::array<double, 4>& acc = partial[k];
+    const std::size_t end = std::min(n, (k + 1) * kSphereChunk);
+    for (std::size_t s = k * kSphereChunk; s < end; ++s) {
+      Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
+      for (std::size_t e = bond_start_[s]; e < bond_start_[s + 1]; ++e) {
+        const std::uint32_t code = bond_adj_[e];
+        const PairLoad& p = bl[code >> 1];
+        if (code & 1u) {
+          force -= p.force;
+          torque += p.torque_j;
+        } else {
+          force += p.force;
+          torque += p.torque_i;
+        }
+      }
+      for (std::size_t e = contact_start_[s]; e < contact_start_[s + 1]; ++e) {
+        const std::uint32_t code = contact_adj_[e];
+        const PairLoad& p = cl[code >> 1];
+        if (code & 1u) {
+          force -= p.force;
+          torque += p.torque_j;
+        } else {
+          force += p.force;
+          torque += p.torque_i;
+        }
+      }
+      const double im = inv_mass_[s], ii = inv_inertia_[s];
+      Eigen::Vector3d& v = v_[s];
+      Eigen::Vector3d& w = w_[s];
+      const Eigen::Vector3d v_old = v, w_old = w;
+      if (measure && has_pairs_[s]) {
+        acc[0] += force.norm();
+        acc[1] += 1.0;
+      }
+      if (alpha > 0.0) {
+        for (int a = 0; a < 3; ++a) {
+          force[a] -= alpha * std::abs(force[a]) * sign(v[a] + 0.5 * dt * force[a] * im);
+          torque[a] -= alpha * std::abs(torque[a]) * sign(w[a] + 0.5 * dt * torque[a] * ii);
+        }
+      }
+      v = keep * v + gain * im * force;
+      w = keep * w + gain * ii * torque;
+      SphereFrame& fr = frames_[s];
+      fr.x = F * fr.x + dt * v;
+      rotate_quaternion(quaternion_[s], dt * (w + spin));
+      quaternion_to_matrix(quaternion_[s], fr.Q);
+      if (measure) {
+        acc[2] += 0.5 * (inertia_.mass[s] * v.dot(v_old) + inertia_.inertia[s] * w.dot(w_old));
+      }
+      if (track) acc[3] = std::max(acc[3], (fr.x - since * x_at_rebuild_[s]).norm());
+    }
+  }
+  double force_sum = 0.0, loaded = 0.0, kinetic = 0.0, drift = 0.0;
+  for (const auto& a : partial) {
+    force_sum += a[0];
+    loaded += a[1];
+    kinetic += a[2];
+    drift = std::max(drift, a[3]);
+  }
+  if (!std::isfinite(force_sum) || !std::isfinite(kinetic)) {
+    throw NumericalError("explicit step: a force or velocity is not finite (time step too large?)");
+  }
+  h_ = h_next;
+  last_L_ = L;
+  ++step_;
+  time_ += dt;
+  if (measure) {
+    measurement_.kinetic_energy = kinetic;
+    measurement_.unbalanced_force_ratio = measurement_.mean_pair_force > 0.0 && loaded > 0.0
+                                              ? (force_sum / loaded) / measurement_.mean_pair_force
+                                              : 0.0;
+    measuring_ = false;
+  }
+  if (track) {
+    // A pair can have closed by at most twice the largest fluctuation displacement plus the
+    // affine change of its branch, |since - I| (2 r_max + skin); rebuild before it can close more
+    // than the skin.
+    const double reach = 2.0 * contacts_->max_radius() + contacts_->skin();
+    const double affine = (since - Eigen::Matrix3d::Identity()).norm() * reach;
+    if (2.0 * drift + affine > contacts_->skin()) {
+      rebuild_contacts();
+      build_adjacency();
+    }
+  }
+}
+
+}  // namespace dem

@@ -1,0 +1,170 @@
+// Virtual lab tests by explicit DEM (the paper's method, sections 3.3-3.5 and 3.7):
+// servo-controlled uniaxial tension, simple shear and pure strain paths in a distorting periodic
+// frame, and the cubic and orthotropic stiffness tensors built from them. SPDX-License-Identifier:
+// MIT
+#pragma once
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/contact_set.hpp"
+#include "core/elastic_tensor.hpp"
+#include "core/explicit_frame_control.hpp"
+#include "core/explicit_integrator.hpp"
+#include "core/explicit_time_step.hpp"
+#include "core/homogenisation.hpp"
+#include "core/network_topology.hpp"
+
+namespace dem {
+
+/// Which explicit tests a homogenisation runs.
+enum class ExplicitTests {
+  cubic,        ///< paper 3.7.1: tension along x and simple shear in xy -> E, nu, G, Eq. 3
+  orthotropic,  ///< paper 3.7.2: tension along x, y, z and shear in yz, xz, xy -> Eq. 4 (and Eq. 3)
+  strain_paths,  ///< the six pure strain paths -> the full C, then lab tests from C as the static
+                 ///< path
+};
+
+/// Largest strain the `auto` solver choice still calls small (the static solver's linearisation
+/// is then exact to about this relative error) [-].
+constexpr double kSmallStrainLimit = 1.0e-3;
+
+/// Options of the explicit path. Defaults: PFC local damping 0.7 with density scaling that
+/// equalises the per-sphere time-step limits, and the strain applied as one affine jump, after
+/// which only the fluctuations relax.
+struct ExplicitOptions {
+  ExplicitTests tests = ExplicitTests::orthotropic;
+  double strain = 1.0e-5;  ///< imposed axial or engineering shear strain [-], in (0, 0.1]
+  int ramp_steps = 1;      ///< steps of constant strain rate that reach it (1 = affine jump) [-]
+  DampingOptions damping;  ///< local alpha = 0.7, viscous 0
+  /// Quasi-static density scaling: masses and inertias chosen so that every sphere has the same
+  /// time-step limit (see equalised_inertia); the dynamics is then not physical, the equilibria
+  /// are. Off: solid spheres of `density`.
+  bool density_scaling = true;
+  double density = 2500.0;                 ///< solid density of the spheres [kg/m^3]
+  double time_step = 0.0;                  ///< requested step [s]; 0 = time_step_safety x critical
+  double time_step_safety = 0.9;           ///< [-], in (0, 1]
+  bool refuse_unstable_time_step = false;  ///< throw instead of reducing a too-large step
+  double servo_gain = 0.5;      ///< alpha of the servo gain G = alpha / (A_kk dt) [-], (0, 1]
+  double lateral_stress = 0.0;  ///< servo target of the lateral normal stresses [Pa]
+  /// Stop only when every servo component is within this fraction of the axial stress of its
+  /// target [-].
+  double stress_tolerance = 1.0e-4;
+  /// Stop when the monitored values (axial or shear stress, lateral strains or stresses) have
+  /// varied by at most this fraction of their scale over the last settle_window measurements [-].
+  double settle_tolerance = 1.0e-5;
+  int settle_window = 10;  ///< measurements [-], >= 2
+  double force_ratio_tolerance =
+      0.0;                      ///< also require an unbalanced-force ratio <= this (0: off) [-]
+  int measure_interval = 1;     ///< steps between Love-Weber measurements [-]
+  long max_steps = 200000;      ///< per test [-]
+  bool record_history = false;  ///< keep every measurement in the results
+  ContactOptions contacts;      ///< unbonded contacts (off by default)
+};
+
+/// @throws InputError naming `field` + "." + the option for a value out of range.
+void validate(const ExplicitOptions& options, const std::string& field);
+
+/// Which solver a scene runs and why.
+struct SolverPath {
+  bool is_explicit = false;
+  std::string why;
+};
+
+/// `type` is "static", "explicit" or "auto". Auto takes the static path for a linear elastic
+/// bonded network at small strain (no unbonded contacts, strain <= kSmallStrainLimit), the explicit
+/// path otherwise. @throws InputError for another type.
+SolverPath choose_solver_path(const std::string& type, const ExplicitOptions& options);
+
+enum class ExplicitTestKind { uniaxial_tension, simple_shear, pure_strain };
+
+/// One measurement of a test.
+struct ExplicitHistoryPoint {
+  long step = 0;
+  double wall_seconds = 0.0;            ///< since the test started [s]
+  Vector6d strain = Vector6d::Zero();   ///< frame strain (Voigt, engineering shear) [-]
+  Vector6d stress = Vector6d::Zero();   ///< Love-Weber, symmetric part (Voigt) [Pa]
+  double unbalanced_force_ratio = 0.0;  ///< [-]
+};
+
+/// Result of one test. Moduli as the paper takes them: E = sigma_aa / eps_aa and
+/// nu_ab = -eps_bb / eps_aa in tension, G = tau_ab / gamma_ab in simple shear, strain from the
+/// frame and stress from Eq. 1.
+struct ExplicitTestResult {
+  ExplicitTestKind kind = ExplicitTestKind::uniaxial_tension;
+  int component = 0;                   ///< axis (tension) or Voigt component (shear, pure strain)
+  bool converged = false;              ///< settled within the tolerances before max_steps
+  std::string stop;                    ///< why the test ended
+  long steps = 0;                      ///< steps run [-]
+  double simulated_time = 0.0;         ///< [s]
+  double wall_seconds = 0.0;           ///< [s]
+  Vector6d strain = Vector6d::Zero();  ///< final frame strain [-]
+  Vector6d stress = Vector6d::Zero();  ///< final stress [Pa]
+  double modulus = 0.0;                ///< E (tension), G (shear) or C_kk (pure strain) [Pa]
+  /// Tension: nu towards the two lateral axes in increasing order (x: nu_xy, nu_xz) [-].
+  Eigen::Vector2d poisson = Eigen::Vector2d::Zero();
+  Vector6d column = Vector6d::Zero();   ///< stress / strain: column `component` of C (pure strain)
+  double unbalanced_force_ratio = 0.0;  ///< at the end [-]
+  double servo_error = 0.0;   ///< max |sigma_lateral - target| / |sigma_axial| at the end [-]
+  double settle_range = 0.0;  ///< relative range of the monitored values over the last window [-]
+  std::vector<ExplicitHistoryPoint> history;  ///< every measurement, if recorded
+};
+
+/// A sample prepared for explicit tests: the integrator at its reference state and how its
+/// masses and time step were chosen.
+struct ExplicitModel {
+  std::unique_ptr<ExplicitIntegrator> integrator;
+  Matrix6d affine = Matrix6d::Zero();  ///< affine stiffness of the bonds: the servo's estimate [Pa]
+  CriticalTimeStep physical;           ///< critical step with solid-sphere masses
+  CriticalTimeStep scaled;             ///< critical step with the masses actually used
+  TimeStepChoice time_step;
+  bool density_scaled = false;
+  double mass_scale_min = 1.0, mass_scale_max = 1.0;  ///< used / physical mass over spheres [-]
+  std::size_t bonds = 0;
+  NetworkTopology topology;
+  double coordination = 0.0;                          ///< 2 bonds / bonded spheres [-]
+  double seconds_bonding = 0.0, seconds_setup = 0.0;  ///< wall [s]
+};
+
+/// Bonds, masses, time step and integrator of a sample.
+/// @throws InputError for bad options or materials; NumericalError if nothing is bonded.
+ExplicitModel build_explicit_model(const Sample& sample, const ExplicitOptions& options);
+
+/// Runs one test from the reference state (the integrator is reset first). `component` is the
+/// axis 0..2 for tension, 3..5 for simple shear, 0..5 for a pure strain path.
+/// @throws std::invalid_argument for a component that does not fit the kind.
+ExplicitTestResult run_explicit_test(ExplicitModel& model, ExplicitTestKind kind, int component,
+                                     const ExplicitOptions& options);
+
+/// All tests of an explicit homogenisation and what they give.
+struct ExplicitHomogenisation {
+  std::vector<ExplicitTestResult> runs;
+  LabTests tests;                     ///< E_i, nu_ij, G_ij (cubic: the one test copied to all axes)
+  IsotropicModuli isotropic;          ///< lab-test means
+  Matrix6d cubic = Matrix6d::Zero();  ///< paper Eq. 3
+  Matrix6d orthotropic = Matrix6d::Zero();  ///< paper Eq. 4 (orthotropic and strain paths)
+  bool has_full_stiffness = false;          ///< strain paths ran
+  Matrix6d C = Matrix6d::Zero();            ///< full C from the strain paths, symmetrised [Pa]
+  bool converged = false;                   ///< every test settled
+  // Set-up, copied from the model.
+  CriticalTimeStep physical, scaled;
+  TimeStepChoice time_step;
+  bool density_scaled = false;
+  double mass_scale_min = 1.0, mass_scale_max = 1.0;
+  std::size_t bonds = 0;
+  NetworkTopology topology;
+  double coordination = 0.0;
+  double seconds_bonding = 0.0, seconds_setup = 0.0, seconds_tests = 0.0;  ///< wall [s]
+  long steps = 0;                                                          ///< over all tests [-]
+};
+
+/// Runs the tests `options.tests` asks for and builds the lab values and tensors.
+ExplicitHomogenisation explicit_homogenise(const Sample& sample, const ExplicitOptions& options);
+
+/// "cubic", "orthotropic", "strain_paths".
+std::string to_string(ExplicitTests tests);
+/// @throws InputError naming `field` for an unknown name.
+ExplicitTests explicit_tests_from_string(const std::string& name, const std::string& field);
+
+}  // namespace dem
