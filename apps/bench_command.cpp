@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "apps/bench_explicit.hpp"
 #include "apps/commands.hpp"
 #include "apps/report.hpp"
 #include "core/homogenisation.hpp"
@@ -27,6 +28,9 @@ struct BenchOptions {
   double K_star = 5.6;
   double gap_ratio = 0.4;
   std::size_t sweep_particles = 0;  ///< > 0: also sweep the solver tolerance at this N
+  bool explicit_rows = false;       ///< also time the explicit path (bench_explicit.hpp)
+  bool explicit_only = false;       ///< only the explicit rows
+  std::vector<std::size_t> explicit_sizes{5000, 20000};
   std::string out = "bench.json";
   std::string csv = "bench.csv";
 };
@@ -149,7 +153,9 @@ void bench(BenchOptions options) {
   if (options.large) options.sizes.push_back(200000);
   std::sort(options.sizes.begin(), options.sizes.end());  // so peak memory is per size
   nlohmann::json rows = nlohmann::json::array();
-  for (std::size_t n : options.sizes) rows.push_back(bench_size(n, options));
+  if (!options.explicit_only) {
+    for (std::size_t n : options.sizes) rows.push_back(bench_size(n, options));
+  }
   int threads = 1;
 #ifdef _OPENMP
   threads = omp_get_max_threads();
@@ -166,6 +172,14 @@ void bench(BenchOptions options) {
                "increasing order)"},
       {"rows", rows}};
   if (options.sweep_particles > 0) doc["tolerance_sweep"] = tolerance_sweep(options);
+  if (options.explicit_rows || options.explicit_only) {
+    ExplicitBenchOptions eb;
+    eb.sizes = options.explicit_sizes;
+    eb.repeats = options.repeats;
+    eb.K_star = options.K_star;
+    eb.gap_ratio = options.gap_ratio;
+    doc["explicit_rows"] = bench_explicit(eb);
+  }
   emit_json(doc, options.out);
   write_csv(rows, options.csv);
   std::cout << doc.dump(2) << "\n";
@@ -183,6 +197,12 @@ void add_bench_command(CLI::App& app) {
       ->check(CLI::Range(1e-14, 0.1));
   cmd->add_option("--tolerance-sweep", options->sweep_particles,
                   "Also sweep the solver tolerance 1e-3..1e-10 on a cell of this many spheres");
+  cmd->add_flag("--explicit", options->explicit_rows,
+                "Also time the explicit path: step time, bond updates/s, steps and wall time to "
+                "1 % and 0.1 % of the static E and nu");
+  cmd->add_flag("--explicit-only", options->explicit_only, "Only the explicit rows");
+  cmd->add_option("--explicit-sizes", options->explicit_sizes, "Particle counts of the explicit rows")
+      ->delimiter(',');
   cmd->add_option("--out", options->out, "JSON output file");
   cmd->add_option("--csv", options->csv, "CSV output file");
   cmd->callback([options]() { bench(*options); });

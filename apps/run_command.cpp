@@ -1,10 +1,11 @@
-// dempc run SCENE.json: the elastic stiffness of one scene by the static solver.
+// dempc run SCENE.json: the elastic stiffness of one scene by the static or the explicit solver.
 // SPDX-License-Identifier: MIT
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 
 #include "apps/commands.hpp"
+#include "apps/explicit_report.hpp"
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/scene.hpp"
@@ -47,8 +48,23 @@ void run(const RunOptions& options) {
   Packing packing = scene_packing(scene);
   const double seconds_packing =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const SolverPath path = choose_solver_path(scene.solver_type, scene.explicit_solver);
+  if (path.is_explicit) {
+    const ExplicitHomogenisation e =
+        explicit_homogenise(scene_sample(scene, std::move(packing)), scene.explicit_solver);
+    nlohmann::json report = explicit_report(e, scene.explicit_solver, path.why);
+    report["scene"] = options.scene;
+    report["timings"]["packing"] = seconds_packing;
+    report["timings"]["total"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report["peak_memory_bytes"] = peak_memory_bytes();
+    emit_json(report, options.out);
+    print_explicit_summary(e, options.out.empty() || options.out == "-" ? std::cerr : std::cout);
+    return;
+  }
   const Homogenisation h = homogenise(scene_sample(scene, std::move(packing)), scene.solver);
   nlohmann::json report = homogenisation_report(h);
+  if (scene.solver_type != "static") report["solver"]["why"] = path.why;
   report["scene"] = options.scene;
   report["timings"]["packing"] = seconds_packing;
   report["timings"]["total"] =

@@ -7,6 +7,7 @@
 
 #include "core/bond_network.hpp"
 #include "core/elastic_tensor.hpp"
+#include "core/explicit_lab_test.hpp"
 #include "core/packing.hpp"
 #include "core/rve_builder.hpp"
 #include "core/static_solver.hpp"
@@ -37,6 +38,9 @@ struct Scene {
   std::map<std::string, BondMaterial> materials;  ///< by name
   std::string matrix;                     ///< name of the material of the single phase
   StaticSolverOptions solver;
+  /// solver.type: "static", "explicit" or "auto" (see choose_solver_path).
+  std::string solver_type = "static";
+  ExplicitOptions explicit_solver;  ///< the explicit path's solver keys (types explicit, auto)
   /// Continuum moduli a material was calibrated to (optional material keys "E" [Pa], "nu" [-]);
   /// the Hashin-Shtrikman bounds use them, or measure the phase on the packing when absent.
   std::map<std::string, IsotropicModuli> moduli;

@@ -29,13 +29,58 @@ BondMaterial read_material(JsonFields& f) {
   return m;
 }
 
-StaticSolverOptions read_solver(JsonFields& f) {
+// The explicit path's keys of "solver" (types "explicit" and "auto").
+ExplicitOptions read_explicit_solver(JsonFields& f) {
+  ExplicitOptions o;
+  o.tests = explicit_tests_from_string(f.text_or("tests", to_string(o.tests)), f.path("tests"));
+  o.strain = f.number_or("strain", o.strain, 1e-12, 0.1);
+  o.ramp_steps = static_cast<int>(f.integer_or("ramp_steps", o.ramp_steps, 1, 100000000));
+  o.damping.local = f.number_or("local_damping", o.damping.local, 0.0, 0.999);
+  o.damping.viscous = f.number_or("viscous_damping", o.damping.viscous, 0.0, 1.0);
+  o.density_scaling = f.flag_or("density_scaling", o.density_scaling);
+  o.density = f.number_or("density", o.density, 1e-300, 1e300);
+  o.time_step = f.number_or("time_step", o.time_step, 0.0, 1e300);
+  o.time_step_safety = f.number_or("time_step_safety", o.time_step_safety, 1e-6, 1.0);
+  const std::string policy = f.text_or("time_step_policy", "reduce");
+  if (policy != "reduce" && policy != "refuse") {
+    throw InputError(f.path("time_step_policy") + " must be \"reduce\" or \"refuse\", got \"" +
+                     policy + "\"");
+  }
+  o.refuse_unstable_time_step = policy == "refuse";
+  o.servo_gain = f.number_or("servo_gain", o.servo_gain, 1e-9, 1.0);
+  o.lateral_stress = f.number_or("lateral_stress", o.lateral_stress, -1e300, 1e300);
+  o.stress_tolerance = f.number_or("stress_tolerance", o.stress_tolerance, 1e-14, 1.0);
+  o.settle_tolerance = f.number_or("settle_tolerance", o.settle_tolerance, 1e-14, 1.0);
+  o.settle_window = static_cast<int>(f.integer_or("settle_window", o.settle_window, 2, 1000000));
+  o.force_ratio_tolerance =
+      f.number_or("force_ratio_tolerance", o.force_ratio_tolerance, 0.0, 1.0);
+  o.measure_interval =
+      static_cast<int>(f.integer_or("measure_interval", o.measure_interval, 1, 1000000));
+  o.max_steps = static_cast<long>(f.integer_or("max_steps", o.max_steps, 1, 1000000000));
+  if (f.has("contacts")) {
+    JsonFields c(f.member("contacts"), f.path("contacts"));
+    o.contacts.enabled = c.flag_or("enabled", true);
+    o.contacts.modulus = c.number_or("modulus", o.contacts.modulus, 0.0, 1e300);
+    o.contacts.stiffness_ratio = c.number_or("stiffness_ratio", o.contacts.stiffness_ratio, 0.0, 1e300);
+    o.contacts.friction = c.number_or("friction", o.contacts.friction, 0.0, 1e6);
+    o.contacts.skin = c.number_or("skin", o.contacts.skin, 1e-6, 10.0);
+    c.finish();
+  }
+  std::string where = f.path("");
+  where.pop_back();  // "<scene>: solver." -> "<scene>: solver"
+  validate(o, where);
+  return o;
+}
+
+StaticSolverOptions read_solver(JsonFields& f, std::string& type, ExplicitOptions& explicit_solver) {
   StaticSolverOptions s;
-  const std::string type = f.text_or("type", "static");
-  if (type != "static") {
-    throw InputError(f.path("type") + " must be \"static\" (the only solver of this version), got \"" +
+  type = f.text_or("type", "static");
+  if (type != "static" && type != "explicit" && type != "auto") {
+    throw InputError(f.path("type") + " must be \"static\", \"explicit\" or \"auto\", got \"" +
                      type + "\"");
   }
+  if (type != "static") explicit_solver = read_explicit_solver(f);
+  if (type == "explicit") return s;  // the static keys are then unknown keys
   s.tolerance = f.number_or("tolerance", s.tolerance, 1e-14, 0.1);
   s.max_iterations = static_cast<int>(f.integer_or("max_iterations", s.max_iterations, 1, 10000000));
   const std::string cases = f.text_or("load_cases", "all");
@@ -156,7 +201,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
   if (top.has("solver")) {
     JsonFields solver(top.member("solver"), top.path("solver"));
-    scene.solver = read_solver(solver);
+    scene.solver = read_solver(solver, scene.solver_type, scene.explicit_solver);
     solver.finish();
   }
   top.finish();

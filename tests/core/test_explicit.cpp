@@ -13,6 +13,7 @@
 #include "core/explicit_lab_test.hpp"
 #include "core/homogenisation.hpp"
 #include "core/packing_generator.hpp"
+#include "core/scene.hpp"
 #include "lattices.hpp"
 
 using Catch::Matchers::WithinAbs;
@@ -549,4 +550,58 @@ TEST_CASE("The frame strain is objective and the matrix exponential is exact",
   const Eigen::Matrix3d expD = dem::matrix_exponential(D);
   CHECK_THAT(expD(2, 2), WithinRel(std::exp(5.0), 1e-13));
   CHECK_THAT(expD(1, 1), WithinRel(std::exp(-3.0), 1e-12));
+}
+
+TEST_CASE("Scenes choose the solver and carry the explicit options", "[core][explicit][scene]") {
+  const std::string head = R"({"format": "dempc-scene", "version": 1, "units": "SI",
+    "packing": {"particles": 100}, "materials": {"glass": {"E_star": 1e11, "K_star": 5.6}},
+    "matrix": "glass", "solver": )";
+  auto parse = [&](const std::string& solver) {
+    return dem::parse_scene(head + solver + "}", "scene.json", ".");
+  };
+  const dem::Scene plain =
+      dem::parse_scene(head.substr(0, head.rfind(',')) + "}", "scene.json", ".");
+  CHECK(plain.solver_type == "static");
+  const dem::Scene e = parse(R"({"type": "explicit", "tests": "cubic", "strain": 2e-5,
+      "ramp_steps": 10, "local_damping": 0.5, "viscous_damping": 0.1, "density_scaling": false,
+      "density": 3950, "time_step_policy": "refuse", "lateral_stress": -1e5,
+      "settle_tolerance": 1e-6, "contacts": {"friction": 0.2}})");
+  CHECK(e.solver_type == "explicit");
+  const dem::ExplicitOptions& o = e.explicit_solver;
+  CHECK(o.tests == dem::ExplicitTests::cubic);
+  CHECK(o.strain == 2e-5);
+  CHECK(o.ramp_steps == 10);
+  CHECK(o.damping.local == 0.5);
+  CHECK(o.damping.viscous == 0.1);
+  CHECK_FALSE(o.density_scaling);
+  CHECK(o.density == 3950);
+  CHECK(o.refuse_unstable_time_step);
+  CHECK(o.lateral_stress == -1e5);
+  CHECK(o.settle_tolerance == 1e-6);
+  CHECK(o.contacts.enabled);
+  CHECK(o.contacts.friction == 0.2);
+  const dem::Scene a = parse(R"({"type": "auto", "tolerance": 1e-7, "strain": 1e-4})");
+  CHECK(a.solver_type == "auto");
+  CHECK(a.solver.tolerance == 1e-7);
+  CHECK(a.explicit_solver.strain == 1e-4);
+  CHECK_FALSE(dem::choose_solver_path(a.solver_type, a.explicit_solver).is_explicit);
+
+  auto refused = [&](const std::string& solver, const std::string& key) {
+    try {
+      parse(solver);
+    } catch (const dem::InputError& err) {
+      INFO(err.what());
+      return std::string(err.what()).find(key) != std::string::npos;
+    }
+    return false;
+  };
+  CHECK(refused(R"({"type": "dynamic"})", "solver.type"));
+  CHECK(refused(R"({"type": "static", "local_damping": 0.7})", "solver.local_damping"));
+  CHECK(refused(R"({"type": "explicit", "tolerance": 1e-6})", "solver.tolerance"));
+  CHECK(refused(R"({"type": "explicit", "tests": "all"})", "solver.tests"));
+  CHECK(refused(R"({"type": "explicit", "local_damping": 1.5})", "solver.local_damping"));
+  CHECK(refused(R"({"type": "explicit", "time_step_policy": "maybe"})", "solver.time_step_policy"));
+  CHECK(
+      refused(R"({"type": "explicit", "contacts": {"friction": -1}})", "solver.contacts.friction"));
+  CHECK(refused(R"({"type": "explicit", "contacts": {"mu": 0.5}})", "solver.contacts.mu"));
 }

@@ -1,0 +1,25 @@
+// dempc bench --explicit: time per step, bond updates per second and time to the static answer of
+// the explicit path's uniaxial-strain and servo-controlled tension tests.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <nlohmann/json.hpp>
+#include <vector>
+
+namespace dem::app {
+
+struct ExplicitBenchOptions {
+  std::vector<std::size_t> sizes{5000, 20000};
+  int repeats = 3;      ///< wall times are medians of this many runs
+  double K_star = 5.6;  ///< bond material: E* = 1e11 Pa and this K*
+  double gap_ratio = 0.4;
+  int stepping_steps = 100;  ///< steps of the plain stepping measurement
+};
+
+/// One row per size and damping profile ("paper": local 0.7; "fast": viscous 0.3 per step; both
+/// with density scaling; "physical": local 0.7 with solid-sphere masses). Each row has the step
+/// time and bond updates per second, and per test (uniaxial strain along x; servo-controlled
+/// tension along x) the steps and wall time until E and nu stay within 1 % and 0.1 % of the static
+/// answer, and until the test's own stop criterion.
+nlohmann::json bench_explicit(const ExplicitBenchOptions& options);
+
+}  // namespace dem::app
