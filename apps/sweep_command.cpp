@@ -152,9 +152,10 @@ void sweep(const SweepOptions& o) {
                                                        : to_string(setup.options.rules.interface))
             << "\n"
             << "  (PBC, FBC: lab-test E and uniaxial nu as in the paper; PBC Hill: the isotropic "
-               "Hill projection of C)\n";
-    summary << "  method                           E min    E max   E mean    nu min   nu max  nu "
-               "mean\n";
+               "Hill projection of C;\n   FBC calibrated: FBC values scaled to match the matrix "
+               "at f = 0, i.e. phases calibrated under FBC)\n";
+    summary << "  method                                     E min    E max   E mean    nu min   nu max"
+               "  nu mean\n";
     char line[256];
     for (int k = 0; k < 3; ++k) {
       for (int b = 0; b < (fbc ? 3 : 2); ++b) {
@@ -170,7 +171,7 @@ void sweep(const SweepOptions& o) {
         const char* method[3] = {"PBC", "PBC Hill", "FBC"};
         const std::string name = std::string("DEM ") + method[b] + ", f " + kDefinitions[k];
         std::snprintf(line, sizeof line,
-                      "  %-30s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n", name.c_str(),
+                      "  %-40s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n", name.c_str(),
                       100 * e.min, 100 * e.max, 100 * e.mean, 100 * n.min, 100 * n.max,
                       100 * n.mean);
         summary << line;
@@ -178,11 +179,40 @@ void sweep(const SweepOptions& o) {
                        {"nu", {{"min", n.min}, {"max", n.max}, {"mean", n.mean}}}};
       }
     }
+    // FBC with the phases calibrated under FBC, as the paper's 0.00 % minimum suggests: every FBC
+    // value scaled by (bound / FBC value) at f = 0, where the bound is the matrix itself.
+    const RveResult* zero = nullptr;
+    for (const RveResult& r : results)
+      if (r.spec.fraction == 0.0 && r.free_boundary) zero = &r;
+    if (fbc && zero) {
+      const double scale_E = setup.phases.matrix_moduli.E / zero->free_boundary->isotropic.E;
+      const double scale_nu = setup.phases.matrix_moduli.nu / zero->free_boundary->isotropic.nu;
+      for (int k = 0; k < 3; ++k) {
+        std::vector<double> dE, dnu;
+        for (const RveResult& r : results) {
+          const HashinShtrikmanBounds& b = r.comparisons[k].bounds;
+          const IsotropicModuli& ref = r.reference_is_upper ? b.upper : b.lower;
+          dE.push_back(relative_deviation(scale_E * r.free_boundary->isotropic.E, ref.E));
+          dnu.push_back(relative_deviation(scale_nu * r.free_boundary->isotropic.nu, ref.nu));
+        }
+        const DeviationSummary e = summarise(dE), n = summarise(dnu);
+        const std::string name = std::string("DEM FBC calibrated, f ") + kDefinitions[k];
+        std::snprintf(line, sizeof line,
+                      "  %-40s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n", name.c_str(),
+                      100 * e.min, 100 * e.max, 100 * e.mean, 100 * n.min, 100 * n.max,
+                      100 * n.mean);
+        summary << line;
+        table[name] = {{"E", {{"min", e.min}, {"max", e.max}, {"mean", e.mean}}},
+                       {"nu", {{"min", n.min}, {"max", n.max}, {"mean", n.mean}}},
+                       {"scale_E", scale_E},
+                       {"scale_nu", scale_nu}};
+      }
+    }
     if (!s.paper_table.empty() && paper.contains(s.paper_table)) {
       for (const auto& row : paper.at(s.paper_table).at("rows").items()) {
         const nlohmann::json& v = row.value();
         std::snprintf(line, sizeof line,
-                      "  %-30s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n",
+                      "  %-40s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n",
                       ("paper " + row.key()).c_str(), 100 * v.at("E")[0].get<double>(),
                       100 * v.at("E")[1].get<double>(), 100 * v.at("E")[2].get<double>(),
                       100 * v.at("nu")[0].get<double>(), 100 * v.at("nu")[1].get<double>(),
