@@ -1,0 +1,205 @@
+// dempc calibrate: local bond parameters (E*, K*, gap) of phases from their apparent E and nu.
+// SPDX-License-Identifier: MIT
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.hpp"
+#include "calibrate/calibration_run.hpp"
+#include "calibrate/calibration_table_io.hpp"
+#include "core/error.hpp"
+#include "core/json_fields.hpp"
+
+namespace dem::app {
+namespace {
+
+struct CalibrateOptions {
+  std::string name;
+  double E = 0.0, nu = 0.0;
+  std::size_t particles = 20000;
+  std::uint64_t seed = 1;
+  std::string packing;
+  double gap = 0.4;
+  bool is_free_gap = false;
+  double coordination = 0.0;
+  double modulus_ratio = 1.0;
+  bool is_gap_kept = false;
+  std::string table;
+  std::string cache;
+  bool is_cache_off = false;
+  std::string phases;
+  double solver_tolerance = 1.0e-5;
+  std::string out;
+};
+
+void print_phase(const calibrate::PhaseCalibration& p, std::ostream& os) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s: E* = %.5g GPa, K* = %.5g, lambda = %.3g, gap ratio %.4g of the mean radius "
+                "(%s), coordination %.3f\n"
+                "  achieved (lab-test means, verification run): E = %.5f GPa (rel. error %+.1e), "
+                "nu = %.6f (error %+.1e), G = %.5f GPa\n"
+                "  %d DEM evaluations (%d computed, %d from cache), %.2f s%s\n",
+                p.name.c_str(), p.material.E_star / 1e9, p.material.K_star,
+                p.material.radius_factor, p.gap_ratio, p.gap_mode.c_str(), p.coordination,
+                p.E / 1e9, p.E_error, p.nu, p.nu_error, p.G / 1e9, p.evaluations, p.computed,
+                p.cache_hits, p.wall_seconds, p.is_converged ? "" : "  ** NOT within tolerance **");
+  os << line;
+}
+
+void run(const CalibrateOptions& o, CLI::App* cmd) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<calibrate::PhaseTarget> phases;
+  if (!o.phases.empty()) {
+    if (cmd->count("--name") || cmd->count("--E") || cmd->count("--nu")) {
+      throw InputError("--phases replaces --name, --E and --nu; give one or the other");
+    }
+    phases = calibrate::load_phase_targets(o.phases);
+  } else {
+    if (o.name.empty() || !cmd->count("--E") || !cmd->count("--nu")) {
+      throw InputError("calibrate needs --name, --E [Pa] and --nu, or --phases FILE");
+    }
+    phases.push_back({{o.name, o.E, o.nu}, {}, {}, false, {}});
+  }
+
+  calibrate::CalibrationOptions base;
+  base.gap_ratio = o.gap;
+  base.modulus_ratio = o.modulus_ratio;
+  base.is_gap_move_allowed = !o.is_gap_kept;
+  if (o.is_free_gap) base.gap_mode = calibrate::GapMode::free;
+  if (cmd->count("--coordination")) {
+    base.gap_mode = calibrate::GapMode::coordination;
+    base.coordination = o.coordination;
+  }
+
+  auto progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  calibrate::EvaluatorOptions eval_options;
+  eval_options.cache_path = o.is_cache_off
+                                ? std::string()
+                                : (o.cache.empty() ? calibrate::RunCache::default_path() : o.cache);
+  eval_options.solver_tolerance = o.solver_tolerance;
+  eval_options.progress = progress;
+  PackingSpec spec;
+  spec.particles = o.particles;
+  spec.seed = o.seed;
+  calibrate::Evaluator evaluator(o.packing.empty() ? calibrate::PackingSource::generated(spec)
+                                                   : calibrate::PackingSource::file(o.packing),
+                                 eval_options);
+
+  const calibrate::CalibrationRun result =
+      calibrate::calibrate_phases(phases, base, evaluator, o.table, progress);
+
+  for (const calibrate::PhaseFailure& f : result.failures) {
+    if (phases.size() > 1) std::cerr << "error: " << f.error << "\n";
+  }
+  // Nothing calibrated: the error is the answer (main prints it), and nothing is written.
+  if (result.phases.empty() && phases.size() == 1) throw InputError(result.failures[0].error);
+  if (result.phases.empty()) throw InputError("no phase could be calibrated");
+
+  using ordered = nlohmann::ordered_json;
+  ordered summary = {{"format", "dempc-calibrate-summary"}, {"version", 1}, {"units", "SI"}};
+  summary["phases"] = ordered::array();
+  for (const calibrate::PhaseCalibration& p : result.phases) {
+    summary["phases"].push_back(ordered::parse(calibrate::phase_calibration_json(p)));
+  }
+  summary["failed"] = ordered::array();
+  for (const calibrate::PhaseFailure& f : result.failures) {
+    summary["failed"].push_back({{"name", f.name}, {"error", f.error}});
+  }
+  summary["table"] = result.is_table_written ? ordered(o.table) : ordered(nullptr);
+  const calibrate::EvaluatorStats& stats = evaluator.stats();
+  summary["evaluations"] = {{"requested", stats.evaluations},
+                            {"computed", stats.computed},
+                            {"cache_hits", stats.cache_hits},
+                            {"seconds_computing", stats.seconds_computing}};
+  if (calibrate::RunCache* cache = evaluator.cache()) {
+    // Counts of every cache entry this process touched: evaluations, packings, gaps.
+    const calibrate::CacheStats& c = cache->stats();
+    summary["cache"] = {{"path", cache->path()},
+                        {"hits", c.hits},
+                        {"misses", c.misses},
+                        {"waited_for_other_process", c.waits},
+                        {"corrupted_replaced", c.corrupted}};
+  } else {
+    summary["cache"] = nullptr;
+  }
+  const calibrate::PackingSource& source = evaluator.packing_source();
+  summary["packing"] = {{"identity", source.identity()},
+                        {"obtained", source.is_loaded() ? calibrate::to_string(source.origin())
+                                                        : std::string("not needed (all cached)")},
+                        {"seconds", source.seconds()}};
+  summary["wall_seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string text = summary.dump(2) + "\n";
+  if (o.out.empty() || o.out == "-") {
+    std::cout << text;
+  } else {
+    write_file_atomically(o.out, text);
+  }
+
+  for (const calibrate::PhaseCalibration& p : result.phases) print_phase(p, std::cerr);
+  if (calibrate::RunCache* cache = evaluator.cache()) {
+    std::cerr << "cache " << cache->path() << ": " << cache->stats().hits << " hits, "
+              << cache->stats().misses << " misses\n";
+  }
+  if (!o.table.empty()) {
+    std::cerr << (result.is_table_written ? "table written: "
+                                          : "table not written (no phase within tolerance): ")
+              << o.table << "\n";
+  }
+  if (!result.failures.empty()) {
+    throw InputError(std::to_string(result.failures.size()) + " of " +
+                     std::to_string(phases.size()) + " phases could not be calibrated");
+  }
+  if (!result.is_complete()) {
+    throw NumericalError("a phase missed its tolerance within the evaluation budget");
+  }
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto o = std::make_shared<CalibrateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "Find the local bond parameters (E*, K*, gap) that give a phase its apparent E and nu");
+  cmd->add_option("--name", o->name, "Phase name");
+  cmd->add_option("--E", o->E, "Target apparent Young's modulus [Pa], e.g. 78e9");
+  cmd->add_option("--nu", o->nu, "Target apparent Poisson ratio [-]");
+  cmd->add_option("--phases", o->phases,
+                  "Phases file (dempc-phases JSON) instead of --name/--E/--nu")
+      ->check(CLI::ExistingFile);
+  auto* particles = cmd->add_option("--particles", o->particles, "Spheres of the generated packing")
+                        ->capture_default_str();
+  auto* seed =
+      cmd->add_option("--seed", o->seed, "Seed of the generated packing")->capture_default_str();
+  cmd->add_option("--packing", o->packing, "Packing file to use instead of generating one")
+      ->check(CLI::ExistingFile)
+      ->excludes(particles)
+      ->excludes(seed);
+  auto* gap = cmd->add_option("--gap", o->gap, "Bonding gap / MEAN sphere radius [-]")
+                  ->capture_default_str();
+  auto* free_gap =
+      cmd->add_flag("--free-gap", o->is_free_gap,
+                    "Fit the gap too, with E* = (modulus ratio) * E as the extra condition");
+  auto* coordination = cmd->add_option("--coordination", o->coordination,
+                                       "Choose the gap that gives this coordination number");
+  gap->excludes(free_gap)->excludes(coordination);
+  free_gap->excludes(coordination);
+  cmd->add_option("--modulus-ratio", o->modulus_ratio, "E* / E imposed with --free-gap [-]")
+      ->capture_default_str();
+  cmd->add_flag("--keep-gap", o->is_gap_kept,
+                "Refuse a target out of reach at the given gap instead of moving the gap");
+  cmd->add_option("--table", o->table, "Calibration table to add the phases to (JSON)");
+  auto* cache = cmd->add_option("--cache", o->cache,
+                                "Run cache file (default $XDG_CACHE_HOME/dempc/runs.sqlite)");
+  cmd->add_flag("--no-cache", o->is_cache_off, "Compute every evaluation, store nothing")
+      ->excludes(cache);
+  cmd->add_option("--solver-tolerance", o->solver_tolerance, "Static solver tolerance [-]")
+      ->capture_default_str();
+  cmd->add_option("--out,-o", o->out, "Summary JSON file (default: stdout)");
+  cmd->callback([o, cmd]() { run(*o, cmd); });
+}
+
+}  // namespace dem::app

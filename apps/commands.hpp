@@ -1,0 +1,15 @@
+// The subcommands of dempc. Each registers itself on the CLI11 app and runs from its callback.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace dem::app {
+
+void add_run_command(CLI::App& app);    ///< dempc run SCENE.json
+void add_bench_command(CLI::App& app);  ///< dempc bench
+void add_pack_command(CLI::App& app);   ///< dempc pack --particles N --out FILE
+void add_homogenize_command(CLI::App& app);  ///< dempc homogenize SCENE.json (RVEs)
+void add_sweep_command(CLI::App& app);       ///< dempc sweep SWEEP.json
+void add_calibrate_command(CLI::App& app);  ///< dempc calibrate --name N --E E --nu NU
+
+}  // namespace dem::app

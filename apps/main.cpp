@@ -1,0 +1,55 @@
+// dempc: one program, one subcommand per job; each subcommand wires the libraries together.
+// SPDX-License-Identifier: MIT
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "core/error.hpp"
+
+namespace {
+
+// OpenMP threads that spin at barriers make a run many times slower when the cores are shared
+// with other work. libgomp reads its settings before main(), so when the user chose none the
+// program restarts itself once with a short spin before sleeping.
+void prefer_polite_threads(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT") ||
+      std::getenv("DEMPC_THREADS_SET")) {
+    return;
+  }
+  setenv("GOMP_SPINCOUNT", "20000", 1);
+  setenv("DEMPC_THREADS_SET", "1", 1);
+  execv("/proc/self/exe", argv);  // returns only on failure: then carry on as we are
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  prefer_polite_threads(argv);
+  CLI::App app{"dempc: DEM periodic-cell homogenisation and calibration of bonded-particle models"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", DEM_VERSION);
+  dem::app::add_run_command(app);
+  dem::app::add_bench_command(app);
+  dem::app::add_pack_command(app);
+  dem::app::add_homogenize_command(app);
+  dem::app::add_sweep_command(app);
+  dem::app::add_calibrate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const dem::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const dem::NumericalError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,81 @@
+// Calibration of one phase: local bond parameters (E*, K*, gap) from target apparent E and nu.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <string>
+
+#include "calibrate/evaluator.hpp"
+#include "calibrate/phase_calibration.hpp"
+
+namespace dem::calibrate {
+
+/// How the bonding gap is chosen.
+enum class GapMode {
+  fixed,  ///< the given gap; moved (see CalibrationOptions::is_gap_move_allowed) only when the
+          ///< target nu is out of reach there
+  free,   ///< gap and K* both design variables; the extra freedom is fixed by requiring
+          ///< E* = modulus_ratio * E_target (nu alone leaves a one-parameter family of answers)
+  coordination,  ///< the gap whose network has the target coordination number, then K*
+};
+
+/// "fixed", "free" or "coordination".
+std::string to_string(GapMode mode);
+
+/// What a phase must reach.
+struct CalibrationTarget {
+  std::string name;
+  double E = 0.0;   ///< apparent Young's modulus (lab-test mean) [Pa], > 0
+  double nu = 0.0;  ///< apparent Poisson ratio (lab-test mean) [-], in (-1, 0.5)
+};
+
+struct CalibrationOptions {
+  GapMode gap_mode = GapMode::fixed;
+  double gap_ratio = 0.4;     ///< fixed: the gap; free: the start (of the MEAN radius) [-]
+  double coordination = 0.0;  ///< coordination mode: target Z [-]
+  /// fixed mode: when nu is out of reach at gap_ratio, move the gap within [gap_min, gap_max]
+  /// (bounded 1-D NLopt search) just far enough that the target lies gap_move_margin inside
+  /// the reachable range; otherwise refuse.
+  bool is_gap_move_allowed = true;
+  double modulus_ratio = 1.0;  ///< free mode: E* / E_target to reach [-]
+  /// free mode: accepted relative miss of modulus_ratio [-]. It selects one answer from the
+  /// family that meets nu; the gap changes nu and E in steps (one pair joining the network),
+  /// so it cannot be met as tightly as the targets.
+  double modulus_ratio_tolerance = 1.0e-3;
+  double K_min = 1.0, K_max = 100.0;    ///< K* search range [-]
+  double gap_min = 0.1, gap_max = 1.0;  ///< gap range of moved / free / coordination gaps [-]
+  double radius_factor = 1.0;           ///< lambda, kept fixed [-]
+  InterfaceRule interface_rule = InterfaceRule::matrix;
+  double nu_tolerance = 1.0e-4;  ///< accepted |nu - nu_target| of the verification run [-]
+  double E_tolerance = 1.0e-4;   ///< accepted |E - E_target| / E_target [-]
+  /// The searches stop at this fraction of the tolerances, leaving the rest as margin for the
+  /// independent verification run [-].
+  double search_fraction = 0.25;
+  double gap_move_margin = 2.0e-3;  ///< [-], see is_gap_move_allowed
+  int max_evaluations = 60;  ///< search runs per phase; the verification runs come on top [-]
+};
+
+/// E* of every search run [Pa]. nu does not depend on E* and E is proportional to it, so the
+/// searches run at this one value (their cache entries then serve every phase and later
+/// surrogates) and E* is set in closed form at the end.
+constexpr double kTrialModulus = 1.0e9;
+
+/// Calibrates one phase on the evaluator's packing.
+///
+/// Order: (1) the gap: given, from the coordination number (gap_for_coordination), or free;
+/// (2) reachability: nu at K* = K_min and K_max brackets what the gap can reach; a target
+/// outside is refused (or the gap moved, fixed mode); (3) K* from nu by StiffnessRatioSearch
+/// on LoadCases::normal runs at E* = kTrialModulus, seeded with the cached runs of the same
+/// packing and gap (free mode: first Broyden's method on (log K*, gap) for both conditions,
+/// then the K* search at the gap found); (4)
+/// E* = E_target kTrialModulus / E_apparent from the last search run, no search; (5) an
+/// independent run with all six load cases at the found (E*, K*, gap) measures E, nu and G,
+/// and E* is rescaled once more if E misses its tolerance.
+/// @param progress optional; one line per evaluation (number, K*, gap, nu, error, cache).
+/// @throws InputError for bad targets or options, or a target out of reach (the message
+/// gives the reachable range); NumericalError from the DEM runs. Nothing is returned (and so
+/// nothing is written by callers) for a target out of reach.
+/// A result that misses the tolerances after the evaluation budget is returned with
+/// is_converged = false.
+PhaseCalibration calibrate_phase(const CalibrationTarget& target, const CalibrationOptions& options,
+                                 Evaluator& evaluator, const Progress& progress = {});
+
+}  // namespace dem::calibrate

@@ -1,0 +1,157 @@
+// Cached DEM evaluations: canonical keys, claim-compute-store, and the one call to homogenise().
+// SPDX-License-Identifier: MIT
+#include "calibrate/evaluator.hpp"
+
+#include <sstream>
+
+#include "calibrate/fnv_hash.hpp"
+#include "core/error.hpp"
+#include "core/packing_generator.hpp"
+
+namespace dem::calibrate {
+
+const std::string& core_fingerprint() {
+  static const std::string value = [] {
+    PackingSpec spec;
+    spec.particles = 200;
+    spec.seed = 7;
+    Sample sample;
+    sample.packing = generate_packing(spec);
+    sample.phase.assign(spec.particles, 0);
+    sample.materials = {{1.0e9, 3.0, 1.0}};
+    sample.bonding.gap_ratio = 0.6;
+    const Homogenisation h = homogenise(sample, StaticSolverOptions{});
+    Fnv1a64 f;
+    f.update(packing_content_hash(sample.packing));
+    f.update(h.solution.C.data(), sizeof(double) * 36);
+    return f.hex();
+  }();
+  return value;
+}
+
+Evaluator::Evaluator(PackingSource packing, EvaluatorOptions options)
+    : packing_(std::move(packing)), options_(std::move(options)) {
+  if (!(options_.solver_tolerance > 0.0) || options_.max_iterations < 1) {
+    throw std::invalid_argument("Evaluator: solver tolerance must be > 0, max_iterations >= 1");
+  }
+  if (!options_.cache_path.empty()) {
+    cache_ = std::make_unique<RunCache>(options_.cache_path, kEvaluationFormat);
+  }
+}
+
+Evaluator::~Evaluator() = default;
+
+std::string Evaluator::key_text(const EvaluationPoint& p, bool with_moduli) const {
+  std::ostringstream s;
+  s << "dempc-evaluation v" << kEvaluationFormat << " dempc=" << DEM_VERSION
+    << " core=" << core_fingerprint() << " packing=" << packing_.identity() << " phases=1"
+    << " gap_ratio=" << exact(p.gap_ratio) << " interface_rule=" << dem::to_string(p.interface_rule)
+    << " radius_factor=" << exact(p.material.radius_factor);
+  if (with_moduli) {
+    s << " E_star=" << exact(p.material.E_star) << " K_star=" << exact(p.material.K_star);
+  }
+  s << " solver=static tolerance=" << exact(options_.solver_tolerance)
+    << " max_iterations=" << options_.max_iterations << " cases=" << to_string(p.cases);
+  return s.str();
+}
+
+CacheKey Evaluator::key(const EvaluationPoint& point) const {
+  return {key_text(point, true), key_text(point, false)};
+}
+
+const Packing& Evaluator::packing() { return packing_.get(cache_.get(), options_.progress); }
+
+Evaluation Evaluator::compute(const EvaluationPoint& point) {
+  if (!sample_) {
+    sample_ = std::make_unique<Sample>();
+    sample_->packing = packing();
+    sample_->phase.assign(sample_->packing.x.size(), 0);
+    sample_->phase_names = {"phase"};
+  }
+  sample_->materials = {point.material};
+  sample_->bonding.gap_ratio = point.gap_ratio;
+  sample_->bonding.interface_rule = point.interface_rule;
+  StaticSolverOptions solver;
+  solver.tolerance = options_.solver_tolerance;
+  solver.max_iterations = options_.max_iterations;
+  solver.cases = point.cases;
+  const Homogenisation h = homogenise(*sample_, solver);
+  if (!h.solution.converged) {
+    std::ostringstream msg;
+    msg << "static solver did not converge in " << h.solution.iterations
+        << " iterations (estimated error " << h.solution.estimated_error << ", tolerance "
+        << options_.solver_tolerance << ") at K* = " << point.material.K_star << ", gap ratio "
+        << point.gap_ratio;
+    throw NumericalError(msg.str());
+  }
+  Evaluation e;
+  e.point = point;
+  e.C = h.solution.C;
+  e.E = h.isotropic.E;
+  e.nu = h.isotropic.nu;
+  e.G = point.cases == LoadCases::all ? h.isotropic.G : 0.0;
+  e.coordination = h.coordination;
+  e.bonds = h.bonds;
+  e.loaded_bonds = h.loaded_bonds;
+  e.iterations = h.solution.iterations;
+  e.is_converged = h.solution.converged;
+  e.estimated_error = h.solution.estimated_error;
+  e.seconds = h.seconds_bonding + h.seconds_setup + h.seconds_solve;
+  stats_.seconds_computing += e.seconds;
+  return e;
+}
+
+Evaluation Evaluator::evaluate(const EvaluationPoint& point) {
+  validate(point.material, "evaluation");
+  ++stats_.evaluations;
+  if (!cache_) {
+    ++stats_.computed;
+    return compute(point);
+  }
+  bool is_computed_here = false;
+  Evaluation result;
+  const std::string text = cache_->get_or_compute(
+      key(point),
+      [&]() {
+        result = compute(point);
+        is_computed_here = true;
+        return evaluation_to_json(result);
+      },
+      [&](const std::string& value) {
+        try {
+          result = evaluation_from_json(value);
+          return true;
+        } catch (const InputError&) {
+          return false;  // damaged or of another layout: recompute
+        }
+      });
+  if (is_computed_here) {
+    ++stats_.computed;
+  } else {
+    ++stats_.cache_hits;
+    result.is_cache_hit = true;
+  }
+  return result;
+}
+
+std::vector<Evaluation> Evaluator::cached_neighbours(const EvaluationPoint& like) {
+  std::vector<Evaluation> out;
+  if (!cache_) return out;
+  for (const std::string& value : cache_->family_values(key_text(like, false))) {
+    try {
+      Evaluation e = evaluation_from_json(value);
+      // The family is found by hash: check the fields, so a collision cannot slip in.
+      EvaluationPoint p = e.point;
+      p.material.E_star = like.material.E_star;
+      p.material.K_star = like.material.K_star;
+      if (key_text(p, false) != key_text(like, false)) continue;
+      e.is_cache_hit = true;
+      out.push_back(std::move(e));
+    } catch (const InputError&) {
+      // a damaged entry is skipped here; evaluate() replaces it if it is ever asked for
+    }
+  }
+  return out;
+}
+
+}  // namespace dem::calibrate

@@ -1,0 +1,91 @@
+// DEM evaluations of one packing through the run cache: the single place calibration runs DEM.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "calibrate/evaluation.hpp"
+#include "calibrate/packing_source.hpp"
+#include "calibrate/run_cache.hpp"
+#include "core/homogenisation.hpp"
+
+namespace dem::calibrate {
+
+/// Receives one human-readable progress line (no trailing newline).
+using Progress = std::function<void(const std::string&)>;
+
+struct EvaluatorOptions {
+  /// Run-cache file; empty = no cache (every evaluation is computed, nothing is written).
+  std::string cache_path;
+  /// Static solver tolerance (StaticSolverOptions::tolerance) of every evaluation [-]. Part of
+  /// every cache key.
+  double solver_tolerance = 1.0e-5;
+  int max_iterations = 20000;  ///< StaticSolverOptions::max_iterations, keyed as well
+  Progress progress;           ///< packing generation and cache notes
+};
+
+/// Fingerprint of the core's numerics (16 hex digits): FNV-1a 64 of a 200-sphere packing
+/// generated with a fixed spec and of its stiffness from homogenise() with default solver
+/// options, computed once per process (about 10 ms). Cache keys carry it with DEM_VERSION, so
+/// a change to the generator, the bond law or the solver (its preconditioner, say) that moves
+/// results invalidates cached evaluations even when nobody bumps the version.
+const std::string& core_fingerprint();
+
+/// Counts over the life of an Evaluator.
+struct EvaluatorStats {
+  std::size_t evaluations = 0;     ///< evaluate() calls [-]
+  std::size_t computed = 0;        ///< of those, run through homogenise() here [-]
+  std::size_t cache_hits = 0;      ///< of those, read from the run cache [-]
+  double seconds_computing = 0.0;  ///< wall time inside homogenise() [s]
+};
+
+/// Runs DEM evaluations (dem::homogenise on a one-phase sample) of one packing, each at most
+/// once: results are looked up in, and stored to, the run cache under a key of everything that
+/// changes them (packing identity, every EvaluationPoint field, solver tolerance and iteration
+/// limit, load cases, DEM_VERSION, core_fingerprint() and kEvaluationFormat). The packing is
+/// obtained only when an evaluation has to be computed, so a fully cached calibration never
+/// generates or loads it. A failed evaluation (exception, or a solver that did not converge) is
+/// never stored.
+class Evaluator {
+ public:
+  /// @throws InputError if the cache cannot be opened.
+  Evaluator(PackingSource packing, EvaluatorOptions options);
+  ~Evaluator();
+
+  /// One evaluation (cached or computed).
+  /// @throws InputError for bad parameters or a gap that bonds nothing; NumericalError if the
+  /// network does not span the cell or the solver does not converge.
+  Evaluation evaluate(const EvaluationPoint& point);
+
+  /// Cached evaluations that differ from `like` only in E* and K* (same packing, gap, lambda,
+  /// rule, cases, solver): free samples for a search. Empty without a cache.
+  std::vector<Evaluation> cached_neighbours(const EvaluationPoint& like);
+
+  /// The canonical cache key of an evaluation.
+  CacheKey key(const EvaluationPoint& point) const;
+
+  /// The packing (generating or loading it if needed).
+  const Packing& packing();
+  PackingSource& packing_source() { return packing_; }
+  const PackingSource& packing_source() const { return packing_; }
+
+  bool has_cache() const { return cache_ != nullptr; }
+  /// The run cache, or nullptr with --no-cache.
+  RunCache* cache() { return cache_.get(); }
+  const EvaluatorStats& stats() const { return stats_; }
+  const EvaluatorOptions& options() const { return options_; }
+
+ private:
+  Evaluation compute(const EvaluationPoint& point);
+  std::string key_text(const EvaluationPoint& point, bool with_moduli) const;
+  PackingSource packing_;
+  std::unique_ptr<Sample> sample_;  // built on the first computation
+  EvaluatorOptions options_;
+  std::unique_ptr<RunCache> cache_;
+  EvaluatorStats stats_;
+};
+
+}  // namespace dem::calibrate

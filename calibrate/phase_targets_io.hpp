@@ -1,0 +1,37 @@
+// Phase target files ("format": "dempc-phases", "version": 1): several phases to calibrate.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calibrate/calibrator.hpp"
+
+namespace dem::calibrate {
+
+/// One phase of a phases file: its targets and, optionally, its own gap choice.
+///
+/// File layout (SI units):
+///   { "format": "dempc-phases", "version": 1, "units": "SI",
+///     "phases": [ { "name": "glass", "E": 78e9, "nu": 0.206 },
+///                 { "name": "alumina", "E": 340e9, "nu": 0.24, "gap_ratio": 0.4 },
+///                 { "name": "x", "E": 1e11, "nu": 0.1, "coordination": 9.0 },
+///                 { "name": "y", "E": 1e11, "nu": 0.2, "free_gap": true, "modulus_ratio": 1 } ] }
+/// At most one of gap_ratio, coordination, free_gap per phase; without any, the command-line
+/// choice applies.
+struct PhaseTarget {
+  CalibrationTarget target;
+  std::optional<double> gap_ratio;      ///< fixed gap [-] (of the mean radius)
+  std::optional<double> coordination;   ///< target coordination number [-]
+  bool is_free_gap = false;             ///< free gap
+  std::optional<double> modulus_ratio;  ///< E* / E for a free gap [-]
+};
+
+/// The options for `phase`: `base` with the phase's own gap choice applied.
+CalibrationOptions options_for(const PhaseTarget& phase, CalibrationOptions base);
+
+/// @throws InputError naming the path and key for a wrong format, unknown or missing keys,
+/// values out of range (E > 0 Pa, nu in (-1, 0.5)), two gap choices, or duplicate names.
+std::vector<PhaseTarget> load_phase_targets(const std::string& path);
+
+}  // namespace dem::calibrate

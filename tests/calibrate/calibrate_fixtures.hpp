@@ -1,0 +1,49 @@
+// Shared helpers of the calibration tests: a small packing generated once, scratch folders.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <string>
+
+#include "core/packing_generator.hpp"
+
+namespace dem::calibrate::testing {
+
+/// Spheres of the test cell: small enough for a whole calibration in well under a second.
+constexpr std::size_t kTestParticles = 1500;
+
+/// The packing of every calibration test (PackingSpec defaults but N), generated once.
+inline const Packing& test_packing() {
+  static const Packing packing = [] {
+    PackingSpec spec;
+    spec.particles = kTestParticles;
+    return generate_packing(spec);
+  }();
+  return packing;
+}
+
+/// A fresh, empty folder under the system temp dir, removed when the object goes.
+class ScratchFolder {
+ public:
+  ScratchFolder() {
+    static std::atomic<int> counter{0};
+    path_ =
+        std::filesystem::temp_directory_path() /
+        ("dempc-calibrate-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace dem::calibrate::testing

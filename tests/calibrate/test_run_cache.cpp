@@ -1,0 +1,252 @@
+// The SQLite run cache: verified reads, damaged and stale entries, and concurrent writers.
+// SPDX-License-Identifier: MIT
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "calibrate/fnv_hash.hpp"
+#include "calibrate/run_cache.hpp"
+#include "calibrate_fixtures.hpp"
+#include "core/error.hpp"
+
+using dem::calibrate::CacheKey;
+using dem::calibrate::RunCache;
+using dem::calibrate::testing::ScratchFolder;
+
+namespace {
+
+CacheKey key(int k) { return {"test-key " + std::to_string(k), "test-family"}; }
+
+// Runs one SQL statement on the cache file behind the cache's back (a damaged disk, an old
+// program version).
+void tamper(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(path.c_str(), &db) == SQLITE_OK);
+  sqlite3_busy_timeout(db, 10000);
+  char* message = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
+  INFO((message ? message : ""));
+  sqlite3_free(message);
+  sqlite3_close(db);
+  REQUIRE(rc == SQLITE_OK);
+}
+
+}  // namespace
+
+TEST_CASE("FNV-1a 64 matches its published test vectors", "[calibrate][cache]") {
+  CHECK(dem::calibrate::fnv1a64_hex("") == "cbf29ce484222325");
+  CHECK(dem::calibrate::fnv1a64_hex("a") == "af63dc4c8601ec8c");
+  CHECK(dem::calibrate::fnv1a64_hex("foobar") == "85944171f73967e8");
+  CHECK(dem::calibrate::exact(0.5) == "0x1p-1");
+}
+
+TEST_CASE("A stored value is returned unchanged and not recomputed", "[calibrate][cache]") {
+  ScratchFolder dir;
+  const std::string path = dir.file("sub/folder/runs.sqlite");  // folders are created
+  int computed = 0;
+  const std::string value = "{\"nu\": 0.20598012345678901}";
+  {
+    RunCache cache(path, 1);
+    CHECK(cache.get_or_compute(key(1), [&] {
+      ++computed;
+      return value;
+    }) == value);
+    CHECK(cache.stats().misses == 1);
+  }
+  RunCache cache(path, 1);  // another connection, as in a later process
+  CHECK(cache.get_or_compute(key(1), [&] {
+    ++computed;
+    return std::string("other");
+  }) == value);
+  CHECK(computed == 1);
+  CHECK(cache.stats().hits == 1);
+  CHECK(cache.find(key(1)).value() == value);
+  CHECK_FALSE(cache.find(key(2)).has_value());
+  CHECK(cache.size() == 1);
+  CHECK(cache.family_values("test-family") == std::vector<std::string>{value});
+  CHECK(cache.family_values("other-family").empty());
+}
+
+TEST_CASE("A damaged, foreign or old-format entry is detected, recomputed and replaced",
+          "[calibrate][cache]") {
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  const std::string hash = dem::calibrate::fnv1a64_hex(key(1).text);
+  auto fill = [&] {
+    RunCache cache(path, 1);
+    cache.erase(key(1));
+    cache.get_or_compute(key(1), [] { return std::string("good"); });
+  };
+  auto reread = [&](int format) {
+    RunCache cache(path, format);
+    int computed = 0;
+    const std::string v = cache.get_or_compute(key(1), [&] {
+      ++computed;
+      return std::string("fresh");
+    });
+    CHECK(computed == 1);
+    CHECK(v == "fresh");
+    CHECK(cache.stats().corrupted == 1);
+    CHECK(cache.find(key(1)).value() == "fresh");  // replaced
+  };
+  SECTION("value bytes changed on disk") {
+    fill();
+    tamper(path, "UPDATE runs SET value = 'goad' WHERE hash = '" + hash + "'");
+    reread(1);
+  }
+  SECTION("checksum damaged") {
+    fill();
+    tamper(path, "UPDATE runs SET checksum = '0000000000000000' WHERE hash = '" + hash + "'");
+    reread(1);
+  }
+  SECTION("another key stored under the same hash (a collision) is never returned") {
+    fill();
+    tamper(path, "UPDATE runs SET key = 'another key' WHERE hash = '" + hash + "'");
+    RunCache cache(path, 1);
+    CHECK_FALSE(cache.find(key(1)).has_value());
+    CHECK(cache.get_or_compute(key(1), [] { return std::string("mine"); }) == "mine");
+  }
+  SECTION("written by a program of another value format") {
+    fill();
+    reread(2);
+  }
+  SECTION("rejected by the reader's own validation") {
+    fill();
+    RunCache cache(path, 1);
+    int computed = 0;
+    auto is_valid = [](const std::string& v) { return v != "good"; };
+    CHECK(cache.get_or_compute(
+              key(1),
+              [&] {
+                ++computed;
+                return std::string("better");
+              },
+              is_valid) == "better");
+    CHECK(computed == 1);
+    CHECK(cache.stats().corrupted == 1);
+  }
+}
+
+TEST_CASE("A failed computation stores nothing and frees the key", "[calibrate][cache]") {
+  ScratchFolder dir;
+  RunCache cache(dir.file("runs.sqlite"), 1);
+  CHECK_THROWS_AS(
+      cache.get_or_compute(key(1), []() -> std::string { throw dem::NumericalError("no"); }),
+      dem::NumericalError);
+  CHECK(cache.size() == 0);
+  CHECK(cache.get_or_compute(key(1), [] { return std::string("ok"); }) == "ok");  // no deadlock
+}
+
+TEST_CASE("A claim left by a dead process is taken over", "[calibrate][cache]") {
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  { RunCache create(path, 1); }
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);  // its pid is now free: a claimant that died mid-computation
+  char host[256] = {0};
+  ::gethostname(host, sizeof host - 1);
+  tamper(path, "INSERT INTO claims (hash, owner, host, pid, started) VALUES ('" +
+                   dem::calibrate::fnv1a64_hex(key(1).text) + "', 'dead', '" + host + "', " +
+                   std::to_string(child) + ", " +
+                   std::to_string(std::chrono::duration<double>(
+                                      std::chrono::system_clock::now().time_since_epoch())
+                                      .count()) +
+                   ")");
+  RunCache cache(path, 1);
+  CHECK(cache.get_or_compute(key(1), [] { return std::string("ok"); }) == "ok");
+}
+
+TEST_CASE("A file that is not a run cache is refused with its path", "[calibrate][cache][errors]") {
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  std::ofstream(path) << "this is not a database, just text that is long enough to be read\n";
+  try {
+    RunCache cache(path, 1);
+    FAIL("opened a text file as a cache");
+  } catch (const dem::InputError& e) {
+    CHECK(std::string(e.what()).find(path) != std::string::npos);
+  }
+  CHECK_THROWS_AS(RunCache(path, 1), dem::InputError);
+}
+
+TEST_CASE("Two threads with their own connections compute each key once",
+          "[calibrate][cache][concurrency]") {
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  std::atomic<int> computed{0};
+  auto worker = [&](int offset) {
+    RunCache cache(path, 1);
+    for (int k = 0; k < 12; ++k) {
+      const int id = (k + offset) % 12;  // the two threads meet on every key
+      const std::string v = cache.get_or_compute(key(id), [&] {
+        ++computed;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        return "value " + std::to_string(id);
+      });
+      CHECK(v == "value " + std::to_string(id));
+    }
+  };
+  std::thread a(worker, 0), b(worker, 0), c(worker, 6);
+  a.join();
+  b.join();
+  c.join();
+  CHECK(computed == 12);
+  CHECK(RunCache(path, 1).size() == 12);
+}
+
+TEST_CASE("Two processes writing one cache compute each key once",
+          "[calibrate][cache][concurrency]") {
+  // fork(): the children use only the cache (no OpenMP), each logs the keys it computed to its
+  // own file; together they must have computed every key exactly once.
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  { RunCache create(path, 1); }
+  constexpr int kKeys = 16;
+  pid_t children[2];
+  for (int c = 0; c < 2; ++c) {
+    children[c] = ::fork();
+    REQUIRE(children[c] >= 0);
+    if (children[c] == 0) {
+      int status = 0;
+      try {
+        RunCache cache(path, 1);
+        std::ofstream log(dir.file("computed." + std::to_string(c)));
+        for (int k = 0; k < kKeys; ++k) {
+          const int id = c == 0 ? k : kKeys - 1 - k;
+          const std::string v = cache.get_or_compute(key(id), [&] {
+            log << id << "\n" << std::flush;
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            return "value " + std::to_string(id);
+          });
+          if (v != "value " + std::to_string(id)) status = 2;
+        }
+      } catch (...) {
+        status = 1;
+      }
+      ::_exit(status);
+    }
+  }
+  for (pid_t child : children) {
+    int status = -1;
+    ::waitpid(child, &status, 0);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);
+  }
+  std::vector<int> count(kKeys, 0);
+  for (int c = 0; c < 2; ++c) {
+    std::ifstream log(dir.file("computed." + std::to_string(c)));
+    for (int id; log >> id;) ++count.at(id);
+  }
+  for (int id = 0; id < kKeys; ++id) {
+    INFO("key " << id);
+    CHECK(count[id] == 1);
+  }
+  CHECK(RunCache(path, 1).size() == kKeys);
+}
