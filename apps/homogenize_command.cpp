@@ -24,7 +24,8 @@ struct HomogenizeOptions {
 
 void homogenize(const HomogenizeOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  const Scene scene = load_scene(o.scene);
+  Scene scene = load_scene(o.scene);
+  resolve_calibrated_materials(scene);
   RveSetup setup = rve_setup(scene);
   if (o.fraction >= 0.0) setup.spec.fraction = o.fraction;
   if (!o.interface_rule.empty()) {

@@ -11,6 +11,13 @@
 #include "core/error.hpp"
 #include "core/json_fields.hpp"
 
+// Calibration tables (issue 4) resolve scene materials given as "calibration": FILE.
+#if __has_include("calibrate/calibration_table_io.hpp")
+#include "calibrate/calibration_table.hpp"
+#include "calibrate/calibration_table_io.hpp"
+#define DEM_HAVE_CALIBRATION_TABLES 1
+#endif
+
 namespace dem::app {
 namespace {
 
@@ -25,6 +32,30 @@ const char* kDefinitions[3] = {"geometric", "sphere_volume", "bond_count"};
 Eigen::Vector3d cubic_means(const Matrix6d& C) {
   return {(C(0, 0) + C(1, 1) + C(2, 2)) / 3.0, (C(0, 1) + C(0, 2) + C(1, 2)) / 3.0,
           (C(3, 3) + C(4, 4) + C(5, 5)) / 3.0};
+}
+
+void resolve_calibrated_materials(Scene& scene) {
+  for (const auto& [name, ref] : scene.calibrations) {
+#ifdef DEM_HAVE_CALIBRATION_TABLES
+    const calibrate::CalibrationTable table = calibrate::load_calibration_table(ref.file);
+    const calibrate::PhaseCalibration& phase = calibrate::find_phase(table, ref.phase);
+    if (std::abs(phase.gap_ratio - scene.bonding.gap_ratio) > 1e-12) {
+      throw InputError(scene.source + ": materials." + name + " was calibrated with gap ratio " +
+                       std::to_string(phase.gap_ratio) + " (" + ref.file + "), the scene bonds " +
+                       "with " + std::to_string(scene.bonding.gap_ratio));
+    }
+    scene.materials[name] = phase.material;
+    scene.moduli[name] = from_bulk_shear(phase.E_target / (3.0 * (1.0 - 2.0 * phase.nu_target)),
+                                         phase.E_target / (2.0 * (1.0 + phase.nu_target)));
+    std::cout << "material " << name << ": phase \"" << ref.phase << "\" of " << ref.file << " (E* "
+              << phase.material.E_star / 1e9 << " GPa, K* " << phase.material.K_star
+              << ", targets E " << phase.E_target / 1e9 << " GPa, nu " << phase.nu_target << ")\n";
+#else
+    throw InputError(scene.source + ": materials." + name +
+                     " refers to a calibration table, but this build has no calibrate layer");
+#endif
+  }
+  scene.calibrations.clear();
 }
 
 void rve_phases_from_scene(const Scene& scene, RveSetup& setup) {

@@ -27,6 +27,11 @@ struct RveSetup {
 /// @throws InputError if the scene has no "inclusions" key.
 RveSetup rve_setup(const Scene& scene);
 
+/// Replaces the scene's table-calibrated materials ("calibration": FILE) by the phases of those
+/// tables (local parameters and target E, nu). @throws InputError for a missing table or phase,
+/// or a table calibrated with another gap ratio than the scene's.
+void resolve_calibrated_materials(Scene& scene);
+
 /// The phases and options of `scene` on an existing set-up's packing (a sweep's next series).
 void rve_phases_from_scene(const Scene& scene, RveSetup& setup);
 

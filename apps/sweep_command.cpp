@@ -89,7 +89,8 @@ void sweep(const SweepOptions& o) {
   double seconds_rves = 0.0;
   std::size_t rves = 0;
   for (const Series& s : series) {
-    const Scene scene = load_scene(s.scene);
+    Scene scene = load_scene(s.scene);
+    resolve_calibrated_materials(scene);
     if (!scene.rve) throw InputError(s.scene + ": a sweep scene needs \"inclusions\"");
     const nlohmann::json packing_key = {
         {"file", scene.packing_file},
@@ -154,8 +155,9 @@ void sweep(const SweepOptions& o) {
             << "  (PBC, FBC: lab-test E and uniaxial nu as in the paper; PBC Hill: the isotropic "
                "Hill projection of C;\n   FBC calibrated: FBC values scaled to match the matrix "
                "at f = 0, i.e. phases calibrated under FBC)\n";
-    summary << "  method                                     E min    E max   E mean    nu min   nu max"
-               "  nu mean\n";
+    summary
+        << "  method                                     E min    E max   E mean    nu min   nu max"
+           "  nu mean\n";
     char line[256];
     for (int k = 0; k < 3; ++k) {
       for (int b = 0; b < (fbc ? 3 : 2); ++b) {

@@ -29,6 +29,13 @@ struct SceneReference {
   std::string name;  ///< case name in that file
 };
 
+/// A material whose local parameters come from a calibration table (material keys
+/// "calibration": file, "phase": name, default the material's name).
+struct CalibrationReference {
+  std::string file;   ///< path resolved against the scene
+  std::string phase;  ///< phase name in the table
+};
+
 /// Contents of a scene file (format "dempc-scene", version 1; keys documented in data/README.md).
 struct Scene {
   std::string source;                     ///< file it was read from (for messages)
@@ -44,6 +51,9 @@ struct Scene {
   /// Continuum moduli a material was calibrated to (optional material keys "E" [Pa], "nu" [-]);
   /// the Hashin-Shtrikman bounds use them, or measure the phase on the packing when absent.
   std::map<std::string, IsotropicModuli> moduli;
+  /// Materials to take from calibration tables (their entry in `materials` has E* = NaN until the
+  /// apps resolve it with the calibrate layer).
+  std::map<std::string, CalibrationReference> calibrations;
   std::optional<RveScene> rve;               ///< inclusions or pores, if any
   std::optional<SceneReference> reference;   ///< published values to compare with, if any
 };

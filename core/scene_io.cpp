@@ -1,5 +1,6 @@
 // Scene files: parsing and validation.
 // SPDX-License-Identifier: MIT
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -173,11 +174,25 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   JsonFields materials(top.member("materials"), top.path("materials"));
   for (const auto& item : top.member("materials").items()) {
     JsonFields m(materials.member(item.key()), materials.path(item.key()));
+    if (m.has("calibration")) {
+      // Local parameters and target moduli come from a calibration table, resolved by the apps;
+      // until then the material is unusable (NaN E*), never silently a default.
+      const std::filesystem::path file = m.text("calibration");
+      scene.calibrations[item.key()] =
+          CalibrationReference{file.is_absolute() ? file.string() : (base_dir / file).string(),
+                               m.text_or("phase", item.key())};
+      BondMaterial unresolved;
+      unresolved.E_star = std::nan("");
+      scene.materials[item.key()] = unresolved;
+      m.finish();
+      continue;
+    }
     scene.materials[item.key()] = read_material(m);
     if (m.has("E") || m.has("nu")) {
       const double E = m.number("E", 1e-300, 1e300);
       const double nu = m.number("nu", -0.999, 0.499);
-      scene.moduli[item.key()] = from_bulk_shear(E / (3.0 * (1.0 - 2.0 * nu)), E / (2.0 * (1.0 + nu)));
+      scene.moduli[item.key()] =
+          from_bulk_shear(E / (3.0 * (1.0 - 2.0 * nu)), E / (2.0 * (1.0 + nu)));
     }
     m.finish();
     validate(scene.materials[item.key()], materials.path(item.key()));
