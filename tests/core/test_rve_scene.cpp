@@ -1,5 +1,6 @@
 // Scene keys of RVEs: inclusions, pore and interface rules, material moduli, reference.
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "core/error.hpp"
 #include "core/scene.hpp"
@@ -59,4 +60,22 @@ TEST_CASE("RVE scenes refuse bad inclusion keys", "[core][rve][scene][errors]") 
                                               R"({"pore_rule": "middle"})"),
                                    "t", "/"),
                   dem::InputError);
+}
+
+TEST_CASE("Scene materials may refer to a calibration table", "[core][rve][scene]") {
+  const std::string text = R"({"format": "dempc-scene", "version": 1, "units": "SI",
+    "packing": {"particles": 100},
+    "materials": {"glass": {"calibration": "../calibrations/paper.json"},
+                  "alu": {"calibration": "/abs/t.json", "phase": "alumina"}},
+    "matrix": "glass",
+    "inclusions": {"fraction": 0.5, "material": "alu"}})";
+  const dem::Scene s = dem::parse_scene(text, "t.json", "/d/scenes");
+  REQUIRE(s.calibrations.size() == 2);
+  CHECK(s.calibrations.at("glass").file == "/d/scenes/../calibrations/paper.json");
+  CHECK(s.calibrations.at("glass").phase == "glass");
+  CHECK(s.calibrations.at("alu").file == "/abs/t.json");
+  CHECK(s.calibrations.at("alu").phase == "alumina");
+  // Unresolved, the material cannot be used by mistake.
+  CHECK(std::isnan(s.materials.at("glass").E_star));
+  CHECK_THROWS_AS(dem::validate(s.materials.at("glass"), "materials.glass"), dem::InputError);
 }
