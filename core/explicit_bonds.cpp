@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: MIT
 #include "core/explicit_bonds.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "core/bond_operator.hpp"
+#include "core/explicit_simd.hpp"
 
 namespace dem {
 
@@ -70,6 +72,24 @@ ExplicitBonds::ExplicitBonds(const Cell& cell, const std::vector<Eigen::Vector3d
     d.twisting = b.twisting;
     data_.push_back(d);
   }
+  // Sorted by sphere i, so that each sphere's i-side sum is formed inside one chunk.
+  std::stable_sort(data_.begin(), data_.end(), [](const Data& a, const Data& b) {
+    return a.i < b.i || (a.i == b.i && a.j < b.j);
+  });
+  chunk_start_.assign(1, 0);
+  for (std::size_t b = 1; b < data_.size(); ++b) {
+    if (b - chunk_start_.back() >= kChunkBonds && data_[b].i != data_[b - 1].i) {
+      chunk_start_.push_back(b);
+    }
+  }
+  if (!data_.empty()) chunk_start_.push_back(data_.size());
+  has_i_.assign(x.size(), false);
+  for (const Data& d : data_) has_i_[d.i] = true;
+  j_start_.assign(x.size() + 1, 0);
+  for (const Data& d : data_) ++j_start_[d.j + 1];
+  for (std::size_t s = 0; s < x.size(); ++s) j_start_[s + 1] += j_start_[s];
+  std::vector<std::size_t> fill(j_start_.begin(), j_start_.end() - 1);
+  for (Data& d : data_) d.slot_j = static_cast<std::uint32_t>(fill[d.j]++);
   set_cell(cell.h());
 }
 
@@ -87,15 +107,28 @@ Eigen::Vector3d ExplicitBonds::branch(std::size_t b, const SphereFrame* frames) 
          frames[d.i].x;
 }
 
-void ExplicitBonds::compute(std::size_t begin, std::size_t end, const SphereFrame* frames,
-                            PairLoad* out, PairSums* sums, bool energy) const {
+// Bonds ahead whose sphere-j frame is prefetched.
+constexpr std::size_t kPrefetch = 8;
+
+template <bool kMeasure>
+[[gnu::always_inline]] inline void ExplicitBonds::compute_range(std::size_t begin, std::size_t end,
+                                                                const SphereFrame* frames,
+                                                                SphereLoad* on_i, SphereLoad* on_j,
+                                                                PairSums* sums, bool energy) const {
   // Plain scalar code on raw arrays: the compiler keeps it all in registers, and each bond
   // reads its 96-byte record and the two 96-byte sphere frames once.
   double s00 = 0, s01 = 0, s02 = 0, s10 = 0, s11 = 0, s12 = 0, s20 = 0, s21 = 0, s22 = 0;
   double fsum = 0.0, esum = 0.0;
+  // Running sum over the current run of bonds of equal sphere i.
+  double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
   const double* offsets = image_offset_.data();
   for (std::size_t b = begin; b < end; ++b) {
     const Data& d = data_[b];
+    if (b + kPrefetch < end) {  // sphere j of a later bond: its frame is the likely cache miss
+      const char* ahead = reinterpret_cast<const char*>(&frames[data_[b + kPrefetch].j]);
+      __builtin_prefetch(ahead);
+      __builtin_prefetch(ahead + 64);
+    }
     const SphereFrame& fi = frames[d.i];
     const SphereFrame& fj = frames[d.j];
     const double* xi = fi.x.data();
@@ -145,20 +178,32 @@ void ExplicitBonds::compute(std::size_t begin, std::size_t end, const SphereFram
     const double momz = d.bending * wbz + mt * nz;
     const double ai = d.lever_i * length, aj = d.lever_j * length;
     const double cx = ny * fz - nz * fy, cy = nz * fx - nx * fz, cz = nx * fy - ny * fx;
-    PairLoad& o = out[b];
-    double* f = o.force.data();
-    double* ti = o.torque_i.data();
-    double* tj = o.torque_j.data();
-    f[0] = fx;
-    f[1] = fy;
-    f[2] = fz;
-    ti[0] = ai * cx + momx;
-    ti[1] = ai * cy + momy;
-    ti[2] = ai * cz + momz;
-    tj[0] = aj * cx - momx;
-    tj[1] = aj * cy - momy;
-    tj[2] = aj * cz - momz;
-    if (sums) {
+    sfx += fx;
+    sfy += fy;
+    sfz += fz;
+    stx += ai * cx + momx;
+    sty += ai * cy + momy;
+    stz += ai * cz + momz;
+    if (b + 1 == end || data_[b + 1].i != d.i) {
+      double* fo = on_i[d.i].force.data();
+      double* to = on_i[d.i].torque.data();
+      fo[0] = sfx;
+      fo[1] = sfy;
+      fo[2] = sfz;
+      to[0] = stx;
+      to[1] = sty;
+      to[2] = stz;
+      sfx = sfy = sfz = stx = sty = stz = 0.0;
+    }
+    double* fo = on_j[d.slot_j].force.data();
+    double* to = on_j[d.slot_j].torque.data();
+    fo[0] = -fx;
+    fo[1] = -fy;
+    fo[2] = -fz;
+    to[0] = aj * cx - momx;
+    to[1] = aj * cy - momy;
+    to[2] = aj * cz - momz;
+    if constexpr (kMeasure) {
       s00 += fx * lx;
       s01 += fx * ly;
       s02 += fx * lz;
@@ -175,7 +220,7 @@ void ExplicitBonds::compute(std::size_t begin, std::size_t end, const SphereFram
       }
     }
   }
-  if (sums) {
+  if constexpr (kMeasure) {
     Eigen::Matrix3d m;
     m << s00, s01, s02, s10, s11, s12, s20, s21, s22;
     sums->moment += m;
@@ -183,6 +228,48 @@ void ExplicitBonds::compute(std::size_t begin, std::size_t end, const SphereFram
     sums->loaded_pairs += static_cast<double>(end - begin);
     sums->energy += esum;
   }
+}
+
+void ExplicitBonds::compute(std::size_t chunk, const SphereFrame* frames, SphereLoad* on_i,
+                            SphereLoad* on_j, PairSums* sums, bool energy) const {
+  const std::size_t begin = chunk_start_[chunk], end = chunk_start_[chunk + 1];
+  if (has_avx2_fma()) {
+    if (sums) {
+      compute_range_avx2<true>(begin, end, frames, on_i, on_j, sums, energy);
+    } else {
+      compute_range_avx2<false>(begin, end, frames, on_i, on_j, nullptr, false);
+    }
+    return;
+  }
+  if (sums) {
+    compute_range<true>(begin, end, frames, on_i, on_j, sums, energy);
+  } else {
+    compute_range<false>(begin, end, frames, on_i, on_j, nullptr, false);
+  }
+}
+
+template <bool kMeasure>
+void ExplicitBonds::compute_range_avx2(std::size_t begin, std::size_t end,
+                                       const SphereFrame* frames, SphereLoad* on_i,
+                                       SphereLoad* on_j, PairSums* sums, bool energy) const {
+  compute_range<kMeasure>(begin, end, frames, on_i, on_j, sums, energy);
+}
+
+std::vector<PairLoad> ExplicitBonds::loads(const SphereFrame* frames) const {
+  std::vector<PairLoad> out(data_.size());
+  std::vector<SphereLoad> on_i(has_i_.size()), on_j(data_.size());
+  for (std::size_t b = 0; b < data_.size(); ++b) {
+    // One bond at a time, so that on_i holds that bond's own load; the same code as compute().
+    if (has_avx2_fma()) {
+      compute_range_avx2<false>(b, b + 1, frames, on_i.data(), on_j.data(), nullptr, false);
+    } else {
+      compute_range<false>(b, b + 1, frames, on_i.data(), on_j.data(), nullptr, false);
+    }
+    out[b].force = on_i[data_[b].i].force;
+    out[b].torque_i = on_i[data_[b].i].torque;
+    out[b].torque_j = on_j[data_[b].slot_j].torque;
+  }
+  return out;
 }
 
 void ExplicitBonds::add_diagonal_blocks(const SphereFrame* frames,

@@ -8,6 +8,7 @@
 
 #include "core/bond_network.hpp"
 #include "core/cell.hpp"
+#include "core/explicit_simd.hpp"
 
 namespace dem {
 
@@ -24,6 +25,12 @@ struct PairLoad {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< on sphere i; sphere j gets -force [N]
   Eigen::Vector3d torque_i = Eigen::Vector3d::Zero();  ///< on sphere i about its centre [N m]
   Eigen::Vector3d torque_j = Eigen::Vector3d::Zero();  ///< on sphere j about its centre [N m]
+};
+
+/// Resultant force and torque on one sphere [N], [N m].
+struct SphereLoad {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
 };
 
 /// Sums over a range of pairs that a measurement needs.
@@ -67,6 +74,8 @@ class ExplicitBonds {
   ExplicitBonds(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                 const std::vector<double>& radius, const std::vector<Bond>& bonds);
 
+  /// Bonds in the order they are kept: sorted by sphere i (then j), which need not be the order
+  /// they were given in.
   std::size_t size() const { return data_.size(); }
   std::uint32_t sphere_i(std::size_t b) const { return data_[b].i; }
   std::uint32_t sphere_j(std::size_t b) const { return data_[b].j; }
@@ -77,10 +86,28 @@ class ExplicitBonds {
   /// Makes the image translations h n follow the current cell edge matrix h [m].
   void set_cell(const Eigen::Matrix3d& h);
 
-  /// Loads of bonds [begin, end) into out[begin, end); with `sums`, also their stress moment,
-  /// force magnitudes and (when `energy`) their elastic energy.
-  void compute(std::size_t begin, std::size_t end, const SphereFrame* frames, PairLoad* out,
+  /// Work units: chunk c holds bonds [chunk_begin(c), chunk_begin(c + 1)), whole runs of bonds
+  /// of equal sphere i, about kChunkBonds of them.
+  std::size_t chunk_count() const { return chunk_start_.size() - 1; }
+  std::size_t chunk_begin(std::size_t c) const { return chunk_start_[c]; }
+  /// Whether sphere s is sphere i of any bond (then compute() writes its on_i entry).
+  bool is_sphere_i(std::size_t s) const { return s < has_i_.size() && has_i_[s]; }
+  /// The slots of on_j that hold the loads on sphere s as sphere j: [j_begin(s), j_begin(s + 1)).
+  std::size_t j_begin(std::size_t s) const { return j_start_[s]; }
+
+  /// Loads of the bonds of chunk c: on_i[s] = the sum over the chunk's bonds with sphere i = s
+  /// of what they do to s (every such bond lies in this chunk), and what each bond does to its
+  /// sphere j (-f, t_j) in that sphere's slot of on_j (see j_begin). With `sums`, also the
+  /// stress moment, force magnitudes and (when `energy`) the elastic energy of the chunk. A
+  /// sphere's resultant is then on_i[s] plus its contiguous on_j slots, summed in a fixed order:
+  /// half the traffic of storing both ends of every bond, and a streaming read.
+  void compute(std::size_t chunk, const SphereFrame* frames, SphereLoad* on_i, SphereLoad* on_j,
                PairSums* sums, bool energy) const;
+
+  /// Per-bond loads of all bonds (force on i, torques on i and j), for checks and output.
+  std::vector<PairLoad> loads(const SphereFrame* frames) const;
+
+  static constexpr std::size_t kChunkBonds = 2048;
 
   /// Adds each bond's contribution to the 6x6 stiffness block (translation, rotation) of its two
   /// spheres, linearised about the current geometry (the diagonal blocks of K; see
@@ -93,14 +120,29 @@ class ExplicitBonds {
 
  private:
   struct Data {
-    std::uint32_t i, j, image, unused;
+    std::uint32_t i, j, image, slot_j;        // slot_j: where the load on j goes in on_j
     double n0[3];                             // reference unit normal
     double lever_i, lever_j, rest;            // a_i / L0, a_j / L0 [-]; L0 [m]
     double normal, shear, bending, twisting;  // k_n A, k_s A [N/m]; k_n I, k_s J [N m]
   };
   Eigen::Vector3d branch(std::size_t b, const SphereFrame* frames) const;
 
+  template <bool kMeasure>
+  void compute_range(std::size_t begin, std::size_t end, const SphereFrame* frames,
+                     SphereLoad* on_i, SphereLoad* on_j, PairSums* sums, bool energy) const;
+  // compute_range built for AVX2 + FMA, used when the CPU has them (explicit_simd.hpp).
+  template <bool kMeasure>
+#if DEM_EXPLICIT_AVX2
+  DEM_EXPLICIT_AVX2_CLONE
+#endif
+      void
+      compute_range_avx2(std::size_t begin, std::size_t end, const SphereFrame* frames,
+                         SphereLoad* on_i, SphereLoad* on_j, PairSums* sums, bool energy) const;
+
   std::vector<Data> data_;
+  std::vector<std::size_t> chunk_start_;
+  std::vector<bool> has_i_;
+  std::vector<std::size_t> j_start_;          // per sphere, first slot in on_j (CSR by sphere j)
   std::vector<Eigen::Vector3i> image_shift_;  // distinct image shifts
   std::vector<double> image_offset_;          // h n for each, 3 per image [m]
 };

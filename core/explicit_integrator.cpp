@@ -9,23 +9,25 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/explicit_simd.hpp"
 
 namespace dem {
 namespace {
 
 // Fixed work units: partial sums are formed per chunk and added in chunk order.
-constexpr std::size_t kBondChunk = 2048;
+constexpr std::size_t kContactChunk = 2048;  // bonds chunk themselves (ExplicitBonds)
 constexpr std::size_t kSphereChunk = 1024;
 
 std::size_t chunks_of(std::size_t n, std::size_t chunk) { return (n + chunk - 1) / chunk; }
 
 // Branch-free sign: the direction of a velocity component is unpredictable.
-inline double sign(double x) {
+[[gnu::always_inline]] inline double sign(double x) {
   return static_cast<double>(static_cast<int>(x > 0.0) - static_cast<int>(x < 0.0));
 }
 
 // Rotation matrix of the unit quaternion (w, x, y, z).
-void quaternion_to_matrix(const Eigen::Vector4d& q, Eigen::Matrix3d& R) {
+[[gnu::always_inline]] inline void quaternion_to_matrix(const Eigen::Vector4d& q,
+                                                        Eigen::Matrix3d& R) {
   const double w = q[0], x = q[1], y = q[2], z = q[3];
   R(0, 0) = 1.0 - 2.0 * (y * y + z * z);
   R(0, 1) = 2.0 * (x * y - w * z);
@@ -39,7 +41,8 @@ void quaternion_to_matrix(const Eigen::Vector4d& q, Eigen::Matrix3d& R) {
 }
 
 // q <- exp(phi / 2) q for a rotation vector phi [rad], renormalised.
-void rotate_quaternion(Eigen::Vector4d& q, const Eigen::Vector3d& phi) {
+[[gnu::always_inline]] inline void rotate_quaternion(Eigen::Vector4d& q,
+                                                     const Eigen::Vector3d& phi) {
   const double angle = phi.norm();
   const double half = 0.5 * angle;
   double c, s;        // cos(half), sin(half) / angle
@@ -55,7 +58,9 @@ void rotate_quaternion(Eigen::Vector4d& q, const Eigen::Vector3d& phi) {
   const double w = q[0], x = q[1], y = q[2], z = q[3];
   Eigen::Vector4d out(rw * w - rx * x - ry * y - rz * z, rw * x + rx * w + ry * z - rz * y,
                       rw * y - rx * z + ry * w + rz * x, rw * z + rx * y - ry * x + rz * w);
-  q = out * (1.0 / std::sqrt(out.squaredNorm()));
+  // One Newton step of q / |q|: the product of unit quaternions is unit to rounding, and this
+  // keeps it there without a square root and a division per sphere and step.
+  q = out * (1.5 - 0.5 * out.squaredNorm());
 }
 
 Eigen::Vector3d axial_of_skew(const Eigen::Matrix3d& L) {
@@ -80,6 +85,103 @@ void build_csr(std::size_t spheres, std::size_t pairs, const std::vector<std::ui
   }
 }
 
+// Everything the per-sphere update reads and writes.
+struct UpdateContext {
+  const ExplicitBonds* bonds;
+  const SphereLoad* on_i;
+  const SphereLoad* on_j;
+  const PairLoad* contact_loads;
+  const std::size_t* contact_start;
+  const std::uint32_t* contact_adj;
+  const std::vector<bool>* has_pairs;
+  const double *inv_mass, *inv_inertia, *mass, *inertia;
+  Eigen::Vector3d* v;
+  Eigen::Vector3d* w;
+  SphereFrame* frames;
+  Eigen::Vector4d* quaternion;
+  const Eigen::Vector3d* x_at_rebuild;  // null without contacts
+  Eigen::Matrix3d F, since;
+  Eigen::Vector3d spin;
+  double alpha, keep, gain, dt;
+  bool measure;
+};
+
+// Gather, damp and move spheres [begin, end); acc as in advance().
+[[gnu::always_inline]] inline void update_body(const UpdateContext& u, std::size_t begin,
+                                               std::size_t end, std::array<double, 5>& acc) {
+  const double alpha = u.alpha, dt = u.dt;
+  for (std::size_t s = begin; s < end; ++s) {
+    Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
+    if (u.bonds->is_sphere_i(s)) {
+      force = u.on_i[s].force;
+      torque = u.on_i[s].torque;
+    }
+    for (std::size_t e = u.bonds->j_begin(s), e_end = u.bonds->j_begin(s + 1); e < e_end; ++e) {
+      force += u.on_j[e].force;
+      torque += u.on_j[e].torque;
+    }
+    for (std::size_t e = u.contact_start[s]; e < u.contact_start[s + 1]; ++e) {
+      const std::uint32_t code = u.contact_adj[e];
+      const PairLoad& p = u.contact_loads[code >> 1];
+      if (code & 1u) {
+        force -= p.force;
+        torque += p.torque_j;
+      } else {
+        force += p.force;
+        torque += p.torque_i;
+      }
+    }
+    acc[4] += force.sum() + torque.sum();
+    const double im = u.inv_mass[s], ii = u.inv_inertia[s];
+    Eigen::Vector3d& v = u.v[s];
+    Eigen::Vector3d& w = u.w[s];
+    const Eigen::Vector3d v_old = v, w_old = w;
+    if (u.measure && (*u.has_pairs)[s]) {
+      acc[0] += force.norm();
+      acc[1] += 1.0;
+    }
+    if (alpha > 0.0) {
+      for (int a = 0; a < 3; ++a) {
+        force[a] -= alpha * std::abs(force[a]) * sign(v[a] + 0.5 * dt * force[a] * im);
+        torque[a] -= alpha * std::abs(torque[a]) * sign(w[a] + 0.5 * dt * torque[a] * ii);
+      }
+    }
+    v = u.keep * v + (u.gain * im) * force;
+    w = u.keep * w + (u.gain * ii) * torque;
+    SphereFrame& fr = u.frames[s];
+    fr.x = u.F * fr.x + dt * v;
+    rotate_quaternion(u.quaternion[s], dt * (w + u.spin));
+    quaternion_to_matrix(u.quaternion[s], fr.Q);
+    if (u.measure) acc[2] += 0.5 * (u.mass[s] * v.dot(v_old) + u.inertia[s] * w.dot(w_old));
+    if (u.x_at_rebuild) {
+      acc[3] = std::max(acc[3], (fr.x - u.since * u.x_at_rebuild[s]).norm());
+    }
+  }
+}
+
+using UpdateFn = void (*)(const UpdateContext&, std::size_t, std::size_t, std::array<double, 5>&);
+
+void update_default(const UpdateContext& u, std::size_t begin, std::size_t end,
+                    std::array<double, 5>& acc) {
+  update_body(u, begin, end, acc);
+}
+
+#if DEM_EXPLICIT_AVX2
+// The same code compiled for AVX2 and FMA (contracted a*b+c), picked at run time on CPUs that
+// have them: about a quarter fewer instructions. Results then differ from the default build in
+// the last bits, identically for any thread count.
+DEM_EXPLICIT_AVX2_CLONE void update_avx2(const UpdateContext& u, std::size_t begin, std::size_t end,
+                                         std::array<double, 5>& acc) {
+  update_body(u, begin, end, acc);
+}
+#endif
+
+UpdateFn pick_update() {
+#if DEM_EXPLICIT_AVX2
+  if (has_avx2_fma()) return update_avx2;
+#endif
+  return update_default;
+}
 }  // namespace
 
 Eigen::Matrix3d matrix_exponential(const Eigen::Matrix3d& A) {
@@ -122,13 +224,9 @@ ExplicitIntegrator::ExplicitIntegrator(const Cell& cell, const std::vector<Eigen
   quaternion_.assign(n, Eigen::Vector4d(1.0, 0.0, 0.0, 0.0));
   v_.assign(n, Eigen::Vector3d::Zero());
   w_.assign(n, Eigen::Vector3d::Zero());
-  bond_loads_.resize(bonds_.size());
-  std::vector<std::uint32_t> ends_i(bonds_.size()), ends_j(bonds_.size());
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    ends_i[b] = bonds_.sphere_i(b);
-    ends_j[b] = bonds_.sphere_j(b);
-  }
-  build_csr(n, bonds_.size(), ends_i, ends_j, bond_start_, bond_adj_);
+  bond_on_i_.assign(n, SphereLoad{});
+  bond_on_j_.assign(bonds_.size(), SphereLoad{});
+
   if (contacts_) {
     rebuild_contacts();
   } else {
@@ -141,8 +239,8 @@ void ExplicitIntegrator::build_adjacency() {
   const std::size_t n = frames_.size();
   has_pairs_.assign(n, false);
   for (std::size_t s = 0; s < n; ++s) {
-    has_pairs_[s] =
-        bond_start_[s + 1] > bond_start_[s] || contact_start_[s + 1] > contact_start_[s];
+    has_pairs_[s] = bonds_.is_sphere_i(s) || bonds_.j_begin(s + 1) > bonds_.j_begin(s) ||
+                    contact_start_[s + 1] > contact_start_[s];
   }
 }
 
@@ -233,24 +331,23 @@ Matrix6d ExplicitIntegrator::affine_stiffness() const {
 
 void ExplicitIntegrator::compute_forces(bool measure, bool energy) {
   bonds_.set_cell(h_);
-  const std::size_t nb = bonds_.size();
-  const std::size_t bond_chunks = chunks_of(nb, kBondChunk);
+  const std::size_t bond_chunks = bonds_.chunk_count();
   const std::size_t nc = contacts_ ? contacts_->size() : 0;
-  const std::size_t contact_chunks = chunks_of(nc, kBondChunk);
+  const std::size_t contact_chunks = chunks_of(nc, kContactChunk);
   std::vector<PairSums> partial(measure ? bond_chunks + contact_chunks : 0);
   const SphereFrame* frames = frames_.data();
-  PairLoad* bond_out = bond_loads_.data();
+  SphereLoad* on_i = bond_on_i_.data();
+  SphereLoad* on_j = bond_on_j_.data();
   PairLoad* contact_out = contact_loads_.data();
   const Eigen::Matrix3d L = last_L_;
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t c = 0; c < bond_chunks + contact_chunks; ++c) {
     PairSums* sums = measure ? &partial[c] : nullptr;
     if (c < bond_chunks) {
-      const std::size_t begin = c * kBondChunk, end = std::min(nb, begin + kBondChunk);
-      bonds_.compute(begin, end, frames, bond_out, sums, energy);
+      bonds_.compute(c, frames, on_i, on_j, sums, energy);
     } else {
-      const std::size_t begin = (c - bond_chunks) * kBondChunk;
-      const std::size_t end = std::min(nc, begin + kBondChunk);
+      const std::size_t begin = (c - bond_chunks) * kContactChunk;
+      const std::size_t end = std::min(nc, begin + kContactChunk);
       contacts_->compute(begin, end, h_, L, frames, v_.data(), w_.data(), dt_, contact_out, sums,
                          energy);
     }
@@ -287,74 +384,50 @@ void ExplicitIntegrator::advance(const Eigen::Matrix3d& L) {
   const bool measure = measuring_;
   const bool track = contacts_ != nullptr;
   // Per chunk: sum |F| and spheres with pairs, kinetic energy, largest fluctuation displacement
-  // since the contact rebuild (a max, so order-free).
-  std::vector<std::array<double, 4>> partial(chunks, {0.0, 0.0, 0.0, 0.0});
+  // since the contact rebuild (a max, so order-free), and a sum of the forces that is NaN or
+  // infinite exactly when some force is.
+  std::vector<std::array<double, 5>> partial(chunks, {0.0, 0.0, 0.0, 0.0, 0.0});
   Eigen::Matrix3d since = Eigen::Matrix3d::Identity();
   if (track) since = h_next * h_at_rebuild_.inverse();
-  const PairLoad* bl = bond_loads_.data();
-  const PairLoad* cl = contact_loads_.data();
+  UpdateContext u;
+  u.bonds = &bonds_;
+  u.on_i = bond_on_i_.data();
+  u.on_j = bond_on_j_.data();
+  u.contact_loads = contact_loads_.data();
+  u.contact_start = contact_start_.data();
+  u.contact_adj = contact_adj_.data();
+  u.has_pairs = &has_pairs_;
+  u.inv_mass = inv_mass_.data();
+  u.inv_inertia = inv_inertia_.data();
+  u.mass = inertia_.mass.data();
+  u.inertia = inertia_.inertia.data();
+  u.v = v_.data();
+  u.w = w_.data();
+  u.frames = frames_.data();
+  u.quaternion = quaternion_.data();
+  u.x_at_rebuild = track ? x_at_rebuild_.data() : nullptr;
+  u.F = F;
+  u.since = since;
+  u.spin = spin;
+  u.alpha = alpha;
+  u.keep = keep;
+  u.gain = gain;
+  u.dt = dt;
+  u.measure = measure;
+  static const UpdateFn update = pick_update();
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < chunks; ++k) {
-    std::array<double, 4>& acc = partial[k];
-    const std::size_t end = std::min(n, (k + 1) * kSphereChunk);
-    for (std::size_t s = k * kSphereChunk; s < end; ++s) {
-      Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
-      for (std::size_t e = bond_start_[s]; e < bond_start_[s + 1]; ++e) {
-        const std::uint32_t code = bond_adj_[e];
-        const PairLoad& p = bl[code >> 1];
-        if (code & 1u) {
-          force -= p.force;
-          torque += p.torque_j;
-        } else {
-          force += p.force;
-          torque += p.torque_i;
-        }
-      }
-      for (std::size_t e = contact_start_[s]; e < contact_start_[s + 1]; ++e) {
-        const std::uint32_t code = contact_adj_[e];
-        const PairLoad& p = cl[code >> 1];
-        if (code & 1u) {
-          force -= p.force;
-          torque += p.torque_j;
-        } else {
-          force += p.force;
-          torque += p.torque_i;
-        }
-      }
-      const double im = inv_mass_[s], ii = inv_inertia_[s];
-      Eigen::Vector3d& v = v_[s];
-      Eigen::Vector3d& w = w_[s];
-      const Eigen::Vector3d v_old = v, w_old = w;
-      if (measure && has_pairs_[s]) {
-        acc[0] += force.norm();
-        acc[1] += 1.0;
-      }
-      if (alpha > 0.0) {
-        for (int a = 0; a < 3; ++a) {
-          force[a] -= alpha * std::abs(force[a]) * sign(v[a] + 0.5 * dt * force[a] * im);
-          torque[a] -= alpha * std::abs(torque[a]) * sign(w[a] + 0.5 * dt * torque[a] * ii);
-        }
-      }
-      v = keep * v + gain * im * force;
-      w = keep * w + gain * ii * torque;
-      SphereFrame& fr = frames_[s];
-      fr.x = F * fr.x + dt * v;
-      rotate_quaternion(quaternion_[s], dt * (w + spin));
-      quaternion_to_matrix(quaternion_[s], fr.Q);
-      if (measure) {
-        acc[2] += 0.5 * (inertia_.mass[s] * v.dot(v_old) + inertia_.inertia[s] * w.dot(w_old));
-      }
-      if (track) acc[3] = std::max(acc[3], (fr.x - since * x_at_rebuild_[s]).norm());
-    }
+    update(u, k * kSphereChunk, std::min(n, (k + 1) * kSphereChunk), partial[k]);
   }
-  double force_sum = 0.0, loaded = 0.0, kinetic = 0.0, drift = 0.0;
+  double force_sum = 0.0, loaded = 0.0, kinetic = 0.0, drift = 0.0, check = 0.0;
   for (const auto& a : partial) {
     force_sum += a[0];
     loaded += a[1];
     kinetic += a[2];
     drift = std::max(drift, a[3]);
+    check += a[4];
   }
-  if (!std::isfinite(force_sum) || !std::isfinite(kinetic)) {
+  if (!std::isfinite(force_sum) || !std::isfinite(kinetic) || !std::isfinite(check)) {
     throw NumericalError("explicit step: a force or velocity is not finite (time step too large?)");
   }
   h_ = h_next;

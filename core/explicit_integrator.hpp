@@ -131,10 +131,11 @@ class ExplicitIntegrator {
   std::vector<SphereFrame> frames_;
   std::vector<Eigen::Vector4d> quaternion_;  // (w, x, y, z) of Q, unit
   std::vector<Eigen::Vector3d> v_, w_;
-  std::vector<PairLoad> bond_loads_, contact_loads_;
-  // Per sphere, the pairs touching it: entry 2 p + side (side 1 = sphere j of the pair).
-  std::vector<std::size_t> bond_start_, contact_start_;
-  std::vector<std::uint32_t> bond_adj_, contact_adj_;
+  std::vector<SphereLoad> bond_on_i_, bond_on_j_;  // per sphere, per bond (ExplicitBonds::compute)
+  std::vector<PairLoad> contact_loads_;
+  // Per sphere, the contacts touching it: entry 2 c + side with side 1 = sphere j of the contact.
+  std::vector<std::size_t> contact_start_;
+  std::vector<std::uint32_t> contact_adj_;
   std::vector<bool> has_pairs_;
   // Contact bookkeeping: positions and cell at the last rebuild.
   std::vector<Eigen::Vector3d> x_at_rebuild_;

@@ -140,9 +140,18 @@ TEST_CASE("The explicit bond law linearises to the static operator's law",
   }
   dem::ExplicitBonds eb(p.cell, p.x, p.radius, bonds);
   eb.set_cell(cell.h());
-  std::vector<dem::PairLoad> loads(eb.size());
+  const std::vector<dem::PairLoad> loads = eb.loads(frames.data());
+  std::vector<dem::SphereLoad> on_i(p.x.size()), on_j(eb.size());
   dem::PairSums sums;
-  eb.compute(0, eb.size(), frames.data(), loads.data(), &sums, false);
+  for (std::size_t c = 0; c < eb.chunk_count(); ++c) {
+    eb.compute(c, frames.data(), on_i.data(), on_j.data(), &sums, false);
+  }
+  // The chunked loads add up to the per-bond ones on every sphere (to rounding of the sums).
+  std::vector<Eigen::Vector3d> net(p.x.size(), Eigen::Vector3d::Zero());
+  for (std::size_t s = 0; s < p.x.size(); ++s) {
+    if (eb.is_sphere_i(s)) net[s] += on_i[s].force;
+    for (std::size_t e = eb.j_begin(s); e < eb.j_begin(s + 1); ++e) net[s] += on_j[e].force;
+  }
   const Eigen::Matrix3d sigma_explicit = sums.moment / cell.volume();
   const double scale = sigma_static.norm();
   REQUIRE(scale > 0.0);
@@ -171,6 +180,9 @@ TEST_CASE("The explicit bond law linearises to the static operator's law",
     }
   }
   CHECK(worst < 1e-5 * f_scale);
+  for (std::size_t s = 0; s < p.x.size(); ++s) {
+    CHECK((net[s] - net_explicit[s]).norm() <= 1e-12 * f_scale);
+  }
 }
 
 TEST_CASE("A rigidly rotating cell carries no stress and a pre-strained one rotates its stress",
