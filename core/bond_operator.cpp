@@ -1,42 +1,47 @@
-// Matrix-free bond stiffness operator, coloured so that a parallel sweep is race-free and its sums
-// do not depend on the thread count.
+// Matrix-free bond stiffness operator. Spheres are numbered by spatial tile and every product is
+// gathered per sphere, so a parallel sweep is race-free and its sums do not depend on the thread
+// count.
 // SPDX-License-Identifier: MIT
 #include "core/bond_operator.hpp"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/solver_kernels.hpp"
 
 namespace dem {
 namespace {
 
-Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& n) {
-  Eigen::Matrix3d N;
-  N << 0.0, -n.z(), n.y(), n.z(), 0.0, -n.x(), -n.y(), n.x(), 0.0;
-  return N;
-}
+// Tile size: large tiles sweep closer to the natural (Morton) order, which converges a little
+// better (68k spheres: C error 3.7e-6 instead of 4.8e-6 after 15 iterations with 400 instead of
+// 24 spheres per tile) and keep more neighbours in cache, while a tile's data (~2.6 kB per sphere)
+// should stay in L2 and each colour needs enough tiles to balance the threads. So tiles hold
+// about N / (8 kTilesPerColour) spheres, clamped to [kMinTileSpheres, kMaxTileSpheres].
+constexpr std::size_t kMinTileSpheres = 48;
+constexpr std::size_t kMaxTileSpheres = 256;
+constexpr std::size_t kTilesPerColour = 16;
+constexpr int kMaxTilesPerAxis = 256;
 
-// Greedy edge colouring: each bond gets the lowest colour not yet used at either end.
-std::vector<int> colour_bonds(std::size_t spheres, const std::vector<std::uint32_t>& ends_i,
-                              const std::vector<std::uint32_t>& ends_j) {
-  std::vector<std::vector<int>> used(spheres);
-  std::vector<int> colour(ends_i.size());
-  for (std::size_t b = 0; b < ends_i.size(); ++b) {
-    const auto& ui = used[ends_i[b]];
-    const auto& uj = used[ends_j[b]];
-    int c = 0;
-    while (std::find(ui.begin(), ui.end(), c) != ui.end() ||
-           std::find(uj.begin(), uj.end(), c) != uj.end()) {
-      ++c;
+// Own-sphere diagonal block of one half-bond with unit normal n and own lever a:
+//   [[Du, -a k_s N], [a k_s N, a^2 k_s (I - n n^T) + Dt]],
+// Du = k_s I + (k_n - k_s) n n^T, Dt = k_b I + (k_t - k_b) n n^T, N the cross-product matrix of n
+// (from B^T D B with B = [[-I, a N], [0, -I]], using Du N = k_s N and N^T N = I - n n^T).
+void add_own_block(const detail::HalfBond& h, double* M) {
+  const double* n = h.n;
+  const double a = h.lever_own, ks = h.shear;
+  const double N[3][3] = {{0.0, -n[2], n[1]}, {n[2], 0.0, -n[0]}, {-n[1], n[0], 0.0}};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const double nn = n[r] * n[c], id = (r == c) ? 1.0 : 0.0;
+      M[6 * r + c] += ks * id + h.normal_excess * nn;
+      M[6 * r + 3 + c] -= a * ks * N[r][c];
+      M[6 * (3 + r) + c] += a * ks * N[r][c];
+      M[6 * (3 + r) + 3 + c] += a * a * ks * (id - nn) + h.bending * id + h.twisting_excess * nn;
     }
-    colour[b] = c;
-    used[ends_i[b]].push_back(c);
-    if (ends_j[b] != ends_i[b]) used[ends_j[b]].push_back(c);
-  }
-  return colour;
 }
 
 }  // namespace
@@ -66,22 +71,28 @@ BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>&
         "images in three independent directions (raise the gap ratio or densify the packing)");
   }
   component_count_ = static_cast<int>(topology.spanning_components);
-  std::vector<std::uint32_t> dof_of(x.size(), UINT32_MAX);
+
+  // Loaded spheres in original order first (provisional numbering).
+  std::vector<std::uint32_t> provisional(x.size(), UINT32_MAX);
+  std::vector<std::uint32_t> original;
   for (std::size_t p = 0; p < x.size(); ++p) {
     if (topology.component[p] >= 0) {
-      dof_of[p] = static_cast<std::uint32_t>(sphere_of_dof_.size());
-      sphere_of_dof_.push_back(static_cast<std::uint32_t>(p));
-      component_.push_back(topology.component[p]);
+      provisional[p] = static_cast<std::uint32_t>(original.size());
+      original.push_back(static_cast<std::uint32_t>(p));
     }
   }
+  const std::size_t spheres = original.size();
 
-  std::vector<BondData> loaded;
-  loaded.reserve(bonds.size());
+  // Geometry of a loaded bond from the input (computed again where needed rather than stored).
   for (const Bond& b : bonds) {
-    if (dof_of[b.i] == UINT32_MAX) continue;  // a bond of an excluded cluster
+    if (b.i >= x.size() || b.j >= x.size()) {
+      throw std::invalid_argument("BondOperator: a bond names a sphere beyond the packing");
+    }
+  }
+  auto geometry = [&](const Bond& b) {
     BondData d;
-    d.i = dof_of[b.i];
-    d.j = dof_of[b.j];
+    d.i = provisional[b.i];
+    d.j = provisional[b.j];
     d.l = cell.branch(x[b.i], x[b.j], b.image);
     const double length = d.l.norm();
     if (!(length > 0.0)) throw NumericalError("bond between coincident sphere centres");
@@ -93,156 +104,299 @@ BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>&
     d.shear = b.shear;
     d.bending = b.bending;
     d.twisting = b.twisting;
-    loaded.push_back(d);
+    return d;
+  };
+  auto is_loaded = [&](const Bond& b) { return provisional[b.i] != UINT32_MAX; };
+  auto is_self = [&](const Bond& b) { return b.i == b.j; };
+
+  // Tile grid in fractional coordinates: n_d tiles along edge d, each at least as wide as the
+  // largest fractional extent of a bond, and 1 or even so that the colours alternate around the
+  // periodic cell.
+  const Eigen::Matrix3d& h_inv = cell.h_inverse();
+  std::vector<Eigen::Vector3d> fractional(spheres);
+  for (std::size_t s = 0; s < spheres; ++s) {
+    const Eigen::Vector3d f = h_inv * x[original[s]];
+    for (int a = 0; a < 3; ++a) fractional[s][a] = f[a] - std::floor(f[a]);
   }
-  std::vector<std::uint32_t> ends_i(loaded.size()), ends_j(loaded.size());
-  for (std::size_t b = 0; b < loaded.size(); ++b) {
-    ends_i[b] = loaded[b].i;
-    ends_j[b] = loaded[b].j;
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();
+  for (const Bond& b : bonds) {
+    if (!is_loaded(b) || is_self(b)) continue;
+    extent = extent.cwiseMax((h_inv * cell.branch(x[b.i], x[b.j], b.image)).cwiseAbs());
   }
-  const std::vector<int> colour = colour_bonds(sphere_of_dof_.size(), ends_i, ends_j);
-  const int colours = loaded.empty() ? 0 : *std::max_element(colour.begin(), colour.end()) + 1;
-  color_start_.assign(colours + 1, 0);
-  for (int c : colour) ++color_start_[c + 1];
-  for (int c = 0; c < colours; ++c) color_start_[c + 1] += color_start_[c];
-  bonds_.resize(loaded.size());
-  std::vector<std::size_t> fill(color_start_.begin(), color_start_.end() - 1);
-  for (std::size_t b = 0; b < loaded.size(); ++b) bonds_[fill[colour[b]]++] = loaded[b];
-}
-
-namespace {
-
-// Force and moment of one bond from its relative displacement du and rotation dt, then the
-// energy gradient added to the two spheres: i gets (-f, a_i f x n - m), j gets (f, a_j f x n + m).
-template <int R>
-inline void bond_gradient(const double nx, const double ny, const double nz, const double ai,
-                          const double aj, const double normal, const double shear,
-                          const double bending, const double twisting, const double* du,
-                          const double* dt, double* oi, double* oj) {
-#pragma omp simd
-  for (int r = 0; r < R; ++r) {
-    const double dux = du[r], duy = du[R + r], duz = du[2 * R + r];
-    const double un = nx * dux + ny * duy + nz * duz;
-    const double fx = shear * dux + (normal - shear) * un * nx;
-    const double fy = shear * duy + (normal - shear) * un * ny;
-    const double fz = shear * duz + (normal - shear) * un * nz;
-    const double dtx = dt[r], dty = dt[R + r], dtz = dt[2 * R + r];
-    const double tn = nx * dtx + ny * dty + nz * dtz;
-    const double mx = bending * dtx + (twisting - bending) * tn * nx;
-    const double my = bending * dty + (twisting - bending) * tn * ny;
-    const double mz = bending * dtz + (twisting - bending) * tn * nz;
-    const double cx = fy * nz - fz * ny, cy = fz * nx - fx * nz, cz = fx * ny - fy * nx;
-    oi[r] -= fx;
-    oi[R + r] -= fy;
-    oi[2 * R + r] -= fz;
-    oi[3 * R + r] += ai * cx - mx;
-    oi[4 * R + r] += ai * cy - my;
-    oi[5 * R + r] += ai * cz - mz;
-    oj[r] += fx;
-    oj[R + r] += fy;
-    oj[2 * R + r] += fz;
-    oj[3 * R + r] += aj * cx + mx;
-    oj[4 * R + r] += aj * cy + my;
-    oj[5 * R + r] += aj * cz + mz;
+  std::array<int, 3> tiles{{1, 1, 1}};
+  for (int a = 0; a < 3; ++a) {
+    const double allowed =
+        extent[a] > 0.0 ? std::floor((1.0 - 1e-9) / extent[a]) : double(kMaxTilesPerAxis);
+    const int n = static_cast<int>(std::min<double>(allowed, kMaxTilesPerAxis));
+    tiles[a] = n >= 2 ? n - n % 2 : 1;
   }
-}
+  const std::size_t target =
+      std::clamp(spheres / (8 * kTilesPerColour), kMinTileSpheres, kMaxTileSpheres);
+  while (tiles[0] * tiles[1] * tiles[2] > 1 &&
+         spheres < target * std::size_t(tiles[0] * tiles[1] * tiles[2])) {
+    const int a = static_cast<int>(std::max_element(tiles.begin(), tiles.end()) - tiles.begin());
+    tiles[a] = tiles[a] > 2 ? tiles[a] - 2 : 1;
+  }
+  std::vector<std::array<int, 3>> coord(spheres);
+  auto place = [&]() {
+    for (std::size_t s = 0; s < spheres; ++s)
+      for (int a = 0; a < 3; ++a)
+        coord[s][a] = std::min(tiles[a] - 1, static_cast<int>(fractional[s][a] * tiles[a]));
+  };
+  place();
+  // Guard against rounding at tile faces: every bond must join the same or adjacent tiles.
+  bool adjacent = true;
+  for (const Bond& b : bonds) {
+    if (!is_loaded(b) || is_self(b)) continue;
+    const std::uint32_t i = provisional[b.i], j = provisional[b.j];
+    for (int a = 0; a < 3 && adjacent; ++a) {
+      if (tiles[a] < 3) continue;
+      const int diff = ((coord[j][a] - coord[i][a]) % tiles[a] + tiles[a]) % tiles[a];
+      adjacent = diff == 0 || diff == 1 || diff == tiles[a] - 1;
+    }
+  }
+  if (!adjacent) {
+    tiles = {{1, 1, 1}};
+    place();
+  }
+  layout_.tiles_per_axis = tiles;
 
-}  // namespace
-
-template <int R>
-void BondOperator::apply(const double* in, double* out) const {
-  const std::size_t entries = sphere_count() * 6 * R;
-  const std::size_t colours = color_count();
-#pragma omp parallel
+  // Tile rank: by colour (parities), then lexicographic (z, y, x) within the colour.
+  const std::size_t tile_count = std::size_t(tiles[0]) * tiles[1] * tiles[2];
+  std::vector<std::uint32_t> rank_of_tile(tile_count);
   {
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < entries; ++k) out[k] = 0.0;
-    for (std::size_t c = 0; c < colours; ++c) {
-#pragma omp for schedule(static)
-      for (std::size_t b = color_start_[c]; b < color_start_[c + 1]; ++b) {
-        const BondData& d = bonds_[b];
-        const double* qi = in + d.i * 6 * R;
-        const double* qj = in + d.j * 6 * R;
-        const double nx = d.n.x(), ny = d.n.y(), nz = d.n.z();
-        alignas(64) double du[3 * R], dt[3 * R];
-#pragma omp simd
-        for (int r = 0; r < R; ++r) {
-          const double px = d.lever_i * qi[3 * R + r] + d.lever_j * qj[3 * R + r];
-          const double py = d.lever_i * qi[4 * R + r] + d.lever_j * qj[4 * R + r];
-          const double pz = d.lever_i * qi[5 * R + r] + d.lever_j * qj[5 * R + r];
-          du[r] = qj[r] - qi[r] + (ny * pz - nz * py);
-          du[R + r] = qj[R + r] - qi[R + r] + (nz * px - nx * pz);
-          du[2 * R + r] = qj[2 * R + r] - qi[2 * R + r] + (nx * py - ny * px);
-          dt[r] = qj[3 * R + r] - qi[3 * R + r];
-          dt[R + r] = qj[4 * R + r] - qi[4 * R + r];
-          dt[2 * R + r] = qj[5 * R + r] - qi[5 * R + r];
-        }
-        bond_gradient<R>(nx, ny, nz, d.lever_i, d.lever_j, d.normal, d.shear, d.bending,
-                         d.twisting, du, dt, out + d.i * 6 * R, out + d.j * 6 * R);
+    std::vector<std::uint32_t> per_colour(8, 0);
+    auto colour_of = [](int tx, int ty, int tz) {
+      return (tx & 1) | (ty & 1) << 1 | (tz & 1) << 2;
+    };
+    for (int tz = 0; tz < tiles[2]; ++tz)
+      for (int ty = 0; ty < tiles[1]; ++ty)
+        for (int tx = 0; tx < tiles[0]; ++tx) ++per_colour[colour_of(tx, ty, tz)];
+    layout_.colour_first[0] = 0;
+    for (int c = 0; c < 8; ++c)
+      layout_.colour_first[c + 1] = layout_.colour_first[c] + per_colour[c];
+    std::vector<std::uint32_t> fill(layout_.colour_first.begin(), layout_.colour_first.end() - 1);
+    for (int tz = 0; tz < tiles[2]; ++tz)
+      for (int ty = 0; ty < tiles[1]; ++ty)
+        for (int tx = 0; tx < tiles[0]; ++tx)
+          rank_of_tile[(std::size_t(tz) * tiles[1] + ty) * tiles[0] + tx] =
+              fill[colour_of(tx, ty, tz)]++;
+  }
+  std::vector<std::uint32_t> tile_of(spheres);
+  layout_.tile_first.assign(tile_count + 1, 0);
+  for (std::size_t s = 0; s < spheres; ++s) {
+    tile_of[s] =
+        rank_of_tile[(std::size_t(coord[s][2]) * tiles[1] + coord[s][1]) * tiles[0] + coord[s][0]];
+    ++layout_.tile_first[tile_of[s] + 1];
+  }
+  for (std::size_t t = 0; t < tile_count; ++t) layout_.tile_first[t + 1] += layout_.tile_first[t];
+
+  // Final numbering: stable by tile rank.
+  std::vector<std::uint32_t> final_of(spheres);
+  {
+    std::vector<std::uint32_t> fill(layout_.tile_first.begin(), layout_.tile_first.end() - 1);
+    for (std::size_t s = 0; s < spheres; ++s) final_of[s] = fill[tile_of[s]]++;
+  }
+  sphere_of_dof_.resize(spheres);
+  component_.resize(spheres);
+  for (std::size_t s = 0; s < spheres; ++s) {
+    sphere_of_dof_[final_of[s]] = original[s];
+    component_[final_of[s]] = topology.component[original[s]];
+  }
+
+  // Half-bonds, grouped per own sphere and sorted by far end; bonds to a sphere's own image apart.
+  layout_.spheres = spheres;
+  layout_.first.assign(spheres + 1, 0);
+  std::size_t pair_bonds = 0;
+  for (const Bond& b : bonds) {
+    if (!is_loaded(b)) continue;  // a bond of an excluded cluster
+    if (is_self(b)) {
+      BondData d = geometry(b);
+      d.i = d.j = final_of[d.i];
+      self_bonds_.push_back(d);
+      continue;
+    }
+    ++layout_.first[final_of[provisional[b.i]] + 1];
+    ++layout_.first[final_of[provisional[b.j]] + 1];
+    ++pair_bonds;
+  }
+  if (2 * pair_bonds >= std::size_t{UINT32_MAX}) {
+    throw std::invalid_argument("BondOperator: more than 2^31 bonds");
+  }
+  for (std::size_t s = 0; s < spheres; ++s) layout_.first[s + 1] += layout_.first[s];
+  layout_.half.resize(layout_.first[spheres]);
+  {
+    Buffer<std::uint32_t> fill(layout_.first.begin(), layout_.first.end() - 1);
+    for (const Bond& b : bonds) {
+      if (!is_loaded(b) || is_self(b)) continue;
+      BondData d = geometry(b);
+      d.i = final_of[d.i];
+      d.j = final_of[d.j];
+      for (int end = 0; end < 2; ++end) {
+        detail::HalfBond hb;
+        const double sign = end == 0 ? 1.0 : -1.0;
+        hb.other = end == 0 ? d.j : d.i;
+        for (int a = 0; a < 3; ++a) hb.n[a] = sign * d.n[a];
+        hb.lever_own = end == 0 ? d.lever_i : d.lever_j;
+        hb.lever_other = end == 0 ? d.lever_j : d.lever_i;
+        hb.shear = d.shear;
+        hb.normal_excess = d.normal - d.shear;
+        hb.bending = d.bending;
+        hb.twisting_excess = d.twisting - d.bending;
+        layout_.half[fill[end == 0 ? d.i : d.j]++] = hb;
       }
     }
   }
+  layout_.upper.resize(spheres);
+  layout_.block.resize(detail::kBlockStride * spheres);
+  const detail::HalfBond* half = layout_.half.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t s = 0; s < spheres; ++s) {
+    detail::HalfBond* begin = layout_.half.data() + layout_.first[s];
+    detail::HalfBond* end = layout_.half.data() + layout_.first[s + 1];
+    for (detail::HalfBond* a = begin + 1; a < end; ++a) {  // insertion sort: short and stable
+      const detail::HalfBond key = *a;
+      detail::HalfBond* b = a;
+      for (; b > begin && (b - 1)->other > key.other; --b) *b = *(b - 1);
+      *b = key;
+    }
+    std::uint32_t k = layout_.first[s];
+    while (k < layout_.first[s + 1] && half[k].other < s) ++k;
+    layout_.upper[s] = k;
+    double M[36] = {};
+    for (std::uint32_t q = layout_.first[s]; q < layout_.first[s + 1]; ++q)
+      add_own_block(half[q], M);
+    double* packed = &layout_.block[detail::kBlockStride * s];
+    std::fill(packed, packed + detail::kBlockStride, 0.0);
+    for (int r = 0; r < 6; ++r)
+      for (int c = r; c < 6; ++c)
+        packed[detail::packed_index(r, c)] = 0.5 * (M[6 * r + c] + M[6 * c + r]);
+  }
+  // Bond b of the operator order: the half-bond of its lower-numbered end.
+  bond_half_.reserve(pair_bonds);
+  for (std::size_t s = 0; s < spheres; ++s)
+    for (std::uint32_t k = layout_.upper[s]; k < layout_.first[s + 1]; ++k) bond_half_.push_back(k);
+
+  // A bond to the sphere's own image: du = (a_i + a_j) n x theta, so its block is
+  // (a_i + a_j)^2 k_s (I - n n^T) on the rotations.
+  for (const BondData& d : self_bonds_) {
+    const double L = d.lever_i + d.lever_j;
+    double* packed = &layout_.block[detail::kBlockStride * d.i];
+    for (int r = 0; r < 3; ++r)
+      for (int c = r; c < 3; ++c)
+        packed[detail::packed_index(3 + r, 3 + c)] +=
+            L * L * d.shear * ((r == c ? 1.0 : 0.0) - d.n[r] * d.n[c]);
+  }
+}
+
+template <int R>
+void BondOperator::apply(const double* in, double* out) const {
+  const auto& kernel = detail::sweep_kernels<R>();
+  const std::size_t tiles = layout_.tile_count();
+#pragma omp parallel for schedule(static)
+  for (std::size_t t = 0; t < tiles; ++t)
+    kernel.apply(layout_, layout_.tile_first[t], layout_.tile_first[t + 1], 1.0, false, in, out);
 }
 
 template <int R>
 void BondOperator::apply_macro(const Eigen::Matrix3d* G, double* out) const {
-  const std::size_t entries = sphere_count() * 6 * R;
-  std::fill(out, out + entries, 0.0);
-  const std::size_t colours = color_count();
-#pragma omp parallel
-  for (std::size_t c = 0; c < colours; ++c) {
-#pragma omp for schedule(static)
-    for (std::size_t b = color_start_[c]; b < color_start_[c + 1]; ++b) {
-      const BondData& d = bonds_[b];
-      alignas(64) double du[3 * R], dt[3 * R] = {};
-      for (int r = 0; r < R; ++r) {
-        const Eigen::Vector3d affine = G[r] * d.l;
-        for (int a = 0; a < 3; ++a) du[a * R + r] = affine[a];
-      }
-      bond_gradient<R>(d.n.x(), d.n.y(), d.n.z(), d.lever_i, d.lever_j, d.normal, d.shear,
-                       d.bending, d.twisting, du, dt, out + d.i * 6 * R, out + d.j * 6 * R);
+  alignas(64) double gradient[9 * R];
+  for (int r = 0; r < R; ++r)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) gradient[(3 * a + b) * R + r] = G[r](a, b);
+  const auto& kernel = detail::sweep_kernels<R>();
+  const std::size_t tiles = layout_.tile_count();
+#pragma omp parallel for schedule(static)
+  for (std::size_t t = 0; t < tiles; ++t)
+    kernel.macro(layout_, layout_.tile_first[t], layout_.tile_first[t + 1], gradient, out);
+  // A bond to the sphere's own image acts on it from both ends: i gets (-f, a_i f x n) and j
+  // gets (f, a_j f x n) with f from du = G l, so the sphere gets (0, (a_i + a_j) f x n).
+  for (const BondData& d : self_bonds_) {
+    double* o = out + std::size_t{d.i} * 6 * R;
+    for (int r = 0; r < R; ++r) {
+      const Eigen::Vector3d du = G[r] * d.l;
+      const Eigen::Vector3d f = d.shear * du + (d.normal - d.shear) * d.n.dot(du) * d.n;
+      const Eigen::Vector3d moment = (d.lever_i + d.lever_j) * f.cross(d.n);
+      for (int a = 0; a < 3; ++a) o[(3 + a) * R + r] += moment[a];
     }
   }
 }
 
+template <typename Fn>
+void BondOperator::for_each_pair_bond(std::size_t begin, std::size_t end, Fn fn) const {
+  for (std::size_t s = begin; s < end; ++s)
+    for (std::uint32_t k = layout_.upper[s]; k < layout_.first[s + 1]; ++k) {
+      const detail::HalfBond& h = layout_.half[k];
+      BondData d;
+      d.i = static_cast<std::uint32_t>(s);
+      d.j = h.other;
+      d.n = Eigen::Vector3d(h.n[0], h.n[1], h.n[2]);
+      d.l = (h.lever_own + h.lever_other) * d.n;
+      d.lever_i = h.lever_own;
+      d.lever_j = h.lever_other;
+      d.shear = h.shear;
+      d.normal = h.shear + h.normal_excess;
+      d.bending = h.bending;
+      d.twisting = h.bending + h.twisting_excess;
+      fn(d);
+    }
+}
+
+BondOperator::BondData BondOperator::bond(std::size_t b) const {
+  if (b >= bond_half_.size()) return self_bonds_.at(b - bond_half_.size());
+  const std::uint32_t k = bond_half_[b];
+  // The own sphere: the last s with first[s] <= k.
+  const std::uint32_t* first = layout_.first.data();
+  const std::size_t s =
+      static_cast<std::size_t>(std::upper_bound(first, first + sphere_count() + 1, k) - first) - 1;
+  BondData d;
+  std::size_t offset = k - layout_.upper[s];
+  for_each_pair_bond(s, s + 1, [&](const BondData& e) {
+    if (offset-- == 0) d = e;
+  });
+  return d;
+}
+
 Matrix6d BondOperator::affine_stiffness() const {
-  Matrix6d A = Matrix6d::Zero();
-  Eigen::Matrix3d unit[6];
-  for (int k = 0; k < 6; ++k) unit[k] = voigt_unit_strain(k);
-  for (const BondData& d : bonds_) {
-    const Eigen::Matrix3d Du = d.shear * Eigen::Matrix3d::Identity() +
-                               (d.normal - d.shear) * d.n * d.n.transpose();
-    Eigen::Matrix<double, 3, 6> affine;
-    for (int k = 0; k < 6; ++k) affine.col(k) = unit[k] * d.l;
-    A.noalias() += affine.transpose() * Du * affine;
-  }
+  // A_kl = sum_b (e_k l) . Du (e_l l) = sum_b k_s (e_k l).(e_l l) + (k_n - k_s)(n.e_k l)(n.e_l l)
+  // with the Voigt unit strains e_k, summed in fixed chunks so the result does not depend on the
+  // thread count.
+  auto add = [](const BondData& d, double* acc) {
+    const double l0 = d.l.x(), l1 = d.l.y(), l2 = d.l.z();
+    const double n0 = d.n.x(), n1 = d.n.y(), n2 = d.n.z();
+    // e_k l for k = 11, 22, 33, 23, 13, 12 (engineering shear: e_23 = e_32 = 1/2).
+    const double a[6][3] = {{l0, 0.0, 0.0},
+                            {0.0, l1, 0.0},
+                            {0.0, 0.0, l2},
+                            {0.0, 0.5 * l2, 0.5 * l1},
+                            {0.5 * l2, 0.0, 0.5 * l0},
+                            {0.5 * l1, 0.5 * l0, 0.0}};
+    double u[6];
+    for (int k = 0; k < 6; ++k) u[k] = n0 * a[k][0] + n1 * a[k][1] + n2 * a[k][2];
+    const double excess = d.normal - d.shear;
+    int m = 0;
+    for (int k = 0; k < 6; ++k)
+      for (int l = k; l < 6; ++l)
+        acc[m++] += d.shear * (a[k][0] * a[l][0] + a[k][1] * a[l][1] + a[k][2] * a[l][2]) +
+                    excess * u[k] * u[l];
+  };
+  std::vector<double> sum = deterministic_sum(sphere_count(), 21, [&](std::size_t s, double* acc) {
+    for_each_pair_bond(s, s + 1, [&](const BondData& d) { add(d, acc); });
+  });
+  for (const BondData& d : self_bonds_) add(d, sum.data());
+  Matrix6d A;
+  int m = 0;
+  for (int k = 0; k < 6; ++k)
+    for (int l = k; l < 6; ++l) A(k, l) = A(l, k) = sum[m++];
   return A / volume_;
 }
 
 std::vector<Matrix6d> BondOperator::diagonal_blocks() const {
-  std::vector<Matrix6d> blocks(sphere_count(), Matrix6d::Zero());
-  for (const BondData& d : bonds_) {
-    Matrix6d D = Matrix6d::Zero();
-    const Eigen::Matrix3d nn = d.n * d.n.transpose();
-    D.topLeftCorner<3, 3>() = d.shear * Eigen::Matrix3d::Identity() + (d.normal - d.shear) * nn;
-    D.bottomRightCorner<3, 3>() =
-        d.bending * Eigen::Matrix3d::Identity() + (d.twisting - d.bending) * nn;
-    const Eigen::Matrix3d N = cross_matrix(d.n);
-    Matrix6d Bi = Matrix6d::Zero(), Bj = Matrix6d::Zero();
-    Bi.topLeftCorner<3, 3>() = -Eigen::Matrix3d::Identity();
-    Bi.topRightCorner<3, 3>() = d.lever_i * N;
-    Bi.bottomRightCorner<3, 3>() = -Eigen::Matrix3d::Identity();
-    Bj.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity();
-    Bj.topRightCorner<3, 3>() = d.lever_j * N;
-    Bj.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity();
-    if (d.i == d.j) {
-      const Matrix6d B = Bi + Bj;
-      blocks[d.i].noalias() += B.transpose() * D * B;
-    } else {
-      blocks[d.i].noalias() += Bi.transpose() * D * Bi;
-      blocks[d.j].noalias() += Bj.transpose() * D * Bj;
-    }
-  }
+  std::vector<Matrix6d> blocks(sphere_count());
+  for (std::size_t s = 0; s < blocks.size(); ++s)
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c)
+        blocks[s](r, c) = layout_.block[detail::kBlockStride * s + detail::packed_index(r, c)];
   return blocks;
 }
 
@@ -253,22 +407,28 @@ void BondOperator::bond_forces(const Eigen::Matrix3d& G, const std::vector<Eigen
   if (w.size() != sphere_count() || theta.size() != sphere_count()) {
     throw std::invalid_argument("bond_forces: one w and one theta per loaded sphere");
   }
-  f.resize(bonds_.size());
-  m.resize(bonds_.size());
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const BondData& d = bonds_[b];
+  f.resize(bond_count());
+  m.resize(bond_count());
+  std::size_t b = 0;
+  auto forces = [&](const BondData& d) {
     const Eigen::Vector3d phi = d.lever_i * theta[d.i] + d.lever_j * theta[d.j];
     const Eigen::Vector3d du = G * d.l + w[d.j] - w[d.i] + d.n.cross(phi);
     const Eigen::Vector3d dt = theta[d.j] - theta[d.i];
     f[b] = d.shear * du + (d.normal - d.shear) * d.n.dot(du) * d.n;
     m[b] = d.bending * dt + (d.twisting - d.bending) * d.n.dot(dt) * d.n;
-  }
+    ++b;
+  };
+  for_each_pair_bond(0, sphere_count(), forces);
+  for (const BondData& d : self_bonds_) forces(d);
 }
 
 Eigen::Matrix3d BondOperator::love_weber_stress(const std::vector<Eigen::Vector3d>& f) const {
-  if (f.size() != bonds_.size()) throw std::invalid_argument("love_weber_stress: one f per bond");
+  if (f.size() != bond_count()) throw std::invalid_argument("love_weber_stress: one f per bond");
   Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
-  for (std::size_t b = 0; b < bonds_.size(); ++b) sigma.noalias() += f[b] * bonds_[b].l.transpose();
+  std::size_t b = 0;
+  auto add = [&](const BondData& d) { sigma.noalias() += f[b++] * d.l.transpose(); };
+  for_each_pair_bond(0, sphere_count(), add);
+  for (const BondData& d : self_bonds_) add(d);
   return sigma / volume_;
 }
 

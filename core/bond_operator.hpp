@@ -2,17 +2,65 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "core/bond_network.hpp"
 #include "core/cell.hpp"
 #include "core/network_topology.hpp"
+#include "core/solver_buffer.hpp"
 
 namespace dem {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+namespace detail {
+
+/// A bond seen from one of its ends (the "own" sphere), for per-sphere sweeps: the gradient at the
+/// own sphere s of the bond energy due to the far end o alone is K_so q_o (see BondOperator).
+struct HalfBond {
+  std::uint32_t other = 0;  ///< loaded-sphere index of the far end
+  std::uint32_t reserved = 0;
+  double n[3] = {0.0, 0.0, 0.0};  ///< unit normal from the own sphere to the far end [-]
+  double lever_own = 0.0, lever_other = 0.0;  ///< contact-point lever arms [m]
+  double shear = 0.0;                         ///< k_s A [N/m]
+  double normal_excess = 0.0;                 ///< k_n A - k_s A [N/m]
+  double bending = 0.0;                       ///< k_n I [N m]
+  double twisting_excess = 0.0;               ///< k_s J - k_n I [N m]
+};
+
+/// Symmetric 6x6 blocks are stored packed: the upper triangle row by row (21 entries) padded to
+/// kBlockStride doubles, three cache lines, to cut the memory traffic of the sweeps.
+constexpr int kBlockStride = 24;
+constexpr int packed_index(int i, int j) {
+  return i <= j ? i * 6 - i * (i - 1) / 2 + (j - i) : packed_index(j, i);
+}
+
+/// The operator's internal arrangement, for the solver kernels. Loaded spheres are numbered in
+/// sweep order: by tile colour, then tile, then original index. Tiles are the cells of a grid in
+/// fractional coordinates, 1 or an even number per axis and at least one bond wide, so a bond
+/// joins spheres of the same or of adjacent tiles, and two tiles of one colour (the parities of
+/// the tile coordinates) are never adjacent: a Gauss-Seidel sweep may update the tiles of one
+/// colour in parallel, and each sphere still sees the same neighbour values for any thread count.
+struct OperatorLayout {
+  std::size_t spheres = 0;
+  /// Half-bonds of sphere s: [first[s], first[s+1]), sorted by far end; those with a far end
+  /// before s come first, [first[s], upper[s]), then those after it, [upper[s], first[s+1]).
+  /// Bonds from a sphere to its own image are not half-bonds: they act only in the block.
+  Buffer<std::uint32_t> first, upper;
+  Buffer<HalfBond> half;
+  Buffer<double> block;  ///< diagonal block K_ss of sphere s, packed at [kBlockStride s]
+  /// Spheres of tile t: [tile_first[t], tile_first[t+1]); tiles of colour c:
+  /// [colour_first[c], colour_first[c+1]), c < 8.
+  std::vector<std::uint32_t> tile_first;
+  std::array<std::uint32_t, 9> colour_first{};
+  std::array<int, 3> tiles_per_axis{{1, 1, 1}};
+  std::size_t tile_count() const { return tile_first.size() - 1; }
+};
+
+}  // namespace detail
 
 /// Unit macro strain of Voigt load case k (order 11, 22, 33, 23, 13, 12; engineering shear, so
 /// case 3 has eps_23 = eps_32 = 1/2) [-].
@@ -27,7 +75,10 @@ Eigen::Matrix3d voigt_unit_strain(int k);
 /// and rigid motion (G skew, theta = axial vector of G) moves no bond.
 ///
 /// Vectors hold R right-hand sides side by side: entry (s, d, r) at [(6 s + d) R + r], with
-/// s the loaded-sphere index, d = 0..2 for w and 3..5 for theta.
+/// s the loaded-sphere index, d = 0..2 for w and 3..5 for theta. Loaded spheres are numbered in the
+/// operator's sweep order (spatial tiles), not by original index: map them with sphere_of().
+/// Products are formed per sphere (each sphere gathers its own bonds), so they are race-free and
+/// bitwise identical for any thread count.
 class BondOperator {
  public:
   BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
@@ -35,8 +86,14 @@ class BondOperator {
                const NetworkTopology& topology);
 
   std::size_t sphere_count() const { return sphere_of_dof_.size(); }  ///< loaded spheres
-  std::size_t bond_count() const { return bonds_.size(); }            ///< bonds between them
-  std::size_t color_count() const { return color_start_.size() - 1; }
+  /// Bonds between loaded spheres.
+  std::size_t bond_count() const { return bond_half_.size() + self_bonds_.size(); }
+  /// Colour phases of a Gauss-Seidel sweep: 8 with a tile grid, 1 for cells too small to tile.
+  std::size_t color_count() const {
+    std::size_t phases = 0;
+    for (int c = 0; c < 8; ++c) phases += layout_.colour_first[c + 1] > layout_.colour_first[c];
+    return phases;
+  }
   double volume() const { return volume_; }  ///< cell volume [m^3]
   /// Original sphere index of loaded sphere s.
   std::uint32_t sphere_of(std::size_t s) const { return sphere_of_dof_[s]; }
@@ -71,19 +128,29 @@ class BondOperator {
   /// with F the force on j, -f_b). Not symmetrised: at equilibrium it is symmetric.
   Eigen::Matrix3d love_weber_stress(const std::vector<Eigen::Vector3d>& f) const;
 
-  /// Branch vector l of bond b in operator order [m].
-  Eigen::Vector3d branch(std::size_t b) const { return bonds_[b].l; }
+  /// Branch vector l of bond b in operator order [m]. Operator order: by lower-numbered loaded
+  /// sphere and then far end, bonds to a sphere's own image last.
+  Eigen::Vector3d branch(std::size_t b) const { return bond(b).l; }
+
+  /// Internal arrangement for the solver kernels.
+  const detail::OperatorLayout& layout() const { return layout_; }
 
  private:
   struct BondData {
-    std::uint32_t i, j;  // loaded-sphere indices
-    Eigen::Vector3d n;   // unit normal from i to j
-    Eigen::Vector3d l;   // branch vector [m]
-    double lever_i, lever_j;                  // [m]
-    double normal, shear, bending, twisting;  // [N/m], [N/m], [N m], [N m]
+    std::uint32_t i = 0, j = 0;                                       // loaded-sphere indices
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();                      // unit normal from i to j
+    Eigen::Vector3d l = Eigen::Vector3d::Zero();                      // branch vector [m]
+    double lever_i = 0.0, lever_j = 0.0;                              // [m]
+    double normal = 0.0, shear = 0.0, bending = 0.0, twisting = 0.0;  // [N/m], [N/m], [N m]
   };
-  std::vector<BondData> bonds_;          // sorted by colour: no two bonds of a colour share a sphere
-  std::vector<std::size_t> color_start_; // bonds of colour c: [color_start_[c], color_start_[c+1])
+  BondData bond(std::size_t b) const;  // bond b rebuilt from its half-bond
+  // Calls fn(d) for the bonds between spheres [begin, end) and a later sphere, in operator order.
+  template <typename Fn>
+  void for_each_pair_bond(std::size_t begin, std::size_t end, Fn fn) const;
+
+  Buffer<std::uint32_t> bond_half_;   // bond b < bond_half_.size(): half-bond of its lower end
+  std::vector<BondData> self_bonds_;  // bonds from a sphere to its own image (tiny cells only)
+  detail::OperatorLayout layout_;
   std::vector<std::uint32_t> sphere_of_dof_;
   std::vector<int> component_;
   int component_count_ = 0;

@@ -1,0 +1,77 @@
+// Large numeric arrays for the solver: huge-page backed, and not zero-filled when the caller
+// overwrites them anyway.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace dem {
+
+/// Allocator for large solver arrays. Blocks of at least kHugePageBytes are 2 MiB aligned and
+/// advised as transparent huge pages (Linux): first-touching a fresh 4 KiB-paged array costs ~3 ms
+/// per MiB in page faults on virtual machines like the one the targets were measured on (more
+/// than the whole solve), while huge pages cost ~0.1 ms per MiB. `construct()` without arguments
+/// default-initialises, so `Buffer<double>(n)` leaves the values indeterminate: fill before
+/// reading.
+template <typename T>
+class HugePageAllocator {
+ public:
+  using value_type = T;
+  static constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
+
+  HugePageAllocator() noexcept = default;
+  template <typename U>
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}  // NOLINT: allocator rebind
+
+  T* allocate(std::size_t n);
+  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+
+  template <typename U>
+  bool operator==(const HugePageAllocator<U>&) const noexcept {
+    return true;
+  }
+  template <typename U>
+  bool operator!=(const HugePageAllocator<U>&) const noexcept {
+    return false;
+  }
+};
+
+/// Advises [p, p + bytes) as transparent huge pages where the range covers whole huge pages.
+void advise_huge_pages(void* p, std::size_t bytes) noexcept;
+
+template <typename T>
+T* HugePageAllocator<T>::allocate(std::size_t n) {
+  if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+  const std::size_t bytes = n * sizeof(T);
+  void* p = nullptr;
+  if (bytes >= kHugePageBytes) {
+    // Rounded up to whole huge pages so the tail does not fall back to small pages.
+    const std::size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+    if (posix_memalign(&p, kHugePageBytes, rounded) != 0) p = nullptr;
+    if (p) advise_huge_pages(p, rounded);
+  } else {
+    const std::size_t align = alignof(T) > 64 ? alignof(T) : 64;
+    if (posix_memalign(&p, align, bytes == 0 ? align : bytes) != 0) p = nullptr;
+  }
+  if (!p) throw std::bad_alloc();
+  return static_cast<T*>(p);
+}
+
+/// Contiguous solver array (see HugePageAllocator).
+template <typename T>
+using Buffer = std::vector<T, HugePageAllocator<T>>;
+
+}  // namespace dem
