@@ -68,8 +68,11 @@ Vector6d voigt_stress(const Eigen::Matrix3d& sigma) {
 }
 
 FrameControl::FrameControl(const LoadPath& path, const Matrix6d& stiffness, double dt,
-                           double servo_gain)
+                           double servo_gain, int measure_interval)
     : path_(path), dt_(dt) {
+  if (measure_interval < 1) {
+    throw std::invalid_argument("FrameControl: measure_interval must be >= 1");
+  }
   if (path.ramp_steps < 1) throw std::invalid_argument("FrameControl: ramp_steps must be >= 1");
   if (!(dt > 0.0)) throw std::invalid_argument("FrameControl: dt must be > 0");
   if (!(servo_gain > 0.0 && servo_gain <= 1.0)) {
@@ -85,7 +88,7 @@ FrameControl::FrameControl(const LoadPath& path, const Matrix6d& stiffness, doub
     if (!(stiffness(k, k) > 0.0)) {
       throw std::invalid_argument("FrameControl: servo component without stiffness");
     }
-    gain_[k] = servo_gain / (stiffness(k, k) * dt);
+    gain_[k] = servo_gain / (stiffness(k, k) * dt * measure_interval);
   }
   // Feed-forward of the servo components under the stiffness estimate.
   const int ns = servo_count_;

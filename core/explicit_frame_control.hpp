@@ -57,19 +57,22 @@ std::array<int, 2> voigt_indices(int component);
 /// Strain-driven components move at the constant rate target / ramp_steps per step during the
 /// ramp and are then held (their L entries zero), so a held component is not moved at all.
 /// Servo components follow Eq. 2, eps_dot_k = G_k (sigma_target,k - sigma_k), with the gain
-/// G_k = alpha / (A_kk dt) from the stiffness estimate A (e.g. the affine stiffness, an upper
-/// bound of the instantaneous response): one step removes the fraction alpha of the error the
-/// frame itself sees, so any alpha in (0, 1] is stable. During the ramp they also get the
+/// G_k = alpha / (A_kk N dt) from the stiffness estimate A (e.g. the affine stiffness, an upper
+/// bound of the instantaneous response) and the N steps between stress measurements: the steps
+/// until the next measurement remove the fraction alpha of the error the frame itself sees, so
+/// any alpha in (0, 1] is stable. During the ramp they also get the
 /// feed-forward rate that keeps their stress at the target under A:
 /// d eps_S = A_SS^-1 (sigma_t,S d f - A_SP d eps_P), f the ramp fraction, P the strain-driven
 /// components.
 class FrameControl {
  public:
   /// @param stiffness estimate A [Pa] (Voigt, engineering shear), positive diagonal on servo
-  /// components; @param dt time step [s]; @param servo_gain alpha in (0, 1].
-  /// @throws std::invalid_argument for ramp_steps < 1, alpha out of range or a servo component
-  /// with no stiffness.
-  FrameControl(const LoadPath& path, const Matrix6d& stiffness, double dt, double servo_gain);
+  /// components; @param dt time step [s]; @param servo_gain alpha in (0, 1];
+  /// @param measure_interval N, steps between the stress measurements the servo sees.
+  /// @throws std::invalid_argument for ramp_steps < 1, alpha out of range, N < 1 or a servo
+  /// component with no stiffness.
+  FrameControl(const LoadPath& path, const Matrix6d& stiffness, double dt, double servo_gain,
+               int measure_interval = 1);
 
   /// Velocity gradient for step `step` (0 first) given the latest measured stress [Pa] [1/s].
   Eigen::Matrix3d velocity_gradient(long step, const Vector6d& stress) const;

@@ -194,7 +194,8 @@ ExplicitTestResult run_explicit_test(ExplicitModel& model, ExplicitTestKind kind
   path.ramp_steps = options.ramp_steps;
   const auto start = std::chrono::steady_clock::now();
   integ.reset();
-  const FrameControl control(path, model.affine, integ.dt(), options.servo_gain);
+  const FrameControl control(path, model.affine, integ.dt(), options.servo_gain,
+                             options.measure_interval);
 
   ExplicitTestResult r;
   r.kind = kind;

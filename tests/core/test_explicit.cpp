@@ -384,6 +384,35 @@ TEST_CASE("The servo holds the lateral stresses at their target within the state
   }
 }
 
+TEST_CASE("The paper's slow constant-rate loading gives the moduli of the affine jump",
+          "[core][explicit][servo]") {
+  // Strain applied at a constant rate over 300 steps with PFC damping 0.7 and solid-sphere masses
+  // (no density scaling), stress measured every 5th step: the equilibrium, hence E and nu, is the
+  // one the affine jump relaxes to, and both match the static answer.
+  const dem::Sample s = random_sample(800, 5);
+  dem::StaticSolverOptions so;
+  so.tolerance = 1e-10;
+  const dem::Homogenisation st = dem::homogenise(s, so);
+  dem::ExplicitOptions paper;
+  paper.ramp_steps = 300;
+  paper.density_scaling = false;
+  paper.measure_interval = 5;
+  dem::ExplicitModel m = dem::build_explicit_model(s, paper);
+  CHECK_FALSE(m.density_scaled);
+  const dem::ExplicitTestResult r =
+      dem::run_explicit_test(m, dem::ExplicitTestKind::uniaxial_tension, 2, paper);
+  INFO(r.stop);
+  REQUIRE(r.converged);
+  CHECK(r.steps > 300);
+  CHECK(rel(r.modulus, st.tests.E[2]) < 2e-3);
+  CHECK(rel(r.poisson[0], st.tests.nu(2, 0)) < 2e-3);
+  CHECK(rel(r.poisson[1], st.tests.nu(2, 1)) < 2e-3);
+  const dem::ExplicitTestResult g =
+      dem::run_explicit_test(m, dem::ExplicitTestKind::simple_shear, 3, paper);
+  REQUIRE(g.converged);
+  CHECK(rel(g.modulus, st.tests.G[0]) < 2e-3);
+}
+
 TEST_CASE("Unbonded contacts repel overlapping spheres and conserve momentum",
           "[core][explicit][contacts]") {
   // Two equal spheres overlapping by 2 % of the radius in a large cell, no bonds, no damping:
