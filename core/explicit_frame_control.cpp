@@ -67,14 +67,13 @@ Vector6d voigt_stress(const Eigen::Matrix3d& sigma) {
   return s;
 }
 
-FrameControl::FrameControl(const LoadPath& path, const Matrix6d& stiffness, double dt,
-                           double servo_gain, int measure_interval)
-    : path_(path), dt_(dt) {
+FrameControl::FrameControl(const LoadPath& path, const Matrix6d& stiffness, double servo_gain,
+                           int measure_interval)
+    : path_(path) {
   if (measure_interval < 1) {
     throw std::invalid_argument("FrameControl: measure_interval must be >= 1");
   }
   if (path.ramp_steps < 1) throw std::invalid_argument("FrameControl: ramp_steps must be >= 1");
-  if (!(dt > 0.0)) throw std::invalid_argument("FrameControl: dt must be > 0");
   if (!(servo_gain > 0.0 && servo_gain <= 1.0)) {
     throw std::invalid_argument("FrameControl: servo gain alpha must be in (0, 1]");
   }
@@ -88,7 +87,7 @@ FrameControl::FrameControl(const LoadPath& path, const Matrix6d& stiffness, doub
     if (!(stiffness(k, k) > 0.0)) {
       throw std::invalid_argument("FrameControl: servo component without stiffness");
     }
-    gain_[k] = servo_gain / (stiffness(k, k) * dt * measure_interval);
+    gain_[k] = servo_gain / (stiffness(k, k) * measure_interval);
   }
   // Feed-forward of the servo components under the stiffness estimate.
   const int ns = servo_count_;
@@ -103,13 +102,15 @@ FrameControl::FrameControl(const LoadPath& path, const Matrix6d& stiffness, doub
   for (int a = 0; a < ns; ++a) feed_forward_[servo[a]] = d[a];
 }
 
-Eigen::Matrix3d FrameControl::velocity_gradient(long step, const Vector6d& stress) const {
+Eigen::Matrix3d FrameControl::velocity_gradient(long step, const Vector6d& stress,
+                                                double dt) const {
+  if (!(dt > 0.0)) throw std::invalid_argument("FrameControl: dt must be > 0");
   const bool ramping = step < path_.ramp_steps;
   Vector6d rate = Vector6d::Zero();  // strain rate per component [1/s]
   for (int k = 0; k < 6; ++k) {
-    if (ramping) rate[k] = feed_forward_[k] / dt_;
+    if (ramping) rate[k] = feed_forward_[k] / dt;
     if (path_.drive[k] == FrameDrive::stress) {
-      rate[k] += gain_[k] * (path_.target[k] - stress[k]);
+      rate[k] += gain_[k] * (path_.target[k] - stress[k]) / dt;
     }
   }
   Eigen::Matrix3d L = Eigen::Matrix3d::Zero();

@@ -67,29 +67,30 @@ std::array<int, 2> voigt_indices(int component);
 class FrameControl {
  public:
   /// @param stiffness estimate A [Pa] (Voigt, engineering shear), positive diagonal on servo
-  /// components; @param dt time step [s]; @param servo_gain alpha in (0, 1];
+  /// components; @param servo_gain alpha in (0, 1];
   /// @param measure_interval N, steps between the stress measurements the servo sees.
   /// @throws std::invalid_argument for ramp_steps < 1, alpha out of range, N < 1 or a servo
   /// component with no stiffness.
-  FrameControl(const LoadPath& path, const Matrix6d& stiffness, double dt, double servo_gain,
+  FrameControl(const LoadPath& path, const Matrix6d& stiffness, double servo_gain,
                int measure_interval = 1);
 
-  /// Velocity gradient for step `step` (0 first) given the latest measured stress [Pa] [1/s].
-  Eigen::Matrix3d velocity_gradient(long step, const Vector6d& stress) const;
+  /// Velocity gradient for step `step` (0 first) of length dt [s], given the latest measured
+  /// stress [Pa] [1/s]. The step may change between calls (the strain per step does not).
+  /// @throws std::invalid_argument if dt is not > 0.
+  Eigen::Matrix3d velocity_gradient(long step, const Vector6d& stress, double dt) const;
 
   bool ramp_done(long step) const { return step >= path_.ramp_steps; }
   bool has_servo() const { return servo_count_ > 0; }
   /// Largest |sigma_k - target_k| over servo components [Pa] (0 without servo).
   double servo_error(const Vector6d& stress) const;
-  /// Gain G_k of each servo component [1/(Pa s)] (0 for strain-driven ones).
-  const Vector6d& gain() const { return gain_; }
+  /// Gain G_k of each servo component for step dt [s] [1/(Pa s)] (0 for strain-driven ones).
+  Vector6d gain(double dt) const { return gain_ / dt; }
   const LoadPath& path() const { return path_; }
 
  private:
   LoadPath path_;
-  double dt_;
   int servo_count_ = 0;
-  Vector6d gain_ = Vector6d::Zero();
+  Vector6d gain_ = Vector6d::Zero();  // G_k dt: strain per step per unit stress error [1/Pa]
   Vector6d feed_forward_ = Vector6d::Zero();  // per-step strain increment during the ramp
 };
 

@@ -450,6 +450,15 @@ void ExplicitIntegrator::advance(const Eigen::Matrix3d& L) {
     if (2.0 * drift + affine > contacts_->skin()) {
       rebuild_contacts();
       build_adjacency();
+      // New candidates add stiffness: keep the step below the bound (10 % margin).
+      const bool stiff = bonds_.size() > 0 || contacts_->size() > 0;
+      const CriticalTimeStep bound =
+          stiff ? critical_time_step(stiffness_blocks(), inertia_, damping_.local)
+                : CriticalTimeStep{0.0, INFINITY, INFINITY, 0};
+      if (dt_ > bound.critical) {
+        dt_ = 0.9 * bound.critical;
+        ++time_step_reductions_;
+      }
     }
   }
 }

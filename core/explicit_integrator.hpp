@@ -96,6 +96,9 @@ class ExplicitIntegrator {
   const SphereInertia& inertia() const { return inertia_; }
   /// Contact candidate rebuilds so far [-].
   long contact_rebuilds() const { return rebuilds_; }
+  /// Times a contact rebuild brought new stiffness that put dt above the critical-step bound, so
+  /// dt was reduced to 0.9 x the new bound [-].
+  long time_step_reductions() const { return time_step_reductions_; }
 
   /// Replaces the masses and inertias and the time step (e.g. after density scaling).
   /// @throws std::invalid_argument as the constructor.
@@ -142,6 +145,7 @@ class ExplicitIntegrator {
   Eigen::Matrix3d h_at_rebuild_;
   Eigen::Matrix3d last_L_ = Eigen::Matrix3d::Zero();
   long rebuilds_ = 0;
+  long time_step_reductions_ = 0;
   long step_ = 0;
   double time_ = 0.0;
   bool measuring_ = false;

@@ -194,8 +194,7 @@ ExplicitTestResult run_explicit_test(ExplicitModel& model, ExplicitTestKind kind
   path.ramp_steps = options.ramp_steps;
   const auto start = std::chrono::steady_clock::now();
   integ.reset();
-  const FrameControl control(path, model.affine, integ.dt(), options.servo_gain,
-                             options.measure_interval);
+  const FrameControl control(path, model.affine, options.servo_gain, options.measure_interval);
 
   ExplicitTestResult r;
   r.kind = kind;
@@ -225,7 +224,7 @@ ExplicitTestResult run_explicit_test(ExplicitModel& model, ExplicitTestKind kind
       stress = voigt_stress(integ.measurement().stress);
       strain = frame_strain(integ.h(), h0);
     }
-    integ.advance(control.velocity_gradient(step, stress));
+    integ.advance(control.velocity_gradient(step, stress, integ.dt()));
     if (!measure) continue;
     const ExplicitMeasurement& m = integ.measurement();
     if (options.record_history) {

@@ -492,6 +492,8 @@ TEST_CASE("Compressing an unbonded packing gives compressive stress without inte
   CHECK(run.measurement().active_contacts > p.x.size());  // mean coordination above 2
   CHECK(run.contacts()->max_overlap() < 0.25 * r);
   CHECK(run.contact_rebuilds() >= 1);
+  // Started at half the bound, the step never needed reducing.
+  CHECK(run.time_step_reductions() == 0);
 }
 
 TEST_CASE("Explicit results are identical for one and two threads", "[core][explicit][parallel]") {
@@ -562,8 +564,13 @@ TEST_CASE("Explicit options out of range are input errors naming the option",
       },
       "contacts.friction"));
   CHECK_THROWS_AS(
-      dem::FrameControl(dem::uniaxial_tension(0, 1e-5, 0.0), dem::Matrix6d::Zero(), 1e-8, 0.5),
+      dem::FrameControl(dem::uniaxial_tension(0, 1e-5, 0.0), dem::Matrix6d::Zero(), 0.5),
       std::invalid_argument);
+  CHECK_THROWS_AS(dem::FrameControl(dem::pure_strain(0, 1e-5), dem::Matrix6d::Identity(), 0.5, 0),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(dem::FrameControl(dem::pure_strain(0, 1e-5), dem::Matrix6d::Identity(), 0.5)
+                      .velocity_gradient(0, dem::Vector6d::Zero(), 0.0),
+                  std::invalid_argument);
   CHECK_THROWS_AS(dem::uniaxial_tension(3, 1e-5, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(dem::simple_shear(1, 1e-5), std::invalid_argument);
   CHECK_THROWS_AS(dem::critical_time_step({dem::Matrix6d::Zero()}, {{1.0}, {1.0}}, 0.7),
