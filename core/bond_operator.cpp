@@ -358,32 +358,37 @@ BondOperator::BondData BondOperator::bond(std::size_t b) const {
 }
 
 Matrix6d BondOperator::affine_stiffness() const {
-  // A_kl = sum_b (e_k l) . Du (e_l l) = sum_b k_s (e_k l).(e_l l) + (k_n - k_s)(n.e_k l)(n.e_l l)
-  // with the Voigt unit strains e_k, summed in fixed chunks so the result does not depend on the
-  // thread count.
-  auto add = [](const BondData& d, double* acc) {
-    const double l0 = d.l.x(), l1 = d.l.y(), l2 = d.l.z();
-    const double n0 = d.n.x(), n1 = d.n.y(), n2 = d.n.z();
-    // e_k l for k = 11, 22, 33, 23, 13, 12 (engineering shear: e_23 = e_32 = 1/2).
-    const double a[6][3] = {{l0, 0.0, 0.0},
-                            {0.0, l1, 0.0},
-                            {0.0, 0.0, l2},
-                            {0.0, 0.5 * l2, 0.5 * l1},
-                            {0.5 * l2, 0.0, 0.5 * l0},
-                            {0.5 * l1, 0.5 * l0, 0.0}};
-    double u[6];
-    for (int k = 0; k < 6; ++k) u[k] = n0 * a[k][0] + n1 * a[k][1] + n2 * a[k][2];
-    const double excess = d.normal - d.shear;
+  // A_kl = sum_b (e_k l) . Du (e_l l) over the Voigt unit strains e_k (engineering shear:
+  // e_23 = e_32 = 1/2). With l = L n, b_k = e_k n and g_k = n . b_k:
+  //   A_kl = sum_b L^2 (k_s b_k . b_l + (k_n - k_s) g_k g_l),
+  // g = (n0^2, n1^2, n2^2, n1 n2, n0 n2, n0 n1), and b_k . b_l from the products of n.
+  // Summed in fixed chunks of spheres so the result does not depend on the thread count.
+  auto add = [](const double* n, double length, double shear, double excess, double* acc) {
+    const double n00 = n[0] * n[0], n11 = n[1] * n[1], n22 = n[2] * n[2];
+    const double n01 = n[0] * n[1], n02 = n[0] * n[2], n12 = n[1] * n[2];
+    const double g[6] = {n00, n11, n22, n12, n02, n01};
+    const double D[6][6] = {
+        {n00, 0.0, 0.0, 0.0, 0.5 * n02, 0.5 * n01},
+        {0.0, n11, 0.0, 0.5 * n12, 0.0, 0.5 * n01},
+        {0.0, 0.0, n22, 0.5 * n12, 0.5 * n02, 0.0},
+        {0.0, 0.5 * n12, 0.5 * n12, 0.25 * (n11 + n22), 0.25 * n01, 0.25 * n02},
+        {0.5 * n02, 0.0, 0.5 * n02, 0.25 * n01, 0.25 * (n00 + n22), 0.25 * n12},
+        {0.5 * n01, 0.5 * n01, 0.0, 0.25 * n02, 0.25 * n12, 0.25 * (n00 + n11)}};
+    const double w1 = shear * length * length, w2 = excess * length * length;
     int m = 0;
     for (int k = 0; k < 6; ++k)
-      for (int l = k; l < 6; ++l)
-        acc[m++] += d.shear * (a[k][0] * a[l][0] + a[k][1] * a[l][1] + a[k][2] * a[l][2]) +
-                    excess * u[k] * u[l];
+      for (int l = k; l < 6; ++l) acc[m++] += w1 * D[k][l] + w2 * g[k] * g[l];
   };
   std::vector<double> sum = deterministic_sum(sphere_count(), 21, [&](std::size_t s, double* acc) {
-    for_each_pair_bond(s, s + 1, [&](const BondData& d) { add(d, acc); });
+    for (std::uint32_t k = layout_.upper[s]; k < layout_.first[s + 1]; ++k) {
+      const detail::HalfBond& h = layout_.half[k];
+      add(h.n, h.lever_own + h.lever_other, h.shear, h.normal_excess, acc);
+    }
   });
-  for (const BondData& d : self_bonds_) add(d, sum.data());
+  for (const BondData& d : self_bonds_) {
+    const double n[3] = {d.n.x(), d.n.y(), d.n.z()};
+    add(n, d.l.norm(), d.shear, d.normal - d.shear, sum.data());
+  }
   Matrix6d A;
   int m = 0;
   for (int k = 0; k < 6; ++k)

@@ -32,7 +32,8 @@ struct HalfBond {
 };
 
 /// Symmetric 6x6 blocks are stored packed: the upper triangle row by row (21 entries) padded to
-/// kBlockStride doubles, three cache lines, to cut the memory traffic of the sweeps.
+/// kBlockStride doubles, three cache lines (2/3 of the memory of a full block; the sweeps measured
+/// as fast either way).
 constexpr int kBlockStride = 24;
 constexpr int packed_index(int i, int j) {
   return i <= j ? i * 6 - i * (i - 1) / 2 + (j - i) : packed_index(j, i);

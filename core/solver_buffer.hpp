@@ -11,7 +11,7 @@
 
 namespace dem {
 
-/// Allocator for large solver arrays. Blocks of at least kHugePageBytes are 2 MiB aligned and
+/// Allocator for large solver arrays. Blocks of at least kHugePageThreshold are 2 MiB aligned and
 /// advised as transparent huge pages (Linux): first-touching a fresh 4 KiB-paged array costs ~3 ms
 /// per MiB in page faults on virtual machines like the one the targets were measured on (more
 /// than the whole solve), while huge pages cost ~0.1 ms per MiB. `construct()` without arguments
@@ -22,6 +22,9 @@ class HugePageAllocator {
  public:
   using value_type = T;
   static constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
+  /// Blocks from this size up are rounded up to whole huge pages: zeroing the rest of a huge page
+  /// costs less than the 4 KiB faults it saves.
+  static constexpr std::size_t kHugePageThreshold = std::size_t{512} << 10;
 
   HugePageAllocator() noexcept = default;
   template <typename U>
@@ -57,7 +60,7 @@ T* HugePageAllocator<T>::allocate(std::size_t n) {
   if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
   const std::size_t bytes = n * sizeof(T);
   void* p = nullptr;
-  if (bytes >= kHugePageBytes) {
+  if (bytes >= kHugePageThreshold) {
     // Rounded up to whole huge pages so the tail does not fall back to small pages.
     const std::size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
     if (posix_memalign(&p, kHugePageBytes, rounded) != 0) p = nullptr;

@@ -39,9 +39,10 @@ Matrix6d invert_block(const Matrix6d& block) {
   return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
 }
 
-// Inverse of a symmetric positive definite 6x6 block (row-major) by Cholesky factorisation,
-// scaled by `scale`. Returns false if a pivot is not positive relative to its diagonal entry (the
-// rotational and translational entries differ by the squared radius, so no common threshold).
+// Inverse of a symmetric positive definite 6x6 block (packed, detail::packed_index) by Cholesky
+// factorisation, scaled by `scale`, written packed. Returns false if a pivot is not positive
+// relative to its diagonal entry (the rotational and translational entries differ by the squared
+// radius, so no common threshold).
 bool invert_definite_block(const double* packed, double scale, double* out) {
   double L[6][6] = {}, W[6][6] = {}, inv_diag[6];
 #pragma GCC unroll 6
@@ -251,13 +252,15 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
 // K = Lw + U - c D with c = (2 - omega)/omega,
 //   Ah v = t + Lw^-1 (v - c D t),  t = U^-1 v,
 // one backward and one forward Gauss-Seidel sweep: each bond is visited twice, as in a product.
-// The sweeps run colour by colour over the tiles (OperatorLayout); the direction update
-// p = D r + beta p is folded into the backward sweep.
-// `q` holds the initial guess on entry and the solution on exit; `s` is scratch.
+// The sweeps run colour by colour over the tiles (OperatorLayout); the CG update of xh and rh
+// and the direction update p = D r + beta p are folded into the backward sweep.
+// `q` holds the initial guess on entry and the solution on exit; `s` is scratch. `load` is
+// released once the residual is formed (the caller forms it again): fresh memory is expensive
+// (first touch of a page costs more than a pass over it on virtual machines).
 template <int R>
 IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
-                     const Buffer<double>& load, Buffer<double>& q, Buffer<double>& s,
-                     bool has_guess, Monitor<R>& monitor, const Buffer<double>& inverse) {
+                     Buffer<double>& load, Buffer<double>& q, Buffer<double>& s, bool has_guess,
+                     Monitor<R>& monitor, const Buffer<double>& inverse) {
   const std::size_t spheres = op.sphere_count();
   const std::size_t entries = spheres * 6 * R;
   const double volume = op.volume();
@@ -268,9 +271,6 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
   const std::uint32_t* tile_first = layout.tile_first.data();
   const std::array<std::uint32_t, 9> colour_first = layout.colour_first;
 
-  Buffer<double> rh(entries), xh(entries), ph(entries);
-  Buffer<double>& t = q;  // q is free once rh and xh are formed
-
   // rh = Lw^-1 (b - K q0), xh = U q0 (xh = 0 without a guess).
   if (has_guess) {
     op.apply<R>(q.data(), s.data());
@@ -280,6 +280,9 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < entries; ++k) s[k] = -load[k];
   }
+  Buffer<double>().swap(load);
+  Buffer<double> rh(entries), xh(entries), ph(entries);
+  Buffer<double>& t = q;  // q is free once rh and xh are formed
 #pragma omp parallel
   {
     detail::ForwardArgs args;
@@ -507,6 +510,11 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
   const IterationResult run =
       use_ssor ? ssor<R>(op, options, load, q, s, guess != nullptr, monitor, inverse)
                : block_jacobi<R>(op, options, load, q, guess != nullptr, monitor);
+
+  if (load.empty()) {  // released by the solver
+    load.resize(entries);
+    op.apply_macro<R>(strains, load.data());
+  }
 
   StaticSolution sol;
   sol.cases = R;
