@@ -21,73 +21,122 @@ namespace {
 #endif
 
 namespace generic {
-using Pack = void;
+using Pack6 = void;
+using Pack3 = void;
 #include "core/solver_kernels_body.hpp"
 }  // namespace generic
 
 #ifdef DEM_KERNEL_X86
-// Six load cases as a 256-bit plus a 128-bit register.
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
 namespace avx2 {
-struct Pack {
+// Six load cases as a 256-bit plus a 128-bit register.
+struct Pack6 {
+  static constexpr int kLanes = 6;
   __m256d lo;
   __m128d hi;
-  static DEM_ALWAYS_INLINE Pack load(const double* p) {
+  static DEM_ALWAYS_INLINE Pack6 load(const double* p) {
     return {_mm256_loadu_pd(p), _mm_loadu_pd(p + 4)};
   }
-  static DEM_ALWAYS_INLINE Pack set1(double x) { return {_mm256_set1_pd(x), _mm_set1_pd(x)}; }
-  static DEM_ALWAYS_INLINE Pack zero() { return {_mm256_setzero_pd(), _mm_setzero_pd()}; }
+  static DEM_ALWAYS_INLINE Pack6 set1(double x) { return {_mm256_set1_pd(x), _mm_set1_pd(x)}; }
+  static DEM_ALWAYS_INLINE Pack6 zero() { return {_mm256_setzero_pd(), _mm_setzero_pd()}; }
   DEM_ALWAYS_INLINE void store(double* p) const {
     _mm256_storeu_pd(p, lo);
     _mm_storeu_pd(p + 4, hi);
   }
-  friend DEM_ALWAYS_INLINE Pack operator+(Pack a, Pack b) {
+  friend DEM_ALWAYS_INLINE Pack6 operator+(Pack6 a, Pack6 b) {
     return {_mm256_add_pd(a.lo, b.lo), _mm_add_pd(a.hi, b.hi)};
   }
-  friend DEM_ALWAYS_INLINE Pack operator-(Pack a, Pack b) {
+  friend DEM_ALWAYS_INLINE Pack6 operator-(Pack6 a, Pack6 b) {
     return {_mm256_sub_pd(a.lo, b.lo), _mm_sub_pd(a.hi, b.hi)};
   }
-  friend DEM_ALWAYS_INLINE Pack operator*(Pack a, Pack b) {
+  friend DEM_ALWAYS_INLINE Pack6 operator*(Pack6 a, Pack6 b) {
     return {_mm256_mul_pd(a.lo, b.lo), _mm_mul_pd(a.hi, b.hi)};
   }
-  static DEM_ALWAYS_INLINE Pack fma(Pack a, Pack b, Pack c) {
+  // a * b + c and a * b - c
+  static DEM_ALWAYS_INLINE Pack6 fma(Pack6 a, Pack6 b, Pack6 c) {
     return {_mm256_fmadd_pd(a.lo, b.lo, c.lo), _mm_fmadd_pd(a.hi, b.hi, c.hi)};
   }
-  static DEM_ALWAYS_INLINE Pack fms(Pack a, Pack b, Pack c) {
+  static DEM_ALWAYS_INLINE Pack6 fms(Pack6 a, Pack6 b, Pack6 c) {
     return {_mm256_fmsub_pd(a.lo, b.lo, c.lo), _mm_fmsub_pd(a.hi, b.hi, c.hi)};
+  }
+};
+
+// Three load cases in a 256-bit register, the fourth lane zero: loads are masked (fast), stores
+// are a 128-bit and a 64-bit one (masked stores are slow on AMD).
+struct Pack3 {
+  static constexpr int kLanes = 3;
+  __m256d v;
+  static DEM_ALWAYS_INLINE Pack3 load(const double* p) {
+    return {_mm256_maskload_pd(p, _mm256_set_epi64x(0, -1, -1, -1))};
+  }
+  static DEM_ALWAYS_INLINE Pack3 set1(double x) { return {_mm256_set1_pd(x)}; }
+  static DEM_ALWAYS_INLINE Pack3 zero() { return {_mm256_setzero_pd()}; }
+  DEM_ALWAYS_INLINE void store(double* p) const {
+    _mm_storeu_pd(p, __builtin_shufflevector(v, v, 0, 1));
+    p[2] = v[2];
+  }
+  friend DEM_ALWAYS_INLINE Pack3 operator+(Pack3 a, Pack3 b) { return {_mm256_add_pd(a.v, b.v)}; }
+  friend DEM_ALWAYS_INLINE Pack3 operator-(Pack3 a, Pack3 b) { return {_mm256_sub_pd(a.v, b.v)}; }
+  friend DEM_ALWAYS_INLINE Pack3 operator*(Pack3 a, Pack3 b) { return {_mm256_mul_pd(a.v, b.v)}; }
+  static DEM_ALWAYS_INLINE Pack3 fma(Pack3 a, Pack3 b, Pack3 c) {
+    return {_mm256_fmadd_pd(a.v, b.v, c.v)};
+  }
+  static DEM_ALWAYS_INLINE Pack3 fms(Pack3 a, Pack3 b, Pack3 c) {
+    return {_mm256_fmsub_pd(a.v, b.v, c.v)};
   }
 };
 #include "core/solver_kernels_body.hpp"
 }  // namespace avx2
 #pragma GCC pop_options
 
-// Six load cases as one masked 512-bit register.
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512vl,avx2,fma")
 namespace avx512 {
-struct Pack {
+// Six load cases as one 512-bit register, lanes 6 and 7 zero. Loads are masked; stores are a
+// 256-bit and a 128-bit one (masked stores are slow on some CPUs, AMD Zen 4/5).
+struct Pack6 {
+  static constexpr int kLanes = 6;
   __m512d v;
-  static DEM_ALWAYS_INLINE Pack load(const double* p) { return {_mm512_maskz_loadu_pd(0x3F, p)}; }
-  static DEM_ALWAYS_INLINE Pack set1(double x) { return {_mm512_set1_pd(x)}; }
-  static DEM_ALWAYS_INLINE Pack zero() { return {_mm512_setzero_pd()}; }
-  // Two plain stores: masked stores are slow on some CPUs (AMD Zen 4/5).
+  static DEM_ALWAYS_INLINE Pack6 load(const double* p) { return {_mm512_maskz_loadu_pd(0x3F, p)}; }
+  static DEM_ALWAYS_INLINE Pack6 set1(double x) { return {_mm512_set1_pd(x)}; }
+  static DEM_ALWAYS_INLINE Pack6 zero() { return {_mm512_setzero_pd()}; }
   DEM_ALWAYS_INLINE void store(double* p) const {
     _mm256_storeu_pd(p, __builtin_shufflevector(v, v, 0, 1, 2, 3));
     _mm_storeu_pd(p + 4, __builtin_shufflevector(v, v, 4, 5));
   }
-  friend DEM_ALWAYS_INLINE Pack operator+(Pack a, Pack b) { return {_mm512_add_pd(a.v, b.v)}; }
-  friend DEM_ALWAYS_INLINE Pack operator-(Pack a, Pack b) { return {_mm512_sub_pd(a.v, b.v)}; }
-  friend DEM_ALWAYS_INLINE Pack operator*(Pack a, Pack b) { return {_mm512_mul_pd(a.v, b.v)}; }
-  // a * b + c and a * b - c
-  static DEM_ALWAYS_INLINE Pack fma(Pack a, Pack b, Pack c) {
+  friend DEM_ALWAYS_INLINE Pack6 operator+(Pack6 a, Pack6 b) { return {_mm512_add_pd(a.v, b.v)}; }
+  friend DEM_ALWAYS_INLINE Pack6 operator-(Pack6 a, Pack6 b) { return {_mm512_sub_pd(a.v, b.v)}; }
+  friend DEM_ALWAYS_INLINE Pack6 operator*(Pack6 a, Pack6 b) { return {_mm512_mul_pd(a.v, b.v)}; }
+  static DEM_ALWAYS_INLINE Pack6 fma(Pack6 a, Pack6 b, Pack6 c) {
     return {_mm512_fmadd_pd(a.v, b.v, c.v)};
   }
-  static DEM_ALWAYS_INLINE Pack fms(Pack a, Pack b, Pack c) {
+  static DEM_ALWAYS_INLINE Pack6 fms(Pack6 a, Pack6 b, Pack6 c) {
     return {_mm512_fmsub_pd(a.v, b.v, c.v)};
   }
 };
 
+// Three load cases in a 256-bit register (AVX-512VL masked loads), the fourth lane zero.
+struct Pack3 {
+  static constexpr int kLanes = 3;
+  __m256d v;
+  static DEM_ALWAYS_INLINE Pack3 load(const double* p) { return {_mm256_maskz_loadu_pd(0x7, p)}; }
+  static DEM_ALWAYS_INLINE Pack3 set1(double x) { return {_mm256_set1_pd(x)}; }
+  static DEM_ALWAYS_INLINE Pack3 zero() { return {_mm256_setzero_pd()}; }
+  DEM_ALWAYS_INLINE void store(double* p) const {
+    _mm_storeu_pd(p, __builtin_shufflevector(v, v, 0, 1));
+    p[2] = v[2];
+  }
+  friend DEM_ALWAYS_INLINE Pack3 operator+(Pack3 a, Pack3 b) { return {_mm256_add_pd(a.v, b.v)}; }
+  friend DEM_ALWAYS_INLINE Pack3 operator-(Pack3 a, Pack3 b) { return {_mm256_sub_pd(a.v, b.v)}; }
+  friend DEM_ALWAYS_INLINE Pack3 operator*(Pack3 a, Pack3 b) { return {_mm256_mul_pd(a.v, b.v)}; }
+  static DEM_ALWAYS_INLINE Pack3 fma(Pack3 a, Pack3 b, Pack3 c) {
+    return {_mm256_fmadd_pd(a.v, b.v, c.v)};
+  }
+  static DEM_ALWAYS_INLINE Pack3 fms(Pack3 a, Pack3 b, Pack3 c) {
+    return {_mm256_fmsub_pd(a.v, b.v, c.v)};
+  }
+};
 #include "core/solver_kernels_body.hpp"
 }  // namespace avx512
 #pragma GCC pop_options

@@ -1,5 +1,6 @@
 // Kernel bodies of core/solver_kernels.cpp, included once per instruction set inside a namespace
-// and a `#pragma GCC target` region, after the definition of `Pack` (void: no SIMD pack).
+// and a `#pragma GCC target` region, after the definitions of the SIMD packs `Pack6` and `Pack3`
+// for 6 and 3 load cases (void: none; the generic bodies then serve).
 // SPDX-License-Identifier: MIT
 // No include guard: meant to be included several times.
 
@@ -295,7 +296,7 @@ DEM_ALWAYS_INLINE void update_body(const OperatorLayout& L, std::size_t begin, s
   for (int k = 0; k < R; ++k) dot[k] += sum[k];
 }
 
-// A sphere's 6 x 6 entries as six packs, d = 0..5.
+// A sphere's 6 x R entries as six packs of the R = P::kLanes load cases, d = 0..5.
 template <class P>
 struct Row6 {
   P d[6];
@@ -304,13 +305,13 @@ struct Row6 {
 template <class P>
 DEM_ALWAYS_INLINE Row6<P> load_row(const double* p) {
   Row6<P> x;
-  for (int d = 0; d < 6; ++d) x.d[d] = P::load(p + 6 * d);
+  for (int d = 0; d < 6; ++d) x.d[d] = P::load(p + P::kLanes * d);
   return x;
 }
 
 template <class P>
 DEM_ALWAYS_INLINE void store_row(const Row6<P>& x, double* p) {
-  for (int d = 0; d < 6; ++d) x.d[d].store(p + 6 * d);
+  for (int d = 0; d < 6; ++d) x.d[d].store(p + P::kLanes * d);
 }
 
 // M x for a packed symmetric 6x6 block M.
@@ -334,10 +335,11 @@ DEM_ALWAYS_INLINE void pull6(const HalfBond& h, const double* q, Row6<P>& acc, d
   const P ao = P::set1(h.lever_other), as = P::set1(h.lever_own);
   const P ks = P::set1(sign * h.shear), kx = P::set1(sign * h.normal_excess);
   const P kb = P::set1(sign * h.bending), kt = P::set1(sign * h.twisting_excess);
-  const P tx = P::load(q + 18), ty = P::load(q + 24), tz = P::load(q + 30);
+  const P tx = P::load(q + 3 * P::kLanes), ty = P::load(q + 4 * P::kLanes),
+          tz = P::load(q + 5 * P::kLanes);
   const P dux = P::fma(ao, P::fms(ny, tz, nz * ty), P::load(q));
-  const P duy = P::fma(ao, P::fms(nz, tx, nx * tz), P::load(q + 6));
-  const P duz = P::fma(ao, P::fms(nx, ty, ny * tx), P::load(q + 12));
+  const P duy = P::fma(ao, P::fms(nz, tx, nx * tz), P::load(q + P::kLanes));
+  const P duz = P::fma(ao, P::fms(nx, ty, ny * tx), P::load(q + 2 * P::kLanes));
   const P un = kx * P::fma(nx, dux, P::fma(ny, duy, nz * duz));
   const P fx = P::fma(ks, dux, un * nx);
   const P fy = P::fma(ks, duy, un * ny);
@@ -368,14 +370,14 @@ DEM_ALWAYS_INLINE void apply6(const OperatorLayout& L, std::size_t begin, std::s
     if (s + kPrefetchDistance < end) {
       const std::size_t a = s + kPrefetchDistance;
       prefetch_bytes(block + kBlockStride * a, 21 * sizeof(double));
-      prefetch_neighbours<6>(half, upper_only ? upper[a] : first[a], first[a + 1], in);
+      prefetch_neighbours<P::kLanes>(half, upper_only ? upper[a] : first[a], first[a + 1], in);
     }
-    Row6<P> acc = block_multiply6<P>(block + kBlockStride * s, load_row<P>(in + s * 36));
+    Row6<P> acc = block_multiply6<P>(block + kBlockStride * s, load_row<P>(in + s * 6 * P::kLanes));
     if (diagonal_scale != 1.0)
       for (int d = 0; d < 6; ++d) acc.d[d] = acc.d[d] * scale;
     for (std::uint32_t k = upper_only ? upper[s] : first[s]; k < first[s + 1]; ++k)
-      pull6<P>(half[k], in + std::size_t{half[k].other} * 36, acc, 1.0);
-    store_row(acc, out + s * 36);
+      pull6<P>(half[k], in + std::size_t{half[k].other} * 6 * P::kLanes, acc, 1.0);
+    store_row(acc, out + s * 6 * P::kLanes);
   }
 }
 
@@ -391,7 +393,7 @@ DEM_ALWAYS_INLINE void backward6(const OperatorLayout& L, std::size_t begin, std
   double *x = args.x, *r = args.r, *v = args.v, *t = args.t;
   bool has_beta = false;
   if (r)
-    for (int k = 0; k < 6; ++k) has_beta = has_beta || args.beta[k] != 0.0;
+    for (int k = 0; k < P::kLanes; ++k) has_beta = has_beta || args.beta[k] != 0.0;
   const P b = has_beta ? P::load(args.beta) : P::zero();
   const P a = args.alpha ? P::load(args.alpha) : P::zero();
   P sum = P::zero();
@@ -402,47 +404,48 @@ DEM_ALWAYS_INLINE void backward6(const OperatorLayout& L, std::size_t begin, std
     }
     if (s >= begin + kPrefetchDistance) {
       const std::size_t n = s - kPrefetchDistance;
-      prefetch_neighbours<6>(half, upper[n], first[n + 1], t);
+      prefetch_neighbours<P::kLanes>(half, upper[n], first[n + 1], t);
       prefetch_bytes(inverse + kBlockStride * n, 21 * sizeof(double));
-      prefetch_row<6>(v, n);
+      prefetch_row<P::kLanes>(v, n);
       if (r) {
         prefetch_bytes(block + kBlockStride * n, 21 * sizeof(double));
-        prefetch_row<6>(r, n);
+        prefetch_row<P::kLanes>(r, n);
       }
       if (args.alpha) {
-        prefetch_row<6>(p, n);
-        prefetch_row<6>(x, n);
+        prefetch_row<P::kLanes>(p, n);
+        prefetch_row<P::kLanes>(x, n);
       }
     }
-    double* vs = v + s * 36;
+    double* vs = v + s * 6 * P::kLanes;
     Row6<P> acc;
     if (r) {
-      Row6<P> rs = load_row<P>(r + s * 36);
+      Row6<P> rs = load_row<P>(r + s * 6 * P::kLanes);
       if (args.alpha) {
         // The previous CG step: x += alpha v (the old direction), r -= alpha p (= Ah v).
-        const Row6<P> old = load_row<P>(vs), ps = load_row<P>(p + s * 36);
+        const Row6<P> old = load_row<P>(vs), ps = load_row<P>(p + s * 6 * P::kLanes);
         for (int d = 0; d < 6; ++d) {
-          P::fma(a, old.d[d], P::load(x + s * 36 + 6 * d)).store(x + s * 36 + 6 * d);
+          P::fma(a, old.d[d], P::load(x + s * 6 * P::kLanes + P::kLanes * d))
+              .store(x + s * 6 * P::kLanes + P::kLanes * d);
           rs.d[d] = rs.d[d] - a * ps.d[d];
         }
-        store_row(rs, r + s * 36);
+        store_row(rs, r + s * 6 * P::kLanes);
       }
       acc = block_multiply6<P>(block + kBlockStride * s, rs);
       for (int d = 0; d < 6; ++d) sum = P::fma(rs.d[d], acc.d[d], sum);
       if (has_beta)
-        for (int d = 0; d < 6; ++d) acc.d[d] = P::fma(b, P::load(vs + 6 * d), acc.d[d]);
+        for (int d = 0; d < 6; ++d) acc.d[d] = P::fma(b, P::load(vs + P::kLanes * d), acc.d[d]);
       store_row(acc, vs);
     } else {
       acc = load_row<P>(vs);
     }
     for (std::uint32_t k = upper[s]; k < first[s + 1]; ++k)
-      pull6<P>(half[k], t + std::size_t{half[k].other} * 36, acc, -1.0);
-    store_row(block_multiply6<P>(inverse + kBlockStride * s, acc), t + s * 36);
+      pull6<P>(half[k], t + std::size_t{half[k].other} * 6 * P::kLanes, acc, -1.0);
+    store_row(block_multiply6<P>(inverse + kBlockStride * s, acc), t + s * 6 * P::kLanes);
   }
   if (r && args.dot) {
     alignas(64) double lanes[8];
     sum.store(lanes);
-    for (int k = 0; k < 6; ++k) args.dot[k] += lanes[k];
+    for (int k = 0; k < P::kLanes; ++k) args.dot[k] += lanes[k];
   }
 }
 
@@ -465,37 +468,37 @@ DEM_ALWAYS_INLINE void forward6(const OperatorLayout& L, std::size_t begin, std:
     }
     if (s + kPrefetchDistance < end) {
       const std::size_t a = s + kPrefetchDistance;
-      prefetch_neighbours<6>(half, first[a], upper[a], y);
+      prefetch_neighbours<P::kLanes>(half, first[a], upper[a], y);
       prefetch_bytes(inverse + kBlockStride * a, 21 * sizeof(double));
       if (t) {
         prefetch_bytes(block + kBlockStride * a, 21 * sizeof(double));
-        prefetch_row<6>(t, a);
+        prefetch_row<P::kLanes>(t, a);
       }
-      prefetch_row<6>(v, a);
-      if (r) prefetch_row<6>(r, a);
+      prefetch_row<P::kLanes>(v, a);
+      if (r) prefetch_row<P::kLanes>(r, a);
     }
-    const Row6<P> vs = load_row<P>(v + s * 36);
+    const Row6<P> vs = load_row<P>(v + s * 6 * P::kLanes);
     Row6<P> acc = vs, ts;
     if (t) {
-      ts = load_row<P>(t + s * 36);
+      ts = load_row<P>(t + s * 6 * P::kLanes);
       const Row6<P> dt = block_multiply6<P>(block + kBlockStride * s, ts);
       for (int d = 0; d < 6; ++d) acc.d[d] = acc.d[d] - cc * dt.d[d];
     }
     for (std::uint32_t k = first[s]; k < upper[s]; ++k)
-      pull6<P>(half[k], y + std::size_t{half[k].other} * 36, acc, -1.0);
+      pull6<P>(half[k], y + std::size_t{half[k].other} * 6 * P::kLanes, acc, -1.0);
     const Row6<P> ys = block_multiply6<P>(inverse + kBlockStride * s, acc);
-    store_row(ys, y + s * 36);
+    store_row(ys, y + s * 6 * P::kLanes);
     if (s_out) {
       Row6<P> value;
       for (int d = 0; d < 6; ++d) {
         value.d[d] = t ? ts.d[d] + ys.d[d] : ys.d[d];
-        value.d[d].store(s_out + s * 36 + 6 * d);
+        value.d[d].store(s_out + s * 6 * P::kLanes + P::kLanes * d);
         sum = P::fma(vs.d[d], value.d[d], sum);
       }
       if (r) {
         const Row6<P> ds = block_multiply6<P>(block + kBlockStride * s, value);
         for (int d = 0; d < 6; ++d) {
-          sum_rs = P::fma(P::load(r + s * 36 + 6 * d), ds.d[d], sum_rs);
+          sum_rs = P::fma(P::load(r + s * 6 * P::kLanes + P::kLanes * d), ds.d[d], sum_rs);
           sum_ss = P::fma(value.d[d], ds.d[d], sum_ss);
         }
       }
@@ -506,11 +509,11 @@ DEM_ALWAYS_INLINE void forward6(const OperatorLayout& L, std::size_t begin, std:
     sum.store(lanes[0]);
     sum_rs.store(lanes[1]);
     sum_ss.store(lanes[2]);
-    for (int k = 0; k < 6; ++k) args.dot[k] += lanes[0][k];
+    for (int k = 0; k < P::kLanes; ++k) args.dot[k] += lanes[0][k];
     if (r)
-      for (int k = 0; k < 6; ++k) {
-        args.dot[6 + k] += lanes[1][k];
-        args.dot[12 + k] += lanes[2][k];
+      for (int k = 0; k < P::kLanes; ++k) {
+        args.dot[P::kLanes + k] += lanes[1][k];
+        args.dot[2 * P::kLanes + k] += lanes[2][k];
       }
   }
 }
@@ -521,7 +524,7 @@ DEM_ALWAYS_INLINE void macro6(const OperatorLayout& L, std::size_t begin, std::s
   const std::uint32_t* first = L.first.data();
   const HalfBond* half = L.half.data();
   P g[9];
-  for (int k = 0; k < 9; ++k) g[k] = P::load(G + 6 * k);
+  for (int k = 0; k < 9; ++k) g[k] = P::load(G + P::kLanes * k);
   for (std::size_t s = begin; s < end; ++s) {
     Row6<P> acc;
     for (int d = 0; d < 6; ++d) acc.d[d] = P::zero();
@@ -544,7 +547,7 @@ DEM_ALWAYS_INLINE void macro6(const OperatorLayout& L, std::size_t begin, std::s
       acc.d[4] = P::fma(as, P::fms(fz, nx, fx * nz), acc.d[4]);
       acc.d[5] = P::fma(as, P::fms(fx, ny, fy * nx), acc.d[5]);
     }
-    store_row(acc, out + s * 36);
+    store_row(acc, out + s * 6 * P::kLanes);
   }
 }
 
@@ -558,7 +561,7 @@ DEM_ALWAYS_INLINE void update6(const OperatorLayout& L, std::size_t begin, std::
   for (std::size_t b = begin; b < end; ++b) {
     Row6<P> rb;
     for (int d = 0; d < 6; ++d) {
-      const std::size_t k = b * 36 + 6 * d;
+      const std::size_t k = (b * 6 + d) * P::kLanes;
       P::fma(a, P::load(p + k), P::load(x + k)).store(x + k);
       rb.d[d] = P::load(r + k) - a * P::load(s + k);
       rb.d[d].store(r + k);
@@ -568,31 +571,34 @@ DEM_ALWAYS_INLINE void update6(const OperatorLayout& L, std::size_t begin, std::
   }
   alignas(64) double lanes[8];
   sum.store(lanes);
-  for (int k = 0; k < 6; ++k) dot[k] += lanes[k];
+  for (int k = 0; k < P::kLanes; ++k) dot[k] += lanes[k];
 }
 
-// Entry points: the pack bodies for R = 6 when this instruction set has a pack.
+// Entry points: the pack bodies for R = 6 and R = 3 when this instruction set has packs for them.
+template <int R>
+using PackFor = std::conditional_t<R == 6, Pack6, std::conditional_t<R == 3, Pack3, void>>;
+
 template <int R>
 void apply(const OperatorLayout& L, std::size_t b, std::size_t e, double scale, bool upper_only,
            const double* in, double* out) {
-  if constexpr (R == 6 && !std::is_void_v<Pack>)
-    apply6<Pack>(L, b, e, scale, upper_only, in, out);
+  if constexpr (!std::is_void_v<PackFor<R>>)
+    apply6<PackFor<R>>(L, b, e, scale, upper_only, in, out);
   else
     apply_body<R>(L, b, e, scale, upper_only, in, out);
 }
 
 template <int R>
 void backward(const OperatorLayout& L, std::size_t b, std::size_t e, const BackwardArgs& args) {
-  if constexpr (R == 6 && !std::is_void_v<Pack>)
-    backward6<Pack>(L, b, e, args);
+  if constexpr (!std::is_void_v<PackFor<R>>)
+    backward6<PackFor<R>>(L, b, e, args);
   else
     backward_body<R>(L, b, e, args);
 }
 
 template <int R>
 void forward(const OperatorLayout& L, std::size_t b, std::size_t e, const ForwardArgs& args) {
-  if constexpr (R == 6 && !std::is_void_v<Pack>)
-    forward6<Pack>(L, b, e, args);
+  if constexpr (!std::is_void_v<PackFor<R>>)
+    forward6<PackFor<R>>(L, b, e, args);
   else
     forward_body<R>(L, b, e, args);
 }
@@ -600,16 +606,16 @@ void forward(const OperatorLayout& L, std::size_t b, std::size_t e, const Forwar
 template <int R>
 void update(const OperatorLayout& L, std::size_t b, std::size_t e, const double* alpha,
             const double* p, const double* s, double* x, double* r, double* dot) {
-  if constexpr (R == 6 && !std::is_void_v<Pack>)
-    update6<Pack>(L, b, e, alpha, p, s, x, r, dot);
+  if constexpr (!std::is_void_v<PackFor<R>>)
+    update6<PackFor<R>>(L, b, e, alpha, p, s, x, r, dot);
   else
     update_body<R>(L, b, e, alpha, p, s, x, r, dot);
 }
 
 template <int R>
 void macro(const OperatorLayout& L, std::size_t b, std::size_t e, const double* G, double* out) {
-  if constexpr (R == 6 && !std::is_void_v<Pack>)
-    macro6<Pack>(L, b, e, G, out);
+  if constexpr (!std::is_void_v<PackFor<R>>)
+    macro6<PackFor<R>>(L, b, e, G, out);
   else
     macro_body<R>(L, b, e, G, out);
 }

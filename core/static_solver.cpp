@@ -177,11 +177,11 @@ struct IterationResult {
   double estimated_error = 0.0;
 };
 
-// Block-Jacobi PCG on K q = b (b = -load), q holding the initial guess on entry.
+// Block-Jacobi PCG on K q = b (b = -load), q holding the initial guess on entry and kq = K q then.
 template <int R>
 IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& options,
-                             const Buffer<double>& load, Buffer<double>& q, bool has_guess,
-                             Monitor<R>& monitor) {
+                             const Buffer<double>& load, Buffer<double>& q,
+                             const Buffer<double>& kq, bool has_guess, Monitor<R>& monitor) {
   const std::size_t spheres = op.sphere_count();
   const std::size_t entries = spheres * 6 * R;
   const double volume = op.volume();
@@ -192,10 +192,9 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
     Eigen::Map<RowBlock> target(&inverse[36 * b]);
     target = invert_block(unpack(&layout.block[detail::kBlockStride * b]));
   }
-  if (has_guess) {
-    op.apply<R>(q.data(), s.data());
+  if (has_guess) {  // kq holds K q0
 #pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < entries; ++k) res[k] = -load[k] - s[k];
+    for (std::size_t k = 0; k < entries; ++k) res[k] = -load[k] - kq[k];
   } else {
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < entries; ++k) res[k] = -load[k];
@@ -254,7 +253,8 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
 // one backward and one forward Gauss-Seidel sweep: each bond is visited twice, as in a product.
 // The sweeps run colour by colour over the tiles (OperatorLayout); the CG update of xh and rh
 // and the direction update p = D r + beta p are folded into the backward sweep.
-// `q` holds the initial guess on entry and the solution on exit; `s` is scratch. `load` is
+// `q` holds the initial guess on entry and the solution on exit; `s` holds K q on entry if there
+// is a guess, and is scratch. `load` is
 // released once the residual is formed (the caller forms it again): fresh memory is expensive
 // (first touch of a page costs more than a pass over it on virtual machines).
 template <int R>
@@ -271,9 +271,8 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
   const std::uint32_t* tile_first = layout.tile_first.data();
   const std::array<std::uint32_t, 9> colour_first = layout.colour_first;
 
-  // rh = Lw^-1 (b - K q0), xh = U q0 (xh = 0 without a guess).
+  // rh = Lw^-1 (b - K q0), xh = U q0 (xh = 0 without a guess); s holds K q0 (the caller's).
   if (has_guess) {
-    op.apply<R>(q.data(), s.data());
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < entries; ++k) s[k] = -load[k] - s[k];
   } else {
@@ -509,7 +508,7 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
   }
   const IterationResult run =
       use_ssor ? ssor<R>(op, options, load, q, s, guess != nullptr, monitor, inverse)
-               : block_jacobi<R>(op, options, load, q, guess != nullptr, monitor);
+               : block_jacobi<R>(op, options, load, q, s, guess != nullptr, monitor);
 
   if (load.empty()) {  // released by the solver
     load.resize(entries);

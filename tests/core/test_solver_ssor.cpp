@@ -118,7 +118,27 @@ TEST_CASE("The per-sphere product is symmetric and agrees across kernel variants
       CHECK_THAT(kcol[k], WithinAbs(ka[6 * k + r], 1e-12 * std::abs(ka[6 * k + r]) + 1e-30));
   }
 
-  // Every instruction-set variant computes the same product up to rounding.
+  // Every instruction-set variant computes the same product up to rounding, for 6 and 3 cases.
+  {
+    const auto* generic3 = dem::detail::sweep_kernels_for<3>("generic");
+    REQUIRE(generic3 != nullptr);
+    const std::size_t entries3 = 18 * op.sphere_count();
+    std::vector<double> in3(a.begin(), a.begin() + entries3), reference3(entries3);
+    generic3->apply(op.layout(), 0, op.sphere_count(), 1.0, false, in3.data(), reference3.data());
+    double norm3 = 0.0;
+    for (double v : reference3) norm3 = std::max(norm3, std::abs(v));
+    for (const char* isa : {"avx2", "avx512"}) {
+      const auto* k = dem::detail::sweep_kernels_for<3>(isa);
+      if (!k) continue;
+      INFO(isa << ", 3 cases");
+      std::vector<double> out(entries3);
+      k->apply(op.layout(), 0, op.sphere_count(), 1.0, false, in3.data(), out.data());
+      double diff = 0.0;
+      for (std::size_t i = 0; i < entries3; ++i)
+        diff = std::max(diff, std::abs(out[i] - reference3[i]));
+      CHECK(diff <= 1e-13 * norm3);
+    }
+  }
   const auto* generic = dem::detail::sweep_kernels_for<6>("generic");
   REQUIRE(generic != nullptr);
   std::vector<double> reference(entries);
@@ -160,6 +180,13 @@ TEST_CASE("SSOR and block-Jacobi conjugate gradients converge to the same stiffn
   CHECK(max_abs(ssor.C - jacobi.C) <= 1e-10 * max_abs(jacobi.C));
   CHECK(max_abs(gauss_seidel.C - jacobi.C) <= 1e-10 * max_abs(jacobi.C));
   CHECK(ssor.relative_residual < 1e-6);
+  options.relaxation = 1.3;
+  options.cases = dem::LoadCases::normal;
+  const dem::StaticSolution normal = dem::solve_static(op, options);
+  CHECK(normal.converged);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      CHECK_THAT(normal.C(i, j), WithinAbs(jacobi.C(i, j), 1e-10 * max_abs(jacobi.C)));
   // The fields' error is linear in the solver error (C's is quadratic), hence the looser bound.
   for (int k = 0; k < 6; ++k) {
     double diff = 0.0, size = 0.0;
