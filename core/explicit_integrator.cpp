@@ -20,11 +20,6 @@ constexpr std::size_t kSphereChunk = 1024;
 
 std::size_t chunks_of(std::size_t n, std::size_t chunk) { return (n + chunk - 1) / chunk; }
 
-// Branch-free sign: the direction of a velocity component is unpredictable.
-[[gnu::always_inline]] inline double sign(double x) {
-  return static_cast<double>(static_cast<int>(x > 0.0) - static_cast<int>(x < 0.0));
-}
-
 // Rotation matrix of the unit quaternion (w, x, y, z).
 [[gnu::always_inline]] inline void quaternion_to_matrix(const Eigen::Vector4d& q,
                                                         Eigen::Matrix3d& R) {
@@ -142,8 +137,10 @@ struct UpdateContext {
     }
     if (alpha > 0.0) {
       for (int a = 0; a < 3; ++a) {
-        force[a] -= alpha * std::abs(force[a]) * sign(v[a] + 0.5 * dt * force[a] * im);
-        torque[a] -= alpha * std::abs(torque[a]) * sign(w[a] + 0.5 * dt * torque[a] * ii);
+        // copysign instead of sign(): they differ only where the mid-step velocity is exactly
+        // zero, which needs F = 0 there (then both give 0) or an exact cancellation.
+        force[a] -= std::copysign(alpha * std::abs(force[a]), v[a] + 0.5 * dt * force[a] * im);
+        torque[a] -= std::copysign(alpha * std::abs(torque[a]), w[a] + 0.5 * dt * torque[a] * ii);
       }
     }
     v = u.keep * v + (u.gain * im) * force;
