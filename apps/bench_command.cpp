@@ -179,6 +179,12 @@ void bench(BenchOptions options) {
     eb.K_star = options.K_star;
     eb.gap_ratio = options.gap_ratio;
     doc["explicit_rows"] = bench_explicit(eb);
+    doc["explicit_note"] =
+        "step_ms: median over the repeats of plain steps (forces without measurement + update); "
+        "bond_updates_per_s = bonds / step time; wall_*_s: median test wall time from the reset "
+        "(one affine jump, Love-Weber stress every step) until E and nu stay within 1 % / 0.1 % "
+        "of the static answer (tolerance 1e-10), or until the test's own stop criterion "
+        "(settled); setup_s (bonds, masses, time step, integrator) comes on top";
   }
   emit_json(doc, options.out);
   write_csv(rows, options.csv);
@@ -201,7 +207,8 @@ void add_bench_command(CLI::App& app) {
                 "Also time the explicit path: step time, bond updates/s, steps and wall time to "
                 "1 % and 0.1 % of the static E and nu");
   cmd->add_flag("--explicit-only", options->explicit_only, "Only the explicit rows");
-  cmd->add_option("--explicit-sizes", options->explicit_sizes, "Particle counts of the explicit rows")
+  cmd->add_option("--explicit-sizes", options->explicit_sizes,
+                  "Particle counts of the explicit rows")
       ->delimiter(',');
   cmd->add_option("--out", options->out, "JSON output file");
   cmd->add_option("--csv", options->csv, "CSV output file");

@@ -310,11 +310,6 @@ void ExplicitIntegrator::set_velocities(const std::vector<Eigen::Vector3d>& v,
   w_ = w;
 }
 
-void ExplicitIntegrator::displace(std::size_t s, const Eigen::Vector3d& dx) {
-  if (s >= frames_.size()) throw std::invalid_argument("displace: no such sphere");
-  frames_[s].x += dx;
-}
-
 std::vector<Matrix6d> ExplicitIntegrator::stiffness_blocks() const {
   std::vector<Matrix6d> blocks(frames_.size(), Matrix6d::Zero());
   bonds_.add_diagonal_blocks(frames_.data(), blocks);
@@ -353,7 +348,6 @@ void ExplicitIntegrator::compute_forces(bool measure, bool energy) {
   if (measure) {
     PairSums total;
     for (const PairSums& p : partial) total.add(p);
-    measured_sums_ = total;
     measurement_ = ExplicitMeasurement{};
     measurement_.step = step_;
     measurement_.time = time_;

@@ -110,8 +110,6 @@ class ExplicitIntegrator {
 
   /// Sets the fluctuation velocities (e.g. to start an undamped run) [m/s], [rad/s].
   void set_velocities(const std::vector<Eigen::Vector3d>& v, const std::vector<Eigen::Vector3d>& w);
-  /// Moves sphere s by dx [m] (a fluctuation imposed from outside, e.g. a test perturbation).
-  void displace(std::size_t s, const Eigen::Vector3d& dx);
 
   /// 6x6 stiffness block of each sphere from bonds and contact candidates at the current state.
   std::vector<Matrix6d> stiffness_blocks() const;
@@ -149,7 +147,6 @@ class ExplicitIntegrator {
   long step_ = 0;
   double time_ = 0.0;
   bool measuring_ = false;
-  PairSums measured_sums_;
   ExplicitMeasurement measurement_;
 };
 

@@ -62,7 +62,8 @@ ExplicitOptions read_explicit_solver(JsonFields& f) {
     JsonFields c(f.member("contacts"), f.path("contacts"));
     o.contacts.enabled = c.flag_or("enabled", true);
     o.contacts.modulus = c.number_or("modulus", o.contacts.modulus, 0.0, 1e300);
-    o.contacts.stiffness_ratio = c.number_or("stiffness_ratio", o.contacts.stiffness_ratio, 0.0, 1e300);
+    o.contacts.stiffness_ratio =
+        c.number_or("stiffness_ratio", o.contacts.stiffness_ratio, 0.0, 1e300);
     o.contacts.friction = c.number_or("friction", o.contacts.friction, 0.0, 1e6);
     o.contacts.skin = c.number_or("skin", o.contacts.skin, 1e-6, 10.0);
     c.finish();
@@ -73,7 +74,8 @@ ExplicitOptions read_explicit_solver(JsonFields& f) {
   return o;
 }
 
-StaticSolverOptions read_solver(JsonFields& f, std::string& type, ExplicitOptions& explicit_solver) {
+StaticSolverOptions read_solver(JsonFields& f, std::string& type,
+                                ExplicitOptions& explicit_solver) {
   StaticSolverOptions s;
   type = f.text_or("type", "static");
   if (type != "static" && type != "explicit" && type != "auto") {
