@@ -15,6 +15,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+}  // namespace
+
 Bond bond_from_moduli(double normal_per_area, double shear_per_area, double interface_radius) {
   const double area = kPi * interface_radius * interface_radius;
   const double inertia = 0.25 * area * interface_radius * interface_radius;
@@ -25,8 +27,6 @@ Bond bond_from_moduli(double normal_per_area, double shear_per_area, double inte
   b.twisting = shear_per_area * 2.0 * inertia;
   return b;
 }
-
-}  // namespace
 
 Bond flat_joint_bond(double r1, const BondMaterial& m1, double r2, const BondMaterial& m2) {
   const double k_n = 1.0 / (r1 / m1.E_star + r2 / m2.E_star);

@@ -37,6 +37,10 @@ struct BondingOptions {
 /// k_n = E*/(r1 + r2), k_s = k_n/K*. R_b = min(lambda_1, lambda_2) * min(r1, r2).
 Bond flat_joint_bond(double r1, const BondMaterial& m1, double r2, const BondMaterial& m2);
 
+/// Flat-joint stiffnesses from per-area moduli k_n, k_s [Pa/m] and the interface radius R_b [m]:
+/// A = pi R_b^2, I = pi R_b^4 / 4, J = 2 I. Sphere indices and image are left zero.
+Bond bond_from_moduli(double normal_per_area, double shear_per_area, double interface_radius);
+
 /// Bonds of a packing: one for each neighbour pair with surface gap <= gap_ratio * mean radius.
 /// Sphere p belongs to phase `phase[p]` (0 = matrix) and phase k uses `materials[k]`; an
 /// interface bond takes its stiffness per `options.interface_rule` (for `matrix`, the material of

@@ -3,13 +3,12 @@
 // SPDX-License-Identifier: MIT
 #include "core/free_boundary.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
 
+#include "core/block_inverse.hpp"
 #include "core/bond_operator.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -19,16 +18,6 @@ namespace {
 
 constexpr int kCases = 3;
 
-Matrix6d pseudo_inverse(const Matrix6d& block) {
-  Eigen::LLT<Matrix6d> llt(block);
-  if (llt.info() == Eigen::Success) return llt.solve(Matrix6d::Identity());
-  Eigen::SelfAdjointEigenSolver<Matrix6d> eig(block);
-  const double cut = 1e-12 * eig.eigenvalues().cwiseAbs().maxCoeff();
-  Vector6d inv = Vector6d::Zero();
-  for (int k = 0; k < 6; ++k)
-    if (eig.eigenvalues()[k] > cut) inv[k] = 1.0 / eig.eigenvalues()[k];
-  return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
-}
 
 // The largest connected cluster of the cut network, described as a one-component topology so
 // that BondOperator treats it as the loaded set (its rigid motions are the null space of K).
@@ -143,7 +132,7 @@ FreeBoundaryResult free_boundary_tests(const Packing& packing, const std::vector
   std::vector<Matrix6d> inverse(spheres);
   std::map<std::pair<std::size_t, int>, Matrix6d> masked;
 #pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < spheres; ++b) inverse[b] = pseudo_inverse(blocks[b]);
+  for (std::size_t b = 0; b < spheres; ++b) inverse[b] = invert_semidefinite(blocks[b]);
   for (std::size_t b = 0; b < spheres; ++b)
     for (int r = 0; r < R; ++r)
       if (fixed[(b * 6 + r) * R + r]) {
@@ -151,7 +140,7 @@ FreeBoundaryResult free_boundary_tests(const Packing& packing, const std::vector
         m.row(r).setZero();
         m.col(r).setZero();
         m(r, r) = 1.0;
-        masked[{b, r}] = pseudo_inverse(m);
+        masked[{b, r}] = invert_semidefinite(m);
       }
   auto precondition = [&](std::size_t b) {
     for (int r = 0; r < R; ++r) {

@@ -16,17 +16,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Flat-joint stiffnesses from per-area moduli and the interface radius (as in bond_network.cpp).
-Bond bond_with_moduli(double normal_per_area, double shear_per_area, double interface_radius) {
-  const double area = kPi * interface_radius * interface_radius;
-  const double inertia = 0.25 * area * interface_radius * interface_radius;
-  Bond b;
-  b.normal = normal_per_area * area;
-  b.shear = shear_per_area * area;
-  b.bending = normal_per_area * inertia;
-  b.twisting = shear_per_area * 2.0 * inertia;
-  return b;
-}
 
 // Length fraction of the segment a + t l, t in [0, 1], inside the sphere (c, R).
 double chord_fraction(const Eigen::Vector3d& a, const Eigen::Vector3d& l, const Eigen::Vector3d& c,
@@ -320,7 +309,7 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
             const double k_s = 1.0 / (length * ((1.0 - s) * matrix.K_star / matrix.E_star +
                                                 s * inclusion.K_star / inclusion.E_star));
             const double lambda = std::min(matrix.radius_factor, inclusion.radius_factor);
-            b = bond_with_moduli(k_n, k_s, lambda * std::min(ri, rj));
+            b = bond_from_moduli(k_n, k_s, lambda * std::min(ri, rj));
             break;
           }
         }

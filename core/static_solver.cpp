@@ -2,13 +2,12 @@
 // SPDX-License-Identifier: MIT
 #include "core/static_solver.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 
+#include "core/block_inverse.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/solver_buffer.hpp"
@@ -26,18 +25,6 @@ Matrix6d unpack(const double* packed) {
   return M;
 }
 
-// Inverse of a diagonal block; a block that is only semi-definite (a sphere bonded to nothing but
-// its own images) gets the pseudo-inverse, the missing directions being the null space.
-Matrix6d invert_block(const Matrix6d& block) {
-  Eigen::LLT<Matrix6d> llt(block);
-  if (llt.info() == Eigen::Success) return llt.solve(Matrix6d::Identity());
-  Eigen::SelfAdjointEigenSolver<Matrix6d> eig(block);
-  const double cut = 1e-12 * eig.eigenvalues().cwiseAbs().maxCoeff();
-  Vector6d inv = Vector6d::Zero();
-  for (int k = 0; k < 6; ++k)
-    if (eig.eigenvalues()[k] > cut) inv[k] = 1.0 / eig.eigenvalues()[k];
-  return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
-}
 
 // Inverse of a symmetric positive definite 6x6 block (packed, detail::packed_index) by Cholesky
 // factorisation, scaled by `scale`, written packed. Returns false if a pivot is not positive
@@ -190,7 +177,7 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < spheres; ++b) {
     Eigen::Map<RowBlock> target(&inverse[36 * b]);
-    target = invert_block(unpack(&layout.block[detail::kBlockStride * b]));
+    target = invert_semidefinite(unpack(&layout.block[detail::kBlockStride * b]));
   }
   if (has_guess) {  // kq holds K q0
 #pragma omp parallel for schedule(static)

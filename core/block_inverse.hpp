@@ -1,0 +1,14 @@
+// Inverse of a 6x6 stiffness block that may be only semi-definite.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <Eigen/Core>
+
+namespace dem {
+
+/// Inverse of a symmetric positive semi-definite 6x6 block: the Cholesky inverse when the block
+/// is definite, else the pseudo-inverse (eigenvalues below 1e-12 of the largest dropped), whose
+/// missing directions are the block's null space (a sphere bonded only to its own images, or a
+/// constrained degree of freedom).
+Eigen::Matrix<double, 6, 6> invert_semidefinite(const Eigen::Matrix<double, 6, 6>& block);
+
+}  // namespace dem
