@@ -19,7 +19,7 @@ void prefer_polite_threads(char** argv) {
       std::getenv("DEMPC_THREADS_SET")) {
     return;
   }
-  setenv("GOMP_SPINCOUNT", "20000", 1);
+  setenv("GOMP_SPINCOUNT", "2000", 1);
   setenv("DEMPC_THREADS_SET", "1", 1);
   execv("/proc/self/exe", argv);  // returns only on failure: then carry on as we are
 }
