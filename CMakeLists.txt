@@ -30,7 +30,8 @@ if(DEM_NATIVE)
 endif()
 if(DEM_FUZZ)
   # Instrument every library for coverage-guided fuzzing, with the memory/UB checks on.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(DEM_SANITIZE)

@@ -12,6 +12,7 @@
 #include "apps/rve_report.hpp"
 #include "core/error.hpp"
 #include "core/json_fields.hpp"
+#include "core/sweep_file.hpp"
 
 namespace dem::app {
 namespace {
@@ -24,14 +25,6 @@ struct SweepOptions {
   std::string interface_rule, pore_rule;
 };
 
-struct Series {
-  std::string name;   ///< e.g. "ga"
-  std::string title;  ///< e.g. "Glass / alumina (FCC)"
-  std::string scene;
-  std::vector<double> fractions;
-  std::string paper_table;  ///< case of the reference file with the paper's deviations
-};
-
 const char* kDefinitions[3] = {"geometric", "sphere_volume", "bond_count"};
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -40,36 +33,10 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 void sweep(const SweepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  const nlohmann::json doc = read_json_file(o.sweep);
-  JsonFields top(doc, o.sweep);
-  top.expect("format", "dempc-sweep");
-  top.integer("version", 1, 1);
-  const bool fbc = top.flag_or("free_boundary", false) || o.free_boundary;
-  const std::filesystem::path dir = std::filesystem::path(o.sweep).parent_path();
-  std::string reference_file;
-  if (top.has("reference")) reference_file = (dir / top.text("reference")).string();
-  std::vector<Series> series;
-  const nlohmann::json& list = top.member("series");
-  if (!list.is_array() || list.empty()) throw InputError(o.sweep + ": series must be a list");
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    JsonFields s(list[k], top.path("series[" + std::to_string(k) + "]"));
-    Series item;
-    item.name = s.text("name");
-    item.title = s.text_or("title", item.name);
-    item.scene = (dir / s.text("scene")).string();
-    item.paper_table = s.text_or("paper_table", "");
-    const nlohmann::json& f = s.member("fractions");
-    if (!f.is_array() || f.empty()) throw InputError(s.path("fractions") + " must be a list");
-    for (const auto& v : f) {
-      if (!v.is_number() || !(v.get<double>() >= 0.0) || !(v.get<double>() <= 0.75)) {
-        throw InputError(s.path("fractions") + " must hold numbers in [0, 0.75], got " + v.dump());
-      }
-      item.fractions.push_back(v.get<double>());
-    }
-    s.finish();
-    series.push_back(item);
-  }
-  top.finish();
+  const SweepFile file = load_sweep_file(o.sweep);
+  const bool fbc = file.is_free_boundary || o.free_boundary;
+  const std::string& reference_file = file.reference;
+  const std::vector<SweepSeries>& series = file.series;
   std::filesystem::create_directories(o.out_dir);
 
   // One packing and one base network per distinct packing description: reused by every RVE.
@@ -88,7 +55,7 @@ void sweep(const SweepOptions& o) {
   }
   double seconds_rves = 0.0;
   std::size_t rves = 0;
-  for (const Series& s : series) {
+  for (const SweepSeries& s : series) {
     Scene scene = load_scene(s.scene);
     resolve_calibrated_materials(scene);
     if (!scene.rve) throw InputError(s.scene + ": a sweep scene needs \"inclusions\"");

@@ -94,12 +94,12 @@ std::pair<double, double> read_range(JsonFields& f, const std::string& key, doub
                                      double max) {
   const nlohmann::json& v = f.member(key);
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
-    throw InputError(f.path(key) + " must be a pair of numbers [low, high], got " + v.dump());
+    throw InputError(f.path(key) + " must be a pair of numbers [low, high], got " + shown(v));
   }
   const double a = v[0].get<double>(), b = v[1].get<double>();
   if (!std::isfinite(a) || !std::isfinite(b) || a > b || a < min || b > max) {
     throw InputError(f.path(key) + " must be [low, high] with " + std::to_string(min) +
-                     " <= low <= high <= " + std::to_string(max) + ", got " + v.dump());
+                     " <= low <= high <= " + std::to_string(max) + ", got " + shown(v));
   }
   return {a, b};
 }
@@ -114,7 +114,7 @@ Matrix6d read_matrix(JsonFields& f, const std::string& key) {
     for (int j = 0; j < 6; ++j) {
       if (!v[i][j].is_number() || !std::isfinite(v[i][j].get<double>())) {
         throw InputError(where + "[" + std::to_string(i) + "][" + std::to_string(j) +
-                         "] must be a finite number, got " + v[i][j].dump());
+                         "] must be a finite number, got " + shown(v[i][j]));
       }
       C(i, j) = v[i][j].get<double>();
     }
@@ -299,13 +299,7 @@ CalibrationTable parse_table(const nlohmann::json& doc, const std::string& sourc
 }  // namespace
 
 CalibrationTable parse_calibration_table(const std::string& text, const std::string& source) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source + ": not valid JSON (" + e.what() + ")");
-  }
-  return parse_table(doc, source);
+  return parse_table(parse_json_text(text, source), source);
 }
 
 CalibrationTable load_calibration_table(const std::string& path) {

@@ -41,12 +41,7 @@ std::string evaluation_to_json(const Evaluation& e) {
 }
 
 Evaluation evaluation_from_json(const std::string& text) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(std::string("evaluation: not valid JSON (") + e.what() + ")");
-  }
+  const nlohmann::json doc = parse_json_text(text, "evaluation");
   JsonFields f(doc, "evaluation");
   f.expect("format", "dempc-evaluation");
   f.integer("version", kEvaluationFormat, kEvaluationFormat);

@@ -25,9 +25,9 @@ CalibrationOptions options_for(const PhaseTarget& phase, CalibrationOptions base
   return base;
 }
 
-std::vector<PhaseTarget> load_phase_targets(const std::string& path) {
-  const nlohmann::json doc = read_json_file(path);
-  JsonFields f(doc, path);
+std::vector<PhaseTarget> parse_phase_targets(const std::string& text, const std::string& source) {
+  const nlohmann::json doc = parse_json_text(text, source);
+  JsonFields f(doc, source);
   f.expect("format", "dempc-phases");
   f.integer("version", 1, 1);
   f.expect("units", "SI");
@@ -69,6 +69,10 @@ std::vector<PhaseTarget> load_phase_targets(const std::string& path) {
     out.push_back(std::move(t));
   }
   return out;
+}
+
+std::vector<PhaseTarget> load_phase_targets(const std::string& path) {
+  return parse_phase_targets(read_text_file(path), path);
 }
 
 }  // namespace dem::calibrate

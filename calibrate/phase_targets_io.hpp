@@ -30,8 +30,14 @@ struct PhaseTarget {
 /// The options for `phase`: `base` with the phase's own gap choice applied.
 CalibrationOptions options_for(const PhaseTarget& phase, CalibrationOptions base);
 
-/// @throws InputError naming the path and key for a wrong format, unknown or missing keys,
-/// values out of range (E > 0 Pa, nu in (-1, 0.5)), two gap choices, or duplicate names.
+/// Parses phase target text; `source` (a path or a label) prefixes messages.
+/// @throws InputError naming the source and key for invalid JSON, a wrong format, unknown or
+/// missing keys, values out of range (E > 0 Pa, nu in (-1, 0.5)), two gap choices, or duplicate
+/// names.
+std::vector<PhaseTarget> parse_phase_targets(const std::string& text, const std::string& source);
+
+/// parse_phase_targets() of a file's content.
+/// @throws InputError naming the path if the file cannot be read or is invalid.
 std::vector<PhaseTarget> load_phase_targets(const std::string& path);
 
 }  // namespace dem::calibrate

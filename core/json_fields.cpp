@@ -34,7 +34,7 @@ const nlohmann::json& JsonFields::member(const std::string& key) {
 
 double JsonFields::number(const std::string& key, double min, double max) {
   const nlohmann::json& v = member(key);
-  if (!v.is_number()) fail(key, "must be a number, got " + v.dump());
+  if (!v.is_number()) fail(key, "must be a number, got " + shown(v));
   const double x = v.get<double>();
   if (!std::isfinite(x) || x < min || x > max) {
     std::ostringstream msg;
@@ -50,7 +50,13 @@ double JsonFields::number_or(const std::string& key, double fallback, double min
 
 std::int64_t JsonFields::integer(const std::string& key, std::int64_t min, std::int64_t max) {
   const nlohmann::json& v = member(key);
-  if (!v.is_number_integer()) fail(key, "must be a whole number, got " + v.dump());
+  if (!v.is_number_integer()) fail(key, "must be a whole number, got " + shown(v));
+  // An unsigned value above INT64_MAX would wrap to a negative one in get<std::int64_t>().
+  if (v.is_number_unsigned() &&
+      (max < 0 || v.get<std::uint64_t>() > static_cast<std::uint64_t>(max))) {
+    fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
+                  shown(v));
+  }
   const std::int64_t x = v.get<std::int64_t>();
   if (x < min || x > max) {
     fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
@@ -66,7 +72,7 @@ std::int64_t JsonFields::integer_or(const std::string& key, std::int64_t fallbac
 
 std::string JsonFields::text(const std::string& key) {
   const nlohmann::json& v = member(key);
-  if (!v.is_string()) fail(key, "must be a string, got " + v.dump());
+  if (!v.is_string()) fail(key, "must be a string, got " + shown(v));
   return v.get<std::string>();
 }
 
@@ -77,7 +83,7 @@ std::string JsonFields::text_or(const std::string& key, const std::string& fallb
 bool JsonFields::flag_or(const std::string& key, bool fallback) {
   if (!has(key)) return fallback;
   const nlohmann::json& v = member(key);
-  if (!v.is_boolean()) fail(key, "must be true or false, got " + v.dump());
+  if (!v.is_boolean()) fail(key, "must be true or false, got " + shown(v));
   return v.get<bool>();
 }
 
@@ -94,14 +100,33 @@ void JsonFields::finish() const {
   }
 }
 
-nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open for reading");
+nlohmann::json parse_json_text(const std::string& text, const std::string& source) {
   try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source + ": not valid JSON (" + e.what() + ")");
   }
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": read failed");
+  return text.str();
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+  return parse_json_text(read_text_file(path), path);
+}
+
+std::string shown(const nlohmann::json& value) {
+  if (value.is_array()) return "an array of " + std::to_string(value.size()) + " values";
+  if (value.is_object()) return "an object with " + std::to_string(value.size()) + " keys";
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

@@ -45,8 +45,20 @@ class JsonFields {
   std::set<std::string> read_;
 };
 
+/// Parses JSON text. Every nlohmann exception (syntax errors, but also number overflow such as
+/// 1e400, which nlohmann reports as out_of_range) becomes an InputError naming `source`.
+nlohmann::json parse_json_text(const std::string& text, const std::string& source);
+
+/// The whole content of a file. @throws InputError naming the path if it cannot be read.
+std::string read_text_file(const std::string& path);
+
 /// Parses a JSON document from a file. @throws InputError naming the path on I/O or syntax errors.
 nlohmann::json read_json_file(const std::string& path);
+
+/// A short, non-recursive rendering of a value for messages: scalars as JSON (strings cut at 60
+/// characters), containers by kind and size ("an array of 3 values"), so a deeply nested input
+/// cannot exhaust the stack while an error is reported.
+std::string shown(const nlohmann::json& value);
 
 /// Writes text to `path` atomically: a temporary file in the same folder, flushed, then renamed
 /// over the target, so a reader sees the old or the new file, never a partial one.

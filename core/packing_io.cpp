@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/json_fields.hpp"
 
 namespace dem {
 namespace {
@@ -94,12 +95,9 @@ class Reader {
     throw InputError("packing file " + path_ + ": " + what);
   }
 
-  // A value as it appears in the file, shortened for messages.
-  static std::string shown(const json& value) {
-    std::string text = value.dump();
-    if (text.size() > 60) text = text.substr(0, 57) + "...";
-    return text;
-  }
+  // A value as it appears in the file, shortened for messages (never recursive: a deeply nested
+  // value must not exhaust the stack while it is reported).
+  static std::string shown(const json& value) { return dem::shown(value); }
 
   // Requires an object holding exactly `keys`.
   void expect_keys(const json& object, const std::string& where,

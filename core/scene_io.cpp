@@ -109,9 +109,15 @@ RveScene read_inclusions(JsonFields& f) {
   spec.min_gap = f.number_or("min_gap", spec.min_gap, 0.0, 1.0);
   if (f.has("offset")) {
     const nlohmann::json& o = f.member("offset");
-    if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() ||
-        !o[2].is_number()) {
-      throw InputError(f.path("offset") + " must be three numbers (fractions of the cell edges)");
+    const auto in_range = [](const nlohmann::json& v) {
+      return v.is_number() && v.get<double>() >= -1.0 && v.get<double>() <= 1.0;
+    };
+    if (!o.is_array() || o.size() != 3 || !in_range(o[0]) || !in_range(o[1]) || !in_range(o[2])) {
+      throw InputError(f.path("offset") +
+                       " must be three numbers in [-1, 1] (fractions of the cell edges), got " +
+                       (o.is_array() && o.size() == 3
+                            ? shown(o[0]) + ", " + shown(o[1]) + ", " + shown(o[2])
+                            : shown(o)));
     }
     spec.offset = Eigen::Vector3d(o[0].get<double>(), o[1].get<double>(), o[2].get<double>());
   }
@@ -122,12 +128,7 @@ RveScene read_inclusions(JsonFields& f) {
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& source, const std::string& base_dir) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json doc = parse_json_text(text, source);
   Scene scene;
   scene.source = source;
   JsonFields top(doc, source);
@@ -226,9 +227,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 }
 
 Scene load_scene(const std::string& path) {
-  const nlohmann::json doc = read_json_file(path);
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  return parse_scene(doc.dump(), path, dir.string());
+  return parse_scene(read_text_file(path), path,
+                     std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace dem

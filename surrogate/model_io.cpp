@@ -146,7 +146,10 @@ PolynomialModel parse_model(const json& doc, const Reader& in) {
   if (!doc.contains("version")) in.fail("version", "missing");
   if (!doc["version"].is_number_integer() ||
       doc["version"].get<long long>() != kModelFormatVersion) {
-    in.fail("version", "unsupported version " + doc["version"].dump() + " (this build reads " +
+    const json& version = doc["version"];  // a container is named, not dumped (deep nesting)
+    in.fail("version", "unsupported version " +
+                           (version.is_primitive() ? version.dump() : version.type_name()) +
+                           " (this build reads " +
                            std::to_string(kModelFormatVersion) + ")");
   }
   in.object(doc, "",
@@ -394,7 +397,7 @@ PolynomialModel model_from_json(const std::string& text, const std::string& sour
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e400
     in.fail("", std::string("not valid JSON: ") + e.what());
   }
   return parse_model(doc, in);

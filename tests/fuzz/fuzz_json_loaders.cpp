@@ -1,5 +1,7 @@
-// libFuzzer target: every JSON loader of dempc must refuse malformed input with its own error
-// type, never crash, hang or read out of bounds (run under AddressSanitizer and UBSan).
+// libFuzzer target: every JSON loader of dempc must refuse malformed input with its documented
+// error type, never crash, hang, read out of bounds or throw anything else (an escaping exception
+// aborts, which libFuzzer reports as a crash). Built with ASan + UBSan (DEM_FUZZ=ON).
+// SPDX-License-Identifier: MIT
 #include <unistd.h>
 
 #include <cstdint>
@@ -7,35 +9,50 @@
 #include <string>
 
 #include "calibrate/calibration_table_io.hpp"
+#include "calibrate/evaluation.hpp"
+#include "calibrate/phase_targets_io.hpp"
 #include "core/error.hpp"
 #include "core/packing_io.hpp"
 #include "core/scene.hpp"
+#include "core/sweep_file.hpp"
 #include "surrogate/model_io.hpp"
+
+namespace {
+
+// Runs one loader; only `Error` (the loader's documented type) may come out.
+template <typename Error, typename Load>
+void refuses_only_with(Load&& load) {
+  try {
+    load();
+  } catch (const Error&) {
+  }
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  try {
-    dem::parse_scene(text, "fuzz-scene", ".");
-  } catch (const dem::InputError&) {
-  }
-  try {
-    dem::calibrate::parse_calibration_table(text, "fuzz-table");
-  } catch (const dem::InputError&) {
-  }
-  try {
-    dem::surrogate::model_from_json(text, "fuzz-model");
-  } catch (const std::runtime_error&) {
-  } catch (const std::invalid_argument&) {
-  }
-  // The packing loader reads files: give it one.
+  using dem::InputError;
+  // Scene files (dempc run / homogenize); paths in them are only resolved, not opened.
+  refuses_only_with<InputError>([&] { dem::parse_scene(text, "fuzz-scene", "."); });
+  // Sweep files (dempc sweep).
+  refuses_only_with<InputError>([&] { dem::parse_sweep_file(text, "fuzz-sweep", "."); });
+  // Calibration tables (dempc calibrate --table, scene materials "calibration").
+  refuses_only_with<InputError>(
+      [&] { dem::calibrate::parse_calibration_table(text, "fuzz-table"); });
+  // Phase target files (dempc calibrate --phases).
+  refuses_only_with<InputError>([&] { dem::calibrate::parse_phase_targets(text, "fuzz-phases"); });
+  // Run-cache entries (the JSON stored per evaluation in the SQLite run cache).
+  refuses_only_with<InputError>([&] { dem::calibrate::evaluation_from_json(text); });
+  // Surrogate model files.
+  refuses_only_with<dem::surrogate::ModelFileError>(
+      [&] { dem::surrogate::model_from_json(text, "fuzz-model"); });
+  // Packing files: the loader reads a path, so give it one.
   static const std::string path = "/tmp/dempc-fuzz-packing-" + std::to_string(::getpid());
   if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
     std::fwrite(text.data(), 1, text.size(), f);
     std::fclose(f);
-    try {
-      dem::load_packing(path);
-    } catch (const dem::InputError&) {
-    }
+    refuses_only_with<InputError>([&] { dem::load_packing(path); });
   }
   return 0;
 }
