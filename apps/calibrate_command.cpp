@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "apps/evaluation_options.hpp"
+#include "apps/phase_report.hpp"
 #include "calibrate/calibration_run.hpp"
 #include "calibrate/calibration_table_io.hpp"
 #include "core/error.hpp"
@@ -17,36 +19,16 @@ namespace {
 struct CalibrateOptions {
   std::string name;
   double E = 0.0, nu = 0.0;
-  std::size_t particles = 20000;
-  std::uint64_t seed = 1;
-  std::string packing;
+  EvaluationChoice evaluation;
   double gap = 0.4;
   bool is_free_gap = false;
   double coordination = 0.0;
   double modulus_ratio = 1.0;
   bool is_gap_kept = false;
   std::string table;
-  std::string cache;
-  bool is_cache_off = false;
   std::string phases;
-  double solver_tolerance = 1.0e-5;
   std::string out;
 };
-
-void print_phase(const calibrate::PhaseCalibration& p, std::ostream& os) {
-  char line[512];
-  std::snprintf(line, sizeof line,
-                "%s: E* = %.5g GPa, K* = %.5g, lambda = %.3g, gap ratio %.4g of the mean radius "
-                "(%s), coordination %.3f\n"
-                "  achieved (lab-test means, verification run): E = %.5f GPa (rel. error %+.1e), "
-                "nu = %.6f (error %+.1e), G = %.5f GPa\n"
-                "  %d DEM evaluations (%d computed, %d from cache), %.2f s%s\n",
-                p.name.c_str(), p.material.E_star / 1e9, p.material.K_star,
-                p.material.radius_factor, p.gap_ratio, p.gap_mode.c_str(), p.coordination,
-                p.E / 1e9, p.E_error, p.nu, p.nu_error, p.G / 1e9, p.evaluations, p.computed,
-                p.cache_hits, p.wall_seconds, p.is_converged ? "" : "  ** NOT within tolerance **");
-  os << line;
-}
 
 void run(const CalibrateOptions& o, CLI::App* cmd) {
   const auto start = std::chrono::steady_clock::now();
@@ -73,19 +55,9 @@ void run(const CalibrateOptions& o, CLI::App* cmd) {
     base.coordination = o.coordination;
   }
 
-  auto progress = [](const std::string& line) { std::cerr << line << "\n"; };
-  calibrate::EvaluatorOptions eval_options;
-  eval_options.cache_path = o.is_cache_off
-                                ? std::string()
-                                : (o.cache.empty() ? calibrate::RunCache::default_path() : o.cache);
-  eval_options.solver_tolerance = o.solver_tolerance;
-  eval_options.progress = progress;
-  PackingSpec spec;
-  spec.particles = o.particles;
-  spec.seed = o.seed;
-  calibrate::Evaluator evaluator(o.packing.empty() ? calibrate::PackingSource::generated(spec)
-                                                   : calibrate::PackingSource::file(o.packing),
-                                 eval_options);
+  const calibrate::EvaluatorOptions eval_options = evaluator_options(o.evaluation);
+  const calibrate::Progress& progress = eval_options.progress;
+  calibrate::Evaluator evaluator(packing_source(o.evaluation), eval_options);
 
   const calibrate::CalibrationRun result =
       calibrate::calibrate_phases(phases, base, evaluator, o.table, progress);
@@ -170,14 +142,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--phases", o->phases,
                   "Phases file (dempc-phases JSON) instead of --name/--E/--nu")
       ->check(CLI::ExistingFile);
-  auto* particles = cmd->add_option("--particles", o->particles, "Spheres of the generated packing")
-                        ->capture_default_str();
-  auto* seed =
-      cmd->add_option("--seed", o->seed, "Seed of the generated packing")->capture_default_str();
-  cmd->add_option("--packing", o->packing, "Packing file to use instead of generating one")
-      ->check(CLI::ExistingFile)
-      ->excludes(particles)
-      ->excludes(seed);
+  add_evaluation_options(cmd, o->evaluation);
   auto* gap = cmd->add_option("--gap", o->gap, "Bonding gap / MEAN sphere radius [-]")
                   ->capture_default_str();
   auto* free_gap =
@@ -192,12 +157,6 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_flag("--keep-gap", o->is_gap_kept,
                 "Refuse a target out of reach at the given gap instead of moving the gap");
   cmd->add_option("--table", o->table, "Calibration table to add the phases to (JSON)");
-  auto* cache = cmd->add_option("--cache", o->cache,
-                                "Run cache file (default $XDG_CACHE_HOME/dempc/runs.sqlite)");
-  cmd->add_flag("--no-cache", o->is_cache_off, "Compute every evaluation, store nothing")
-      ->excludes(cache);
-  cmd->add_option("--solver-tolerance", o->solver_tolerance, "Static solver tolerance [-]")
-      ->capture_default_str();
   cmd->add_option("--out,-o", o->out, "Summary JSON file (default: stdout)");
   cmd->callback([o, cmd]() { run(*o, cmd); });
 }

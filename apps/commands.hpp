@@ -11,5 +11,8 @@ void add_pack_command(CLI::App& app);   ///< dempc pack --particles N --out FILE
 void add_homogenize_command(CLI::App& app);  ///< dempc homogenize SCENE.json (RVEs)
 void add_sweep_command(CLI::App& app);       ///< dempc sweep SWEEP.json
 void add_calibrate_command(CLI::App& app);  ///< dempc calibrate --name N --E E --nu NU
+void add_batch_command(CLI::App& app);      ///< dempc batch PHASES.json
+void add_surrogate_command(CLI::App& app);  ///< dempc surrogate build|show
+void add_table_command(CLI::App& app);      ///< dempc table list|show
 
 }  // namespace dem::app

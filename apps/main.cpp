@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   dem::app::add_homogenize_command(app);
   dem::app::add_sweep_command(app);
   dem::app::add_calibrate_command(app);
+  dem::app::add_batch_command(app);
+  dem::app::add_surrogate_command(app);
+  dem::app::add_table_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

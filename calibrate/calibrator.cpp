@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -22,6 +21,7 @@
 #include "calibrate/coordination_gap.hpp"
 #include "calibrate/fnv_hash.hpp"
 #include "calibrate/stiffness_ratio_search.hpp"
+#include "calibrate/text_format.hpp"
 #include "core/error.hpp"
 
 namespace dem::calibrate {
@@ -40,15 +40,6 @@ std::string utc_now() {
   return text;
 }
 
-std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string fmt(const char* format, ...) {
-  char text[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(text, sizeof text, format, args);
-  va_end(args);
-  return text;
-}
 
 // The evaluation budget of a phase ran out.
 struct BudgetExhausted {};
@@ -338,39 +329,9 @@ Evaluation free_search(Context& c, const GapSearch& start) {
   return current;
 }
 
-// The gap for a coordination number, cached (it needs the packing, which a fully cached
-// calibration otherwise never loads).
-double coordination_gap(Context& c) {
-  const CalibrationOptions& o = c.options;
-  auto compute = [&]() {
-    const CoordinationGap g =
-        gap_for_coordination(c.evaluator.packing(), o.coordination, o.gap_min, o.gap_max);
-    return exact(g.gap_ratio) + " " + exact(g.coordination);
-  };
-  std::string text;
-  RunCache* cache = c.evaluator.cache();
-  if (cache) {
-    const std::string key = "dempc-coordination-gap v1 dempc=" DEM_VERSION " packing=" +
-                            c.evaluator.packing_source().identity() +
-                            " Z=" + exact(o.coordination) + " gap_min=" + exact(o.gap_min) +
-                            " gap_max=" + exact(o.gap_max);
-    text =
-        cache->get_or_compute({key, "dempc-coordination-gaps"}, compute, [](const std::string& v) {
-          char* end = nullptr;
-          std::strtod(v.c_str(), &end);
-          return end && *end == ' ';
-        });
-  } else {
-    text = compute();
-  }
-  char* end = nullptr;
-  const double gap = std::strtod(text.c_str(), &end);
-  const double Z = std::strtod(end, nullptr);
-  c.note(fmt("coordination number %.4f at gap ratio %.6g (target %.4f)", Z, gap, o.coordination));
-  return gap;
-}
+}  // namespace
 
-void check(const CalibrationTarget& t, const CalibrationOptions& o) {
+void check_calibration(const CalibrationTarget& t, const CalibrationOptions& o) {
   auto fail = [&](const std::string& what) {
     throw InputError("phase " + (t.name.empty() ? std::string("(unnamed)") : t.name) + ": " + what);
   };
@@ -404,7 +365,50 @@ void check(const CalibrationTarget& t, const CalibrationOptions& o) {
   if (o.max_evaluations < 4) fail("max_evaluations must be >= 4");
 }
 
-}  // namespace
+PhaseCalibration phase_record(const CalibrationTarget& target, const CalibrationOptions& options,
+                              const Evaluator& evaluator) {
+  PhaseCalibration r;
+  r.name = target.name;
+  r.E_target = target.E;
+  r.nu_target = target.nu;
+  r.gap_requested = options.gap_ratio;
+  r.gap_mode = to_string(options.gap_mode);
+  r.coordination_target = options.gap_mode == GapMode::coordination ? options.coordination : 0.0;
+  r.modulus_ratio = options.gap_mode == GapMode::free ? options.modulus_ratio : 0.0;
+  r.K_min = options.K_min;
+  r.K_max = options.K_max;
+  r.gap_min = options.gap_min;
+  r.gap_max = options.gap_max;
+  r.nu_tolerance = options.nu_tolerance;
+  r.E_tolerance = options.E_tolerance;
+  r.interface_rule = options.interface_rule;
+  r.solver_tolerance = evaluator.options().solver_tolerance;
+  r.code_version = DEM_VERSION;
+  return r;
+}
+
+void record_verification(PhaseCalibration& r, const Evaluation& v, const Evaluator& evaluator) {
+  r.material = v.point.material;
+  r.gap_ratio = v.point.gap_ratio;
+  r.E = v.E;
+  r.nu = v.nu;
+  r.G = v.G;
+  r.E_error = (v.E - r.E_target) / r.E_target;
+  r.nu_error = v.nu - r.nu_target;
+  r.coordination = v.coordination;
+  r.C = v.C;
+  r.is_converged = std::abs(r.nu_error) <= r.nu_tolerance && std::abs(r.E_error) <= r.E_tolerance;
+  const PackingSource& source = evaluator.packing_source();
+  r.packing.spec = source.spec();
+  r.packing.origin = source.origin() == PackingOrigin::file     ? "file"
+                     : source.origin() == PackingOrigin::memory ? "memory"
+                                                                : "generated";
+  if (r.packing.origin != "generated") {
+    r.packing.file = source.path();
+    r.packing.content_hash = source.content_hash();
+  }
+  r.date = utc_now();
+}
 
 std::string to_string(GapMode mode) {
   switch (mode) {
@@ -420,32 +424,17 @@ std::string to_string(GapMode mode) {
 
 PhaseCalibration calibrate_phase(const CalibrationTarget& target, const CalibrationOptions& options,
                                  Evaluator& evaluator, const Progress& progress) {
-  check(target, options);
+  check_calibration(target, options);
   const auto start = std::chrono::steady_clock::now();
   const EvaluatorStats before = evaluator.stats();
   Context c{target, options, evaluator, progress, 0, 0.0, 0.0, {}};
   c.tol_nu = options.search_fraction * options.nu_tolerance;
   c.tol_E = options.search_fraction * options.E_tolerance;
-
-  PhaseCalibration r;
-  r.name = target.name;
-  r.E_target = target.E;
-  r.nu_target = target.nu;
-  r.gap_requested = options.gap_ratio;
-  r.gap_mode = to_string(options.gap_mode);
-  r.K_min = options.K_min;
-  r.K_max = options.K_max;
-  r.gap_min = options.gap_min;
-  r.gap_max = options.gap_max;
-  r.nu_tolerance = options.nu_tolerance;
-  r.E_tolerance = options.E_tolerance;
-  r.interface_rule = options.interface_rule;
-  r.solver_tolerance = evaluator.options().solver_tolerance;
+  PhaseCalibration r = phase_record(target, options, evaluator);
 
   std::optional<Evaluation> found;  // the normal run whose K* and gap are the answer
   try {
     if (options.gap_mode == GapMode::free) {
-      r.modulus_ratio = options.modulus_ratio;
       // Start on the nu curve of the given gap (moved first if the target is out of reach).
       GapSearch s =
           search_at_gap(c, std::clamp(options.gap_ratio, options.gap_min, options.gap_max));
@@ -474,8 +463,11 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
     } else {
       double gap = options.gap_ratio;
       if (options.gap_mode == GapMode::coordination) {
-        r.coordination_target = options.coordination;
-        gap = coordination_gap(c);
+        const CoordinationGap g = cached_gap_for_coordination(
+            evaluator, options.coordination, options.gap_min, options.gap_max);
+        c.note(fmt("coordination number %.4f at gap ratio %.6g (target %.4f)", g.coordination,
+                   g.gap_ratio, options.coordination));
+        gap = g.gap_ratio;
       }
       GapSearch s = search_at_gap(c, gap);
       if (!s.is_reachable) {
@@ -515,34 +507,12 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
   }
   if (!is_verified) throw NumericalError("phase " + target.name + ": no verification run");
 
-  r.material = {E_star, K_star, options.radius_factor};
-  r.gap_ratio = gap;
-  r.E = v.E;
-  r.nu = v.nu;
-  r.G = v.G;
-  r.E_error = (v.E - target.E) / target.E;
-  r.nu_error = v.nu - target.nu;
-  r.coordination = v.coordination;
-  r.C = v.C;
-  r.is_converged =
-      std::abs(r.nu_error) <= options.nu_tolerance && std::abs(r.E_error) <= options.E_tolerance;
-
-  const PackingSource& source = evaluator.packing_source();
-  r.packing.spec = source.spec();
-  r.packing.origin = source.origin() == PackingOrigin::file     ? "file"
-                     : source.origin() == PackingOrigin::memory ? "memory"
-                                                                : "generated";
-  if (r.packing.origin != "generated") {
-    r.packing.file = source.path();
-    r.packing.content_hash = source.content_hash();
-  }
+  record_verification(r, v, evaluator);
   const EvaluatorStats& after = evaluator.stats();
   r.evaluations = c.evaluations;
   r.computed = static_cast<int>(after.computed - before.computed);
   r.cache_hits = static_cast<int>(after.cache_hits - before.cache_hits);
   r.wall_seconds = seconds_since(start);
-  r.code_version = DEM_VERSION;
-  r.date = utc_now();
   c.note(
       fmt("%s: E* = %.6g GPa, K* = %.6g, gap %.4g, Z = %.4f; E = %.6g GPa, nu = %.6f, "
           "G = %.6g GPa; %d evaluations (%d computed), %.2f s",

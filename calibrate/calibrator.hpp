@@ -58,6 +58,20 @@ struct CalibrationOptions {
 /// surrogates) and E* is set in closed form at the end.
 constexpr double kTrialModulus = 1.0e9;
 
+/// Checks a target and the options it is calibrated with.
+/// @throws InputError naming the phase, the field, its value and the allowed range.
+void check_calibration(const CalibrationTarget& target, const CalibrationOptions& options);
+
+/// A table row for `target` holding what the options ask for (gap request and mode, ranges,
+/// tolerances) and the solver tolerance: everything a calibration records besides its results.
+PhaseCalibration phase_record(const CalibrationTarget& target, const CalibrationOptions& options,
+                              const Evaluator& evaluator);
+
+/// Records the verification run `v` (all six load cases) in `row`: its local parameters, what
+/// they achieve, is_converged against the row's tolerances, the packing's provenance and the
+/// date.
+void record_verification(PhaseCalibration& row, const Evaluation& v, const Evaluator& evaluator);
+
 /// Calibrates one phase on the evaluator's packing.
 ///
 /// Order: (1) the gap: given, from the coordination number (gap_for_coordination), or free;

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
+#include "calibrate/fnv_hash.hpp"
 #include "core/bond_network.hpp"
 #include "core/error.hpp"
 #include "core/neighbour_search.hpp"
@@ -98,6 +100,35 @@ CoordinationGap gap_for_coordination(const Packing& packing, double coordination
   out.gap_ratio = std::clamp(count < last ? 0.5 * (below + above) : gap_max, gap_min, gap_max);
   out.coordination = count == lo ? Z_lo : Z_hi;
   return out;
+}
+
+CoordinationGap cached_gap_for_coordination(Evaluator& evaluator, double coordination,
+                                            double gap_min, double gap_max) {
+  auto compute = [&]() {
+    const CoordinationGap g =
+        gap_for_coordination(evaluator.packing(), coordination, gap_min, gap_max);
+    return exact(g.gap_ratio) + " " + exact(g.coordination);
+  };
+  RunCache* cache = evaluator.cache();
+  std::string text;
+  if (cache) {
+    const std::string key = "dempc-coordination-gap v1 dempc=" DEM_VERSION " packing=" +
+                            evaluator.packing_source().identity() + " Z=" + exact(coordination) +
+                            " gap_min=" + exact(gap_min) + " gap_max=" + exact(gap_max);
+    text =
+        cache->get_or_compute({key, "dempc-coordination-gaps"}, compute, [](const std::string& v) {
+          char* end = nullptr;
+          std::strtod(v.c_str(), &end);
+          return end && *end == ' ';
+        });
+  } else {
+    text = compute();
+  }
+  char* end = nullptr;
+  CoordinationGap g;
+  g.gap_ratio = std::strtod(text.c_str(), &end);
+  g.coordination = std::strtod(end, nullptr);
+  return g;
 }
 
 }  // namespace dem::calibrate

@@ -1,6 +1,7 @@
 // The bonding gap that gives a packing's load-carrying network a target coordination number.
 // SPDX-License-Identifier: MIT
 #pragma once
+#include "calibrate/evaluator.hpp"
 #include "core/packing.hpp"
 
 namespace dem::calibrate {
@@ -24,5 +25,11 @@ double coordination_at(const Packing& packing, double gap_ratio);
 /// @throws InputError if `coordination` lies outside [Z(gap_min), Z(gap_max)] (with the range).
 CoordinationGap gap_for_coordination(const Packing& packing, double coordination, double gap_min,
                                      double gap_max);
+
+/// gap_for_coordination() on the evaluator's packing, stored in its run cache (the search needs
+/// the packing, which a fully cached calibration otherwise never loads).
+/// @throws InputError as gap_for_coordination().
+CoordinationGap cached_gap_for_coordination(Evaluator& evaluator, double coordination,
+                                            double gap_min, double gap_max);
 
 }  // namespace dem::calibrate

@@ -6,3 +6,11 @@ add_test(NAME apps_rve_outputs
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.cmake)
 set_tests_properties(apps_rve_outputs
                      PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
+
+# Batch inverse design, tables and surrogates through the program.
+add_test(NAME apps_batch
+         COMMAND ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc>
+                 -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_outputs
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_batch.cmake)
+set_tests_properties(apps_batch PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)

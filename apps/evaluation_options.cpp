@@ -1,0 +1,56 @@
+// The packing, cache and solver options of evaluation commands.
+// SPDX-License-Identifier: MIT
+#include "apps/evaluation_options.hpp"
+
+#include <filesystem>
+#include <iostream>
+
+namespace dem::app {
+
+void add_evaluation_options(CLI::App* cmd, EvaluationChoice& choice) {
+  auto* particles = cmd->add_option("--particles", choice.particles,
+                                    "Spheres of the generated packing")
+                        ->capture_default_str();
+  auto* seed =
+      cmd->add_option("--seed", choice.seed, "Seed of the generated packing")->capture_default_str();
+  cmd->add_option("--packing", choice.packing, "Packing file to use instead of generating one")
+      ->check(CLI::ExistingFile)
+      ->excludes(particles)
+      ->excludes(seed);
+  auto* cache = cmd->add_option("--cache", choice.cache,
+                                "Run cache file (default $XDG_CACHE_HOME/dempc/runs.sqlite)");
+  cmd->add_flag("--no-cache", choice.is_cache_off, "Compute every evaluation, store nothing")
+      ->excludes(cache);
+  cmd->add_option("--solver-tolerance", choice.solver_tolerance, "Static solver tolerance [-]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+}
+
+calibrate::PackingSource packing_source(const EvaluationChoice& choice) {
+  if (!choice.packing.empty()) return calibrate::PackingSource::file(choice.packing);
+  PackingSpec spec;
+  spec.particles = choice.particles;
+  spec.seed = choice.seed;
+  return calibrate::PackingSource::generated(spec);
+}
+
+calibrate::EvaluatorOptions evaluator_options(const EvaluationChoice& choice) {
+  calibrate::EvaluatorOptions options;
+  if (!choice.is_cache_off) {
+    options.cache_path =
+        choice.cache.empty() ? calibrate::RunCache::default_path() : choice.cache;
+  }
+  options.solver_tolerance = choice.solver_tolerance;
+  options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  return options;
+}
+
+std::string cache_folder(const EvaluationChoice& choice) {
+  if (choice.is_cache_off) return ".";
+  const std::string path =
+      choice.cache.empty() ? calibrate::RunCache::default_path() : choice.cache;
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return parent.empty() ? "." : parent.string();
+}
+
+}  // namespace dem::app

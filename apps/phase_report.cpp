@@ -1,0 +1,24 @@
+// Human-readable lines about calibrated phases.
+// SPDX-License-Identifier: MIT
+#include "apps/phase_report.hpp"
+
+#include <cstdio>
+
+namespace dem::app {
+
+void print_phase(const calibrate::PhaseCalibration& p, std::ostream& os) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s: E* = %.5g GPa, K* = %.5g, lambda = %.3g, gap ratio %.4g of the mean radius "
+                "(%s), coordination %.3f\n"
+                "  achieved (lab-test means, verification run): E = %.5f GPa (rel. error %+.1e), "
+                "nu = %.6f (error %+.1e), G = %.5f GPa\n"
+                "  %d DEM evaluations (%d computed, %d from cache), %.2f s%s\n",
+                p.name.c_str(), p.material.E_star / 1e9, p.material.K_star,
+                p.material.radius_factor, p.gap_ratio, p.gap_mode.c_str(), p.coordination,
+                p.E / 1e9, p.E_error, p.nu, p.nu_error, p.G / 1e9, p.evaluations, p.computed,
+                p.cache_hits, p.wall_seconds, p.is_converged ? "" : "  ** NOT within tolerance **");
+  os << line;
+}
+
+}  // namespace dem::app

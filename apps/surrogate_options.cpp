@@ -1,0 +1,76 @@
+// Surrogate design and file options, and the fit report.
+// SPDX-License-Identifier: MIT
+#include "apps/surrogate_options.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace dem::app {
+
+void add_surrogate_options(CLI::App* cmd, SurrogateChoice& choice) {
+  cmd->add_option("--samples", choice.design.samples,
+                  "DEM evaluations of the surrogate's design (box corners + Sobol' points)")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 4096));
+  cmd->add_option("--max-degree", choice.design.max_degree,
+                  "Highest polynomial degree cross-validation may choose")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 12));
+  cmd->add_option("--surrogate", choice.path,
+                  "Surrogate file (default: surrogates/<hash>.json next to the table or cache)");
+  cmd->add_flag("--rebuild-surrogate", choice.is_rebuild,
+                "Build the surrogate even if its file exists");
+  cmd->add_option("--jobs", choice.jobs, "Parallel DEM evaluations (default: one per thread)")
+      ->check(CLI::Range(1, 256));
+}
+
+std::string surrogate_path(const SurrogateChoice& choice, const std::string& folder,
+                           const calibrate::EvaluatorPool& pool) {
+  if (!choice.path.empty()) return choice.path;
+  const calibrate::Evaluator& e = pool.primary();
+  return calibrate::phase_surrogate_path(folder, e.packing_source().identity(),
+                                         e.options().solver_tolerance, choice.design);
+}
+
+int job_count(const SurrogateChoice& choice) {
+  if (choice.jobs > 0) return choice.jobs;
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+void print_surrogate_report(const calibrate::PhaseSurrogate& surrogate, std::ostream& os) {
+  const surrogate::PolynomialModel& m = surrogate.model();
+  const surrogate::FitReport& r = m.report();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "surrogate over K* in [%g, %g] (log), gap ratio in [%g, %g] (of the mean radius); "
+                "%zu samples, %d-fold CV\n",
+                surrogate.K_min(), surrogate.K_max(), surrogate.gap_min(), surrogate.gap_max(),
+                r.sample_count, r.folds);
+  os << line;
+  for (std::size_t k = 0; k < m.output_count(); ++k) {
+    const surrogate::OutputReport& o = r.outputs[k];
+    const std::string& name = m.output_names()[k];
+    // ln outputs: an absolute error of ln(E/E*) is the relative error of E/E*.
+    const bool is_log = name.rfind("ln_", 0) == 0;
+    if (is_log) {
+      std::snprintf(line, sizeof line,
+                    "  %-18s degree %d: CV RMS %.3f %%, CV max %.3f %% (relative error of %s)\n",
+                    name.c_str(), o.degree, 100.0 * o.cv_rms, 100.0 * o.cv_max_abs_error,
+                    name.substr(3).c_str());
+    } else {
+      std::snprintf(line, sizeof line, "  %-18s degree %d: CV RMS %.2e, CV max %.2e (absolute)\n",
+                    name.c_str(), o.degree, o.cv_rms, o.cv_max_abs_error);
+    }
+    os << line;
+  }
+}
+
+}  // namespace dem::app

@@ -1,0 +1,236 @@
+// Batch inverse design: surrogate inversion, DEM verification, secant refinement, fallback.
+// SPDX-License-Identifier: MIT
+#include "calibrate/batch_design.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+
+#include "calibrate/calibration_table_io.hpp"
+#include "calibrate/coordination_gap.hpp"
+#include "calibrate/text_format.hpp"
+#include "core/error.hpp"
+#include "surrogate/model_inversion.hpp"
+
+namespace dem::calibrate {
+namespace {
+
+
+// What every phase of a batch shares.
+struct Shared {
+  const BatchOptions& options;
+  const PhaseSurrogate& surrogate;
+  const surrogate::OutputRange nu_range;  // over the whole box
+  const double nu_margin;                 // 3 x the largest CV error of nu, + the tolerance
+  const Progress& progress;
+};
+
+surrogate::InversionResult invert_nu(const PhaseSurrogate& s, double nu, double gap) {
+  surrogate::InversionTarget target;
+  target.outputs = {0};
+  target.values = Eigen::VectorXd::Constant(1, nu);
+  target.fixed_inputs = {{1, gap}};
+  surrogate::InversionOptions options;
+  options.relative_tolerance = 1e-7;
+  return surrogate::invert(s.model(), target, options);
+}
+
+// Free gap: the (K*, gap) where nu and E*/E = modulus_ratio both hold.
+double free_gap(const PhaseSurrogate& s, double nu, double modulus_ratio) {
+  surrogate::InversionTarget target;
+  target.outputs = {0, 1};
+  target.values = Eigen::Vector2d(nu, -std::log(modulus_ratio));
+  const surrogate::InversionResult r = surrogate::invert(s.model(), target);
+  return r.inputs[1];  // the best compromise if not exact: the K* search at this gap fixes nu
+}
+
+BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator& evaluator) {
+  const auto start = std::chrono::steady_clock::now();
+  const EvaluatorStats before = evaluator.stats();
+  const PhaseSurrogate& s = shared.surrogate;
+  const CalibrationTarget& t = phase.target;
+  CalibrationOptions o = options_for(phase, shared.options.base);
+  o.K_min = s.K_min();
+  o.K_max = s.K_max();
+  o.gap_min = s.gap_min();
+  o.gap_max = s.gap_max();
+  o.radius_factor = s.radius_factor();
+  check_calibration(t, o);
+  auto note = [&](const std::string& line) {
+    if (shared.progress) shared.progress(t.name + ": " + line);
+  };
+
+  BatchPhase result;
+  result.name = t.name;
+  if (t.nu < shared.nu_range.min - shared.nu_margin ||
+      t.nu > shared.nu_range.max + shared.nu_margin) {
+    throw InputError(fmt("phase %s: target nu = %.5g is out of reach: K* in [%g, %g] and gap "
+                         "ratio in [%g, %g] (of the mean radius) give nu in [%.4f, %.4f] "
+                         "(surrogate estimate, within %.1e)",
+                         t.name.c_str(), t.nu, o.K_min, o.K_max, o.gap_min, o.gap_max,
+                         shared.nu_range.min, shared.nu_range.max, shared.nu_margin));
+  }
+
+  double gap = o.gap_ratio;
+  if (o.gap_mode == GapMode::coordination) {
+    gap = cached_gap_for_coordination(evaluator, o.coordination, o.gap_min, o.gap_max).gap_ratio;
+  } else if (o.gap_mode == GapMode::free) {
+    gap = free_gap(s, t.nu, o.modulus_ratio);
+  }
+  result.surrogate_gap_ratio = gap;
+  PhaseCalibration row = phase_record(t, o, evaluator);
+
+  // The calibrator at this gap: the way out when the surrogate's answer does not verify.
+  auto fall_back = [&](const std::string& why) {
+    note(why + "; calibrating with DEM at gap ratio " + fmt("%.4g", gap));
+    CalibrationOptions at_gap = o;
+    at_gap.gap_mode = GapMode::fixed;
+    at_gap.gap_ratio = gap;
+    PhaseCalibration c = calibrate_phase(t, at_gap, evaluator, shared.progress);
+    c.gap_mode = row.gap_mode;
+    c.coordination_target = row.coordination_target;
+    c.modulus_ratio = row.modulus_ratio;
+    result.method = "calibrator";
+    return c;
+  };
+
+  std::optional<PhaseCalibration> found;
+  if (!s.is_inside(o.K_min, gap)) {
+    found = fall_back(fmt("gap ratio %.4g lies outside the surrogate's [%g, %g]", gap,
+                          o.gap_min, o.gap_max));
+  } else {
+    const surrogate::InversionResult inverse = invert_nu(s, t.nu, gap);
+    row.reachable_nu_min = s.predict(o.K_min, gap).nu;
+    row.reachable_nu_max = s.predict(o.K_max, gap).nu;
+    if (!inverse.converged) {
+      found = fall_back(fmt("the surrogate puts nu = %.5g beyond [%.5f, %.5f] at this gap", t.nu,
+                            row.reachable_nu_min, row.reachable_nu_max));
+    } else {
+      double lnK = std::log(inverse.inputs[0]);
+      SurrogatePrediction prediction = s.predict(inverse.inputs[0], gap);
+      double E_star = t.E / prediction.E_ratio;
+      result.surrogate_K_star = inverse.inputs[0];
+      result.surrogate_E_star = E_star;
+      std::optional<Evaluation> previous;
+      for (int run = 1; run <= shared.options.max_dem_runs; ++run) {
+        EvaluationPoint p;
+        p.material = {E_star, std::exp(lnK), o.radius_factor};
+        p.gap_ratio = gap;
+        p.interface_rule = o.interface_rule;
+        p.cases = LoadCases::all;
+        const Evaluation v = evaluator.evaluate(p);
+        const double nu_miss = v.nu - t.nu, E_miss = (v.E - t.E) / t.E;
+        if (run == 1) result.surrogate_nu_miss = nu_miss;
+        note(fmt("DEM run %d: K* = %.6g, E* = %.6g GPa -> nu = %.6f (error %+.1e), E = %.6g GPa "
+                 "(error %+.1e)%s",
+                 run, p.material.K_star, E_star / 1e9, v.nu, nu_miss, v.E / 1e9, E_miss,
+                 v.is_cache_hit ? " [cache hit]" : ""));
+        if (std::abs(nu_miss) <= o.nu_tolerance && std::abs(E_miss) <= o.E_tolerance) {
+          record_verification(row, v, evaluator);
+          found = row;
+          result.method = run == 1 ? "surrogate" : "surrogate+secant";
+          break;
+        }
+        // Secant on ln K*: the DEM runs' slope once there are two, the surrogate's before.
+        double slope = prediction.dnu_dlnK;
+        if (previous && previous->point.material.K_star != p.material.K_star) {
+          slope = (v.nu - previous->nu) /
+                  (lnK - std::log(previous->point.material.K_star));
+        }
+        double lnK_next = lnK;
+        if (std::abs(nu_miss) > 0.25 * o.nu_tolerance && slope != 0.0) {
+          lnK_next = std::clamp(lnK - nu_miss / slope, std::log(o.K_min), std::log(o.K_max));
+        }
+        // E is proportional to E*; the change of K* moves E/E* as the surrogate says.
+        const SurrogatePrediction next = s.predict(std::exp(lnK_next), gap);
+        E_star *= (t.E / v.E) * next.E_ratio / prediction.E_ratio;
+        previous = v;
+        lnK = lnK_next;
+        prediction = next;
+      }
+      if (!found) {
+        found = fall_back(fmt("%d surrogate-guided DEM runs missed the tolerances",
+                              shared.options.max_dem_runs));
+      }
+    }
+  }
+  const EvaluatorStats& after = evaluator.stats();
+  found->evaluations = static_cast<int>(after.evaluations - before.evaluations);
+  found->computed = static_cast<int>(after.computed - before.computed);
+  found->cache_hits = static_cast<int>(after.cache_hits - before.cache_hits);
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  found->wall_seconds = result.seconds;
+  result.dem_runs = found->evaluations;
+  note(fmt("%s by %s: E* = %.6g GPa, K* = %.6g, gap %.4g; E = %.6g GPa, nu = %.6f; %d DEM "
+           "runs, %.2f s",
+           found->is_converged ? "designed" : "NOT within tolerance", result.method.c_str(),
+           found->material.E_star / 1e9, found->material.K_star, found->gap_ratio,
+           found->E / 1e9, found->nu, result.dem_runs, result.seconds));
+  result.calibration = std::move(found);
+  return result;
+}
+
+}  // namespace
+
+bool BatchRun::is_complete() const {
+  for (const BatchPhase& p : phases) {
+    if (!p.calibration || !p.calibration->is_converged) return false;
+  }
+  return true;
+}
+
+BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOptions& options,
+                       const PhaseSurrogate& surrogate, EvaluatorPool& pool,
+                       const std::string& table_path, const Progress& progress) {
+  if (options.max_dem_runs < 1) {
+    throw InputError("max_dem_runs must be >= 1, got " + std::to_string(options.max_dem_runs));
+  }
+  Evaluator& primary = pool.primary();
+  if (surrogate.packing_identity() != primary.packing_source().identity()) {
+    throw InputError("the surrogate was built on packing " + surrogate.packing_identity() +
+                     ", not on this batch's packing " + primary.packing_source().identity() +
+                     "; build one for this packing");
+  }
+  const auto& cv = surrogate.model().report().outputs[0];
+  const double cv_error = std::isfinite(cv.cv_max_abs_error) ? cv.cv_max_abs_error : 0.0;
+  // Phases report from several threads: one line at a time.
+  std::mutex lock;
+  const Progress locked = [&](const std::string& line) {
+    if (!progress) return;
+    std::lock_guard<std::mutex> guard(lock);
+    progress(line);
+  };
+  const Shared shared{options, surrogate, surrogate::reachable_range(surrogate.model(), 0),
+                      3.0 * cv_error + options.base.nu_tolerance, locked};
+
+  BatchRun run;
+  run.phases.resize(phases.size());
+  pool.for_each(phases.size(), [&](Evaluator& evaluator, std::size_t i) {
+    const std::string& name = phases[i].target.name;
+    try {
+      run.phases[i] = design_one(phases[i], shared, evaluator);
+    } catch (const InputError& e) {
+      run.phases[i].name = name;
+      run.phases[i].error = e.what();
+    } catch (const NumericalError& e) {
+      run.phases[i].name = name;
+      run.phases[i].error = e.what();
+    }
+    if (!run.phases[i].error.empty()) locked(name + ": FAILED: " + run.phases[i].error);
+  });
+
+  std::vector<PhaseCalibration> to_write;
+  for (const BatchPhase& p : run.phases) {
+    if (p.calibration && p.calibration->is_converged) to_write.push_back(*p.calibration);
+  }
+  if (!table_path.empty() && !to_write.empty()) {
+    merge_into_table_file(table_path, to_write);
+    run.is_table_written = true;
+  }
+  return run;
+}
+
+}  // namespace dem::calibrate

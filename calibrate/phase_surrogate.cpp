@@ -1,0 +1,277 @@
+// Building, checking, saving and loading the surrogate of one packing.
+// SPDX-License-Identifier: MIT
+#include "calibrate/phase_surrogate.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "calibrate/calibrator.hpp"
+#include "calibrate/fnv_hash.hpp"
+#include "core/error.hpp"
+#include "surrogate/cross_validation.hpp"
+#include "surrogate/model_io.hpp"
+#include "surrogate/space_filling.hpp"
+
+namespace dem::calibrate {
+namespace {
+
+constexpr const char* kKind = "dempc-phase-surrogate";
+
+const std::vector<std::string>& output_names() {
+  static const std::vector<std::string> names{surrogate_output::kNu, surrogate_output::kLogE,
+                                              surrogate_output::kLogG,
+                                              surrogate_output::kCoordination};
+  return names;
+}
+
+void check(const SurrogateDesign& d) {
+  auto positive_range = [](double lo, double hi) {
+    return lo > 0.0 && hi > lo && std::isfinite(hi);
+  };
+  if (!positive_range(d.K_min, d.K_max)) {
+    throw InputError("surrogate design: K* range [" + std::to_string(d.K_min) + ", " +
+                     std::to_string(d.K_max) + "] must satisfy 0 < K_min < K_max");
+  }
+  if (!positive_range(d.gap_min, d.gap_max)) {
+    throw InputError("surrogate design: gap range [" + std::to_string(d.gap_min) + ", " +
+                     std::to_string(d.gap_max) + "] must satisfy 0 < gap_min < gap_max");
+  }
+  if (!(d.radius_factor > 0.0 && d.radius_factor <= 1.0)) {
+    throw InputError("surrogate design: radius_factor must be in (0, 1], got " +
+                     std::to_string(d.radius_factor));
+  }
+  if (d.samples < 16) {
+    throw InputError("surrogate design: samples must be >= 16, got " + std::to_string(d.samples));
+  }
+  if (d.max_degree < 1 || d.max_degree > 12) {
+    throw InputError("surrogate design: max_degree must be in [1, 12], got " +
+                     std::to_string(d.max_degree));
+  }
+  if (d.folds < 2 || static_cast<std::size_t>(d.folds) > d.samples) {
+    throw InputError("surrogate design: folds must be in [2, samples], got " +
+                     std::to_string(d.folds));
+  }
+}
+
+// The design in (K*, gap): the box corners, then Sobol' points mapped with ln K* uniform.
+Eigen::MatrixXd design_points(const SurrogateDesign& d) {
+  const Eigen::MatrixXd u = surrogate::sobol_points(d.samples - 3, 2);
+  Eigen::MatrixXd unit(d.samples, 2);
+  unit.topRows(d.samples - 3) = u;
+  unit.bottomRows(3) << 1.0, 0.0, 0.0, 1.0, 1.0, 1.0;
+  Eigen::MatrixXd x(d.samples, 2);
+  const double t0 = std::log(d.K_min), t1 = std::log(d.K_max);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    // Clamped so rounding of exp(ln K_max) cannot leave the box.
+    x(i, 0) = std::clamp(std::exp(t0 + unit(i, 0) * (t1 - t0)), d.K_min, d.K_max);
+    x(i, 1) = d.gap_min + unit(i, 1) * (d.gap_max - d.gap_min);
+  }
+  return x;
+}
+
+const std::string& metadata(const surrogate::PolynomialModel& model, const std::string& key) {
+  const auto& m = model.metadata();
+  const auto it = m.find(key);
+  if (it == m.end()) throw InputError("not a phase surrogate: metadata." + key + " is missing");
+  return it->second;
+}
+
+double metadata_number(const surrogate::PolynomialModel& model, const std::string& key) {
+  const std::string& text = metadata(model, key);
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || !(value > 0.0)) {
+    throw InputError("phase surrogate: metadata." + key + " must be a number > 0, got '" + text +
+                     "'");
+  }
+  return value;
+}
+
+std::string decimal(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+}  // namespace
+
+PhaseSurrogate::PhaseSurrogate(surrogate::PolynomialModel model) : model_(std::move(model)) {
+  if (metadata(model_, "kind") != kKind) {
+    throw InputError("not a phase surrogate: metadata.kind is '" + metadata(model_, "kind") +
+                     "', expected '" + kKind + "'");
+  }
+  const surrogate::InputSpace& in = model_.inputs();
+  if (in.size() != 2 || in[0].name != surrogate_input::kK || in[1].name != surrogate_input::kGap ||
+      in[0].transform != surrogate::Transform::kLog) {
+    throw InputError(std::string("phase surrogate: inputs must be [") + surrogate_input::kK +
+                     " (log), " + surrogate_input::kGap + "]");
+  }
+  if (model_.output_names() != output_names()) {
+    throw InputError("phase surrogate: outputs must be nu, ln_E_over_E_star, ln_G_over_E_star, "
+                     "coordination");
+  }
+  packing_identity_ = metadata(model_, "packing");
+  solver_tolerance_ = metadata_number(model_, "solver_tolerance");
+  radius_factor_ = metadata_number(model_, "radius_factor");
+}
+
+double PhaseSurrogate::K_min() const { return model_.inputs()[0].lower; }
+double PhaseSurrogate::K_max() const { return model_.inputs()[0].upper; }
+double PhaseSurrogate::gap_min() const { return model_.inputs()[1].lower; }
+double PhaseSurrogate::gap_max() const { return model_.inputs()[1].upper; }
+
+bool PhaseSurrogate::is_inside(double K_star, double gap_ratio) const {
+  return model_.is_inside(Eigen::Vector2d(K_star, gap_ratio));
+}
+
+SurrogatePrediction PhaseSurrogate::predict(double K_star, double gap_ratio) const {
+  Eigen::VectorXd y;
+  Eigen::MatrixXd J;
+  model_.evaluate(Eigen::Vector2d(K_star, gap_ratio), &y, &J);
+  SurrogatePrediction p;
+  p.nu = y[0];
+  p.E_ratio = std::exp(y[1]);
+  p.G_ratio = std::exp(y[2]);
+  p.coordination = y[3];
+  p.dnu_dlnK = J(0, 0) * K_star;  // d/d ln K = K d/dK
+  p.dlnE_dlnK = J(1, 0) * K_star;
+  return p;
+}
+
+PhaseSurrogate build_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign& design,
+                                     const Progress& progress) {
+  check(design);
+  const auto start = std::chrono::steady_clock::now();
+  const Eigen::MatrixXd x = design_points(design);
+  Eigen::MatrixXd y(x.rows(), 4);
+  std::atomic<std::size_t> done{0};
+  std::mutex progress_lock;
+  pool.for_each(static_cast<std::size_t>(x.rows()), [&](Evaluator& evaluator, std::size_t i) {
+    EvaluationPoint p;
+    p.material = {kTrialModulus, x(i, 0), design.radius_factor};
+    p.gap_ratio = x(i, 1);
+    p.cases = LoadCases::all;
+    const Evaluation e = evaluator.evaluate(p);
+    y(i, 0) = e.nu;
+    y(i, 1) = std::log(e.E / kTrialModulus);
+    y(i, 2) = std::log(e.G / kTrialModulus);
+    y(i, 3) = e.coordination;
+    const std::size_t n = ++done;
+    if (progress && (n % 16 == 0 || n == static_cast<std::size_t>(x.rows()))) {
+      std::lock_guard<std::mutex> guard(progress_lock);
+      progress("surrogate: " + std::to_string(n) + "/" + std::to_string(x.rows()) +
+               " DEM evaluations");
+    }
+  });
+
+  const surrogate::InputSpace inputs({{surrogate_input::kK, surrogate::Transform::kLog,
+                                       design.K_min, design.K_max},
+                                      {surrogate_input::kGap, surrogate::Transform::kIdentity,
+                                       design.gap_min, design.gap_max}});
+  surrogate::CrossValidationOptions cv;
+  cv.method = surrogate::CrossValidationMethod::kKFold;
+  cv.folds = design.folds;
+  cv.max_degree = design.max_degree;
+  surrogate::PolynomialModel model =
+      surrogate::fit_with_cross_validation(inputs, output_names(), x, y, cv);
+  Evaluator& evaluator = pool.primary();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  model.set_metadata({
+      {"kind", kKind},
+      {"packing", evaluator.packing_source().identity()},
+      {"solver_tolerance", decimal(evaluator.options().solver_tolerance)},
+      {"radius_factor", decimal(design.radius_factor)},
+      {"interface_rule", "matrix (one phase)"},
+      {"design", "4 box corners + Sobol' (Joe-Kuo) points, uniform in ln K* and gap_ratio"},
+      {"samples", std::to_string(design.samples)},
+      {"E_star", decimal(kTrialModulus) + " Pa (E/E*, G/E*, nu and Z do not depend on it)"},
+      {"definitions",
+       "lab-test means of the static stiffness: E = mean of the three uniaxial E_i, nu = mean "
+       "of the six uniaxial -eps_j/eps_i, G = mean of C44 C55 C66; Z = 2 loaded bonds / loaded "
+       "spheres; gap_ratio of the MEAN radius"},
+      {"build_seconds", decimal(seconds)},
+      {"dempc_version", DEM_VERSION},
+      {"core_fingerprint", core_fingerprint()},
+  });
+  if (progress) {
+    const surrogate::FitReport& r = model.report();
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "surrogate: fitted in %.1f s; %d-fold CV RMS: nu %.1e (degree %d), E/E* %.2f %% "
+                  "(degree %d)",
+                  seconds, design.folds, r.outputs[0].cv_rms, r.outputs[0].degree,
+                  100.0 * r.outputs[1].cv_rms, r.outputs[1].degree);
+    progress(line);
+  }
+  return PhaseSurrogate(std::move(model));
+}
+
+std::string phase_surrogate_path(const std::string& folder, const std::string& packing_identity,
+                                 double solver_tolerance, const SurrogateDesign& d) {
+  const std::string key = std::string(kKind) + " v1 packing=" + packing_identity +
+                          " tolerance=" + exact(solver_tolerance) + " K=" + exact(d.K_min) + "," +
+                          exact(d.K_max) + " gap=" + exact(d.gap_min) + "," + exact(d.gap_max) +
+                          " lambda=" + exact(d.radius_factor) +
+                          " samples=" + std::to_string(d.samples) +
+                          " degree=" + std::to_string(d.max_degree) +
+                          " folds=" + std::to_string(d.folds);
+  return (std::filesystem::path(folder) / "surrogates" / (fnv1a64_hex(key) + ".json")).string();
+}
+
+void save_phase_surrogate(const PhaseSurrogate& surrogate, const std::string& path) {
+  try {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    surrogate::save_model(surrogate.model(), path);
+  } catch (const std::exception& e) {
+    throw InputError("cannot write the surrogate " + path + ": " + e.what());
+  }
+}
+
+PhaseSurrogate load_phase_surrogate(const std::string& path) {
+  try {
+    return PhaseSurrogate(surrogate::load_model(path));
+  } catch (const surrogate::ModelFileError& e) {
+    throw InputError(e.what());
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+PhaseSurrogate obtain_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign& design,
+                                      const std::string& path, bool is_rebuild,
+                                      const Progress& progress, bool* is_built) {
+  if (is_built) *is_built = false;
+  Evaluator& evaluator = pool.primary();
+  if (!is_rebuild && std::filesystem::exists(path)) {
+    PhaseSurrogate s = load_phase_surrogate(path);
+    const bool is_same = s.packing_identity() == evaluator.packing_source().identity() &&
+                         s.solver_tolerance() == evaluator.options().solver_tolerance &&
+                         s.radius_factor() == design.radius_factor;
+    if (is_same) {
+      if (progress) progress("surrogate: " + path);
+      return s;
+    }
+    if (progress) {
+      progress("surrogate " + path + " was trained on another packing, tolerance or lambda: "
+               "rebuilding it");
+    }
+  }
+  if (progress) {
+    progress("surrogate: building from " + std::to_string(design.samples) +
+             " DEM evaluations (cached ones are read back)");
+  }
+  PhaseSurrogate s = build_phase_surrogate(pool, design, progress);
+  save_phase_surrogate(s, path);
+  if (is_built) *is_built = true;
+  return s;
+}
+
+}  // namespace dem::calibrate

@@ -1,0 +1,68 @@
+# `dempc batch` with one unreachable phase: the others are designed and tabled, the exit status
+# says one failed; `dempc table list|show` and `dempc surrogate show` read what it wrote.
+# Arguments: -DDEMPC=<binary> -DDATA=<folder> -DOUT=<scratch folder>.
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+
+function(run expected_rc)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL expected_rc)
+    message(FATAL_ERROR "exit ${rc}, expected ${expected_rc}: ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_output "${out}" PARENT_SCOPE)
+  set(last_error "${err}" PARENT_SCOPE)
+endfunction()
+
+function(require_text text what)
+  string(FIND "${text}" "${what}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "expected '${what}' in:\n${text}")
+  endif()
+endfunction()
+
+set(small --particles 1500 --no-cache --samples 48 --max-degree 6)
+run(2 ${DEMPC} batch ${DATA}/batch_phases.json ${small} --table ${OUT}/table.json
+    --surrogate ${OUT}/surrogate.json --out ${OUT}/summary.json)
+require_text("${last_error}" "1 of 3 phases could not be designed")
+file(READ ${OUT}/summary.json summary)
+string(JSON designed LENGTH "${summary}" phases)
+string(JSON failed_name GET "${summary}" failed 0 name)
+string(JSON failed_error GET "${summary}" failed 0 error)
+if(NOT designed EQUAL 2 OR NOT failed_name STREQUAL "rubbery")
+  message(FATAL_ERROR "expected 2 designed phases and 'rubbery' failed:\n${summary}")
+endif()
+require_text("${failed_error}" "out of reach")
+foreach(i 0 1)
+  string(JSON nu_error GET "${summary}" phases ${i} calibration achieved nu_error)
+  string(JSON E_error GET "${summary}" phases ${i} calibration achieved E_error)
+  if(nu_error GREATER 1e-4 OR nu_error LESS -1e-4 OR E_error GREATER 1e-4 OR E_error LESS -1e-4)
+    message(FATAL_ERROR "phase ${i} misses 1e-4: nu error ${nu_error}, E error ${E_error}")
+  endif()
+endforeach()
+
+run(0 ${DEMPC} table list ${OUT})
+require_text("${last_output}" "table.json: 2 phases")
+require_text("${last_output}" "surrogate.json: not a calibration table")
+run(0 ${DEMPC} table show ${OUT}/table.json alumina)
+require_text("${last_output}" "alumina: E* =")
+run(0 ${DEMPC} table show ${OUT}/table.json --json)
+string(JSON shown LENGTH "${last_output}")
+if(NOT shown EQUAL 2)
+  message(FATAL_ERROR "table show --json printed ${shown} phases, expected 2")
+endif()
+run(2 ${DEMPC} table show ${OUT}/table.json rubbery)
+require_text("${last_error}" "glass")  # the message lists the phases the table holds
+
+run(0 ${DEMPC} surrogate show ${OUT}/surrogate.json --K 5 --gap 0.4)
+require_text("${last_output}" "nu =")
+run(2 ${DEMPC} surrogate show ${OUT}/surrogate.json --K 500 --gap 0.4)
+require_text("${last_error}" "outside the training domain")
+
+# A second batch reads the surrogate instead of building it.
+run(2 ${DEMPC} batch ${DATA}/batch_phases.json ${small} --surrogate ${OUT}/surrogate.json
+    --out ${OUT}/again.json)
+file(READ ${OUT}/again.json again)
+string(JSON built GET "${again}" surrogate built_now)
+if(built)
+  message(FATAL_ERROR "the second batch rebuilt the surrogate")
+endif()

@@ -1,0 +1,103 @@
+// Batch inverse design: every reachable phase verified by DEM within 1e-4, the unreachable one
+// reported with its range, results independent of the number of jobs.
+// SPDX-License-Identifier: MIT
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "calibrate/batch_design.hpp"
+#include "calibrate/calibration_table_io.hpp"
+#include "calibrate_fixtures.hpp"
+#include "core/homogenisation.hpp"
+
+using namespace dem::calibrate;
+using dem::calibrate::testing::ScratchFolder;
+using dem::calibrate::testing::test_packing;
+
+namespace {
+
+const PhaseSurrogate& batch_surrogate() {
+  static const PhaseSurrogate s = [] {
+    SurrogateDesign d;
+    d.samples = 64;
+    d.max_degree = 6;
+    EvaluatorPool pool(PackingSource::memory(test_packing()), EvaluatorOptions{}, 2);
+    return build_phase_surrogate(pool, d);
+  }();
+  return s;
+}
+
+PhaseTarget phase(const std::string& name, double E, double nu) {
+  PhaseTarget p;
+  p.target = {name, E, nu};
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("A batch designs every reachable phase and reports the unreachable one",
+          "[calibrate][batch]") {
+  std::vector<PhaseTarget> phases{phase("glass", 78e9, 0.206), phase("alumina", 340e9, 0.24),
+                                  phase("rubbery", 1e9, 0.45), phase("soft", 50e9, 0.12)};
+  phases[3].gap_ratio = 0.6;
+  ScratchFolder folder;
+  const std::string table = folder.file("batch.json");
+  EvaluatorPool pool(PackingSource::memory(test_packing()), EvaluatorOptions{}, 2);
+  const BatchRun run = design_phases(phases, BatchOptions{}, batch_surrogate(), pool, table);
+  REQUIRE(run.phases.size() == 4);
+  CHECK_FALSE(run.is_complete());
+  CHECK(run.is_table_written);
+
+  const BatchPhase& bad = run.phases[2];
+  CHECK(bad.name == "rubbery");
+  CHECK_FALSE(bad.calibration);
+  CHECK_THAT(bad.error, Catch::Contains("out of reach") && Catch::Contains("nu in ["));
+
+  for (std::size_t i : {0u, 1u, 3u}) {
+    const BatchPhase& p = run.phases[i];
+    REQUIRE(p.calibration);
+    const PhaseCalibration& c = *p.calibration;
+    INFO(p.name << " by " << p.method << " in " << p.dem_runs << " DEM runs");
+    CHECK(c.is_converged);
+    CHECK(p.dem_runs <= 4);
+    // Independent DEM check of the recorded parameters.
+    dem::Sample sample;
+    sample.packing = test_packing();
+    sample.phase.assign(sample.packing.x.size(), 0);
+    sample.materials = {c.material};
+    sample.bonding.gap_ratio = c.gap_ratio;
+    const dem::Homogenisation h = dem::homogenise(sample, dem::StaticSolverOptions{});
+    CHECK(std::abs(h.isotropic.nu - phases[i].target.nu) <= 1e-4);
+    CHECK(std::abs(h.isotropic.E - phases[i].target.E) <= 1e-4 * phases[i].target.E);
+  }
+  CHECK(run.phases[3].calibration->gap_ratio == 0.6);
+
+  // The table holds the three designed phases and not the failed one.
+  const CalibrationTable saved = load_calibration_table(table);
+  CHECK(saved.phases.size() == 3);
+  CHECK_FALSE(has_phase(saved, "rubbery"));
+}
+
+TEST_CASE("Batch results do not depend on the number of jobs", "[calibrate][batch]") {
+  const std::vector<PhaseTarget> phases{phase("a", 100e9, 0.15), phase("b", 200e9, 0.22),
+                                        phase("c", 300e9, 0.25)};
+  EvaluatorPool one(PackingSource::memory(test_packing()), EvaluatorOptions{}, 1);
+  EvaluatorPool two(PackingSource::memory(test_packing()), EvaluatorOptions{}, 2);
+  const BatchRun a = design_phases(phases, BatchOptions{}, batch_surrogate(), one, "");
+  const BatchRun b = design_phases(phases, BatchOptions{}, batch_surrogate(), two, "");
+  REQUIRE(a.is_complete());
+  REQUIRE(b.is_complete());
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    CHECK(a.phases[i].calibration->material.K_star == b.phases[i].calibration->material.K_star);
+    CHECK(a.phases[i].calibration->material.E_star == b.phases[i].calibration->material.E_star);
+    CHECK(a.phases[i].calibration->C == b.phases[i].calibration->C);
+  }
+}
+
+TEST_CASE("A batch refuses a surrogate of another packing", "[calibrate][batch]") {
+  dem::PackingSpec spec;
+  spec.particles = 300;
+  EvaluatorPool pool(PackingSource::generated(spec), EvaluatorOptions{}, 1);
+  CHECK_THROWS_WITH(design_phases({phase("glass", 78e9, 0.206)}, BatchOptions{},
+                                  batch_surrogate(), pool, ""),
+                    Catch::Contains("another packing") || Catch::Contains("not on this"));
+}
