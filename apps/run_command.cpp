@@ -7,6 +7,7 @@
 #include "apps/commands.hpp"
 #include "apps/explicit_report.hpp"
 #include "apps/report.hpp"
+#include "apps/rve_report.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/scene.hpp"
 
@@ -44,7 +45,8 @@ void print_summary(const Homogenisation& h, std::ostream& os) {
 
 void run(const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const Scene scene = load_scene(options.scene);
+  Scene scene = load_scene(options.scene);
+  resolve_calibrated_materials(scene);
   Packing packing = scene_packing(scene);
   const double seconds_packing =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -47,7 +47,7 @@ void resolve_calibrated_materials(Scene& scene) {
     scene.materials[name] = phase.material;
     scene.moduli[name] = from_bulk_shear(phase.E_target / (3.0 * (1.0 - 2.0 * phase.nu_target)),
                                          phase.E_target / (2.0 * (1.0 + phase.nu_target)));
-    std::cout << "material " << name << ": phase \"" << ref.phase << "\" of " << ref.file << " (E* "
+    std::cerr << "material " << name << ": phase \"" << ref.phase << "\" of " << ref.file << " (E* "
               << phase.material.E_star / 1e9 << " GPa, K* " << phase.material.K_star
               << ", targets E " << phase.E_target / 1e9 << " GPa, nu " << phase.nu_target << ")\n";
 #else

@@ -53,6 +53,18 @@ endif()
 run(2 ${DEMPC} table show ${OUT}/table.json rubbery)
 require_text("${last_error}" "glass")  # the message lists the phases the table holds
 
+# `dempc run` takes a phase from the table by name and reproduces its targets.
+file(WRITE ${OUT}/scene.json "{ \"format\": \"dempc-scene\", \"version\": 1, \"units\": \"SI\",
+  \"packing\": { \"particles\": 1500, \"seed\": 1 }, \"bonding\": { \"gap_ratio\": 0.4 },
+  \"materials\": { \"glass\": { \"calibration\": \"table.json\" } }, \"matrix\": \"glass\" }")
+run(0 ${DEMPC} run ${OUT}/scene.json -o ${OUT}/run.json)
+file(READ ${OUT}/run.json report)
+string(JSON nu GET "${report}" isotropic nu)
+string(JSON E GET "${report}" isotropic E)
+if(nu LESS 0.2059 OR nu GREATER 0.2061 OR E LESS 77.992e9 OR E GREATER 78.008e9)
+  message(FATAL_ERROR "dempc run of the tabled glass gives E ${E} Pa, nu ${nu}")
+endif()
+
 run(0 ${DEMPC} surrogate show ${OUT}/surrogate.json --K 5 --gap 0.4)
 require_text("${last_output}" "nu =")
 run(2 ${DEMPC} surrogate show ${OUT}/surrogate.json --K 500 --gap 0.4)
