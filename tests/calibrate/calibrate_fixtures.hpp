@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/homogenisation.hpp"
 #include "core/packing_generator.hpp"
 
 namespace dem::calibrate::testing {
@@ -22,6 +23,17 @@ inline const Packing& test_packing() {
     return generate_packing(spec);
   }();
   return packing;
+}
+
+/// An independent check of calibrated parameters: the test packing with one bond material,
+/// straight through dem::homogenise with all six load cases.
+inline Homogenisation homogenise_test_packing(const BondMaterial& material, double gap_ratio) {
+  Sample sample;
+  sample.packing = test_packing();
+  sample.phase.assign(sample.packing.x.size(), 0);
+  sample.materials = {material};
+  sample.bonding.gap_ratio = gap_ratio;
+  return homogenise(sample, StaticSolverOptions{});
 }
 
 /// A fresh, empty folder under the system temp dir, removed when the object goes.

@@ -11,6 +11,7 @@
 
 using namespace dem::calibrate;
 using dem::calibrate::testing::ScratchFolder;
+using dem::calibrate::testing::homogenise_test_packing;
 using dem::calibrate::testing::test_packing;
 
 namespace {
@@ -60,12 +61,7 @@ TEST_CASE("A batch designs every reachable phase and reports the unreachable one
     CHECK(c.is_converged);
     CHECK(p.dem_runs <= 4);
     // Independent DEM check of the recorded parameters.
-    dem::Sample sample;
-    sample.packing = test_packing();
-    sample.phase.assign(sample.packing.x.size(), 0);
-    sample.materials = {c.material};
-    sample.bonding.gap_ratio = c.gap_ratio;
-    const dem::Homogenisation h = dem::homogenise(sample, dem::StaticSolverOptions{});
+    const dem::Homogenisation h = homogenise_test_packing(c.material, c.gap_ratio);
     CHECK(std::abs(h.isotropic.nu - phases[i].target.nu) <= 1e-4);
     CHECK(std::abs(h.isotropic.E - phases[i].target.E) <= 1e-4 * phases[i].target.E);
   }

@@ -19,6 +19,7 @@ using namespace dem::calibrate;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 using dem::calibrate::testing::ScratchFolder;
+using dem::calibrate::testing::homogenise_test_packing;
 using dem::calibrate::testing::test_packing;
 
 namespace {
@@ -51,12 +52,7 @@ TEST_CASE("Calibration reaches glass's E and nu on a small cell, checked by an i
   CHECK(p.reachable_nu_max > 0.206);
 
   // Independent check straight through dem::homogenise, all six load cases.
-  dem::Sample sample;
-  sample.packing = test_packing();
-  sample.phase.assign(sample.packing.x.size(), 0);
-  sample.materials = {p.material};
-  sample.bonding.gap_ratio = p.gap_ratio;
-  const dem::Homogenisation h = dem::homogenise(sample, dem::StaticSolverOptions{});
+  const dem::Homogenisation h = homogenise_test_packing(p.material, p.gap_ratio);
   CHECK(std::abs(h.isotropic.nu - 0.206) <= 1e-4);
   CHECK(std::abs(h.isotropic.E - 78e9) <= 1e-4 * 78e9);
   CHECK_THAT(h.coordination, WithinRel(p.coordination, 1e-12));
