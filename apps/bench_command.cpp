@@ -6,8 +6,10 @@
 #include <fstream>
 #include <iostream>
 
+#include "apps/bench_error.hpp"
 #include "apps/bench_explicit.hpp"
 #include "apps/commands.hpp"
+#include "apps/error_study.hpp"
 #include "apps/report.hpp"
 #include "core/homogenisation.hpp"
 #include "core/json_fields.hpp"
@@ -33,6 +35,12 @@ struct BenchOptions {
   std::vector<std::size_t> explicit_sizes{5000, 20000};
   std::string out = "bench.json";
   std::string csv = "bench.csv";
+  // Run time against error (bench_error.hpp) and recommendations (error_study.hpp).
+  bool error = false;           ///< run the error bench instead of the timing rows
+  ErrorBenchOptions error_options;
+  std::string plot;             ///< SVG of the error bench
+  std::string target_error;     ///< e.g. "0.5%": print the cheapest setting reaching it
+  std::string error_bench;      ///< saved error bench to recommend from (without --error)
 };
 
 double median(std::vector<double> v) {
@@ -149,6 +157,70 @@ void write_csv(const nlohmann::json& rows, const std::string& path) {
   write_file_atomically(path, text);
 }
 
+// This process's command line (/proc/self/cmdline), the program as "dempc", for the record.
+std::string command_line() {
+  std::ifstream f("/proc/self/cmdline", std::ios::binary);
+  std::string text, arg;
+  bool first = true;
+  while (std::getline(f, arg, '\0')) {
+    text += first ? std::string("dempc") : " " + arg;
+    first = false;
+  }
+  return text;
+}
+
+// `bench --error`: the run-time-against-error study, its files and (with --target-error) the
+// cheapest setting reaching the target; without --error, --target-error reads a saved study.
+void bench_error(BenchOptions options, CLI::App* cmd) {
+  double target = 0.0;
+  if (!options.target_error.empty())
+    target = parse_target_error(options.target_error, "--target-error");
+  if (!options.error) {
+    const std::string path =
+        options.error_bench.empty() ? find_data_file(kDefaultErrorBench) : options.error_bench;
+    const ErrorBenchTable table = load_error_bench(path);
+    std::cout << recommend(table, target, {}, ErrorMeasure::E_nu).line << "\n";
+    for (const char* cell : {"glass", "ga_50"}) {
+      std::cout << "  " << recommend(table, target, {cell, "", ""}, ErrorMeasure::E_nu).line
+                << "\n";
+    }
+    return;
+  }
+  ErrorBenchOptions& eo = options.error_options;
+  if (cmd->count("--sizes")) eo.sizes = options.sizes;
+  if (options.large) eo.sizes.push_back(200000);
+  if (cmd->count("--explicit-sizes")) eo.explicit_sizes = options.explicit_sizes;
+  const std::string out = cmd->count("--out") ? options.out : "error_bench.json";
+  const std::string csv = cmd->count("--csv") ? options.csv : "error_bench.csv";
+  const std::string plot = options.plot.empty() ? "error_bench.svg" : options.plot;
+  const nlohmann::json doc = run_error_bench(eo);
+  emit_json(doc, out);
+  write_error_bench_csv(doc, csv);
+  const std::string svg = write_error_bench_plot(doc, plot);
+  print_error_bench_summary(doc, std::cout);
+  std::cout << "\nwritten: " << out << ", " << csv << ", "
+            << (svg.empty() ? plot + " not drawn (no gnuplot; the .gp script is written)" : svg)
+            << "\n";
+  if (target > 0.0) {
+    ErrorBenchTable table;
+    table.source = out;
+    for (const auto& r : doc.at("settings")) {
+      ErrorBenchSetting s;
+      s.cell = r.at("cell");
+      s.path = r.at("path");
+      s.rule = r.at("rule");
+      s.particles = r.at("particles");
+      s.tolerance = r.at("tolerance");
+      s.error = r.at("error");
+      s.error_all = r.at("error_all");
+      s.seconds = r.at("seconds");
+      s.seeds = r.at("seeds");
+      table.settings.push_back(s);
+    }
+    std::cout << recommend(table, target, {}, ErrorMeasure::E_nu).line << "\n";
+  }
+}
+
 void bench(BenchOptions options) {
   if (options.large) options.sizes.push_back(200000);
   std::sort(options.sizes.begin(), options.sizes.end());  // so peak memory is per size
@@ -212,7 +284,41 @@ void add_bench_command(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--out", options->out, "JSON output file");
   cmd->add_option("--csv", options->csv, "CSV output file");
-  cmd->callback([options]() { bench(*options); });
+  cmd->add_flag("--error", options->error,
+                "Run time against error: glass cell and 50 % G/A RVE over N (default "
+                "2000,5000,10000,20000,68000), solver tolerance 1e-3..1e-10, static vs explicit "
+                "path, interface rule, packing seeds (default files error_bench.json/.csv/.svg)");
+  cmd->add_option("--seeds", options->error_options.seeds,
+                  "--error: packings (seeds) per N below the largest")
+      ->check(CLI::Range(1, 100));
+  cmd->add_option("--largest-seeds", options->error_options.largest_seeds,
+                  "--error: packings at the largest N (at most --seeds)")
+      ->check(CLI::Range(1, 100));
+  cmd->add_option("--explicit-seeds", options->error_options.explicit_seeds,
+                  "--error: packings per N on the explicit path (0: no explicit rows)")
+      ->check(CLI::Range(0, 100));
+  cmd->add_option("--tolerances", options->error_options.tolerances,
+                  "--error: static solver tolerances")
+      ->delimiter(',')
+      ->check(CLI::Range(1e-14, 0.1));
+  cmd->add_option("--scene", options->error_options.scene,
+                  "--error: RVE scene (phases, inclusions, continuum reference)");
+  cmd->add_option("--plot", options->plot, "--error: SVG plot of time against error");
+  cmd->add_option("--target-error", options->target_error,
+                  "Print the cheapest setting (N, tolerance, path, rule) whose error in E and nu "
+                  "is at most this, e.g. 0.5% or 0.005; from --error's run or a saved one");
+  cmd->add_option("--error-bench", options->error_bench,
+                  std::string("Saved error bench for --target-error (default ") +
+                      kDefaultErrorBench + ")")
+      ->check(CLI::ExistingFile);
+  cmd->callback([options, cmd]() {
+    if (options->error || !options->target_error.empty()) {
+      options->error_options.command = command_line();
+      bench_error(*options, cmd);
+    } else {
+      bench(*options);
+    }
+  });
 }
 
 }  // namespace dem::app

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "apps/error_study.hpp"
 #include "apps/evaluation_options.hpp"
 #include "apps/phase_report.hpp"
 #include "calibrate/calibration_run.hpp"
@@ -28,10 +29,23 @@ struct CalibrateOptions {
   std::string table;
   std::string phases;
   std::string out;
+  std::string target_error, error_bench;  ///< --target-error: N and tolerance from a saved bench
 };
 
 void run(const CalibrateOptions& o, CLI::App* cmd) {
   const auto start = std::chrono::steady_clock::now();
+  // --target-error: N and solver tolerance of the cheapest glass-cell setting of the saved error
+  // bench within the target, the error in E and nu that calibrated local parameters carry to a
+  // converged (large) cell.
+  EvaluationChoice evaluation = o.evaluation;
+  TargetSetting target;
+  if (!o.target_error.empty()) {
+    target = pick_for_target(o.target_error, "--target-error", o.error_bench,
+                             {"glass", "static", ""}, ErrorMeasure::E_nu);
+    evaluation.particles = target.particles;
+    evaluation.solver_tolerance = target.tolerance;
+    std::cerr << target.line << "\n";
+  }
   std::vector<calibrate::PhaseTarget> phases;
   if (!o.phases.empty()) {
     if (cmd->count("--name") || cmd->count("--E") || cmd->count("--nu")) {
@@ -55,9 +69,9 @@ void run(const CalibrateOptions& o, CLI::App* cmd) {
     base.coordination = o.coordination;
   }
 
-  const calibrate::EvaluatorOptions eval_options = evaluator_options(o.evaluation);
+  const calibrate::EvaluatorOptions eval_options = evaluator_options(evaluation);
   const calibrate::Progress& progress = eval_options.progress;
-  calibrate::Evaluator evaluator(packing_source(o.evaluation), eval_options);
+  calibrate::Evaluator evaluator(packing_source(evaluation), eval_options);
 
   const calibrate::CalibrationRun result =
       calibrate::calibrate_phases(phases, base, evaluator, o.table, progress);
@@ -78,6 +92,12 @@ void run(const CalibrateOptions& o, CLI::App* cmd) {
   summary["failed"] = ordered::array();
   for (const calibrate::PhaseFailure& f : result.failures) {
     summary["failed"].push_back({{"name", f.name}, {"error", f.error}});
+  }
+  if (target.particles > 0) {
+    summary["target_error"] = {{"target", target.target},
+                               {"particles", target.particles},
+                               {"solver_tolerance", target.tolerance},
+                               {"why", target.line}};
   }
   summary["table"] = result.is_table_written ? ordered(o.table) : ordered(nullptr);
   const calibrate::EvaluatorStats& stats = evaluator.stats();
@@ -143,6 +163,17 @@ void add_calibrate_command(CLI::App& app) {
                   "Phases file (dempc-phases JSON) instead of --name/--E/--nu")
       ->check(CLI::ExistingFile);
   add_evaluation_options(cmd, o->evaluation);
+  cmd->add_option("--target-error", o->target_error,
+                  "Pick --particles and --solver-tolerance from the saved error bench: the "
+                  "cheapest glass-cell setting whose error in E and nu is at most this, e.g. "
+                  "0.5% or 0.005")
+      ->excludes("--particles")
+      ->excludes("--solver-tolerance")
+      ->excludes("--packing");
+  cmd->add_option("--error-bench", o->error_bench,
+                  std::string("Saved error bench for --target-error (default ") +
+                      kDefaultErrorBench + ")")
+      ->check(CLI::ExistingFile);
   auto* gap = cmd->add_option("--gap", o->gap, "Bonding gap / MEAN sphere radius [-]")
                   ->capture_default_str();
   auto* free_gap =

@@ -2,11 +2,15 @@
 // the continuum and the paper's tensors, with all three fraction definitions.
 // SPDX-License-Identifier: MIT
 #include <chrono>
+#include <cmath>
 #include <iostream>
 
 #include "apps/commands.hpp"
+#include "apps/error_study.hpp"
 #include "apps/report.hpp"
 #include "apps/rve_report.hpp"
+#include "core/error.hpp"
+#include "core/packing_io.hpp"
 #include "core/vtk_export.hpp"
 
 namespace dem::app {
@@ -20,12 +24,46 @@ struct HomogenizeOptions {
   double fraction = -1.0;
   bool free_boundary = false;
   bool all_rules = false;
+  std::string target_error, error_bench;  ///< --target-error: N and tolerance from a saved bench
 };
+
+// --target-error: the cheapest N and solver tolerance of the saved error bench (the 50 % G/A FCC
+// cell, static path, the rule in effect) whose worst error over seeds on E, nu, C11, C12 and C44
+// is within the target; the scene's packing is replaced by a generated one of that N if needed.
+void apply_target_error(const HomogenizeOptions& o, Scene& scene) {
+  if (!scene.rve || scene.rve->spec.kind != InclusionKind::solid) {
+    throw InputError("--target-error: the error bench measures the two-phase 50 % glass/alumina "
+                     "RVE; " + o.scene + " has no solid inclusions");
+  }
+  const InterfaceRule rule = o.interface_rule.empty()
+                                 ? scene.rve->rules.interface
+                                 : interface_rule_from_string(o.interface_rule, "--interface-rule");
+  const TargetSetting t = pick_for_target(o.target_error, "--target-error", o.error_bench,
+                                          {"ga_50", "static", to_string(rule)}, ErrorMeasure::all);
+  scene.solver.tolerance = t.tolerance;
+  const std::size_t n = scene.generate ? scene.generate->particles
+                                       : load_packing(scene.packing_file).x.size();
+  std::cout << t.line << "\n";
+  if (n != t.particles) {
+    PackingSpec spec = scene.generate.value_or(PackingSpec{});
+    spec.particles = t.particles;
+    scene.generate = spec;
+    std::cout << "  the scene's packing has " << n << " spheres: a packing of " << t.particles
+              << " (seed " << spec.seed << ") is generated instead\n";
+  }
+  const double f = o.fraction >= 0.0 ? o.fraction : scene.rve->spec.fraction;
+  if (scene.rve->spec.layout != InclusionLayout::fcc || std::abs(f - 0.5) > 1e-9) {
+    std::cout << "  note: the bench measured the 50 % FCC cell; for this " +
+                     to_string(scene.rve->spec.layout) + " cell at fraction " << f
+              << " the setting is a guide, not a measured bound\n";
+  }
+}
 
 void homogenize(const HomogenizeOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   Scene scene = load_scene(o.scene);
   resolve_calibrated_materials(scene);
+  if (!o.target_error.empty()) apply_target_error(o, scene);
   RveSetup setup = rve_setup(scene);
   if (o.fraction >= 0.0) setup.spec.fraction = o.fraction;
   if (!o.interface_rule.empty()) {
@@ -114,6 +152,13 @@ void add_homogenize_command(CLI::App& app) {
   cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment");
   cmd->add_flag("--fbc", o->free_boundary, "Also run the free-boundary (FBC) tension tests");
   cmd->add_flag("--all-rules", o->all_rules, "Also compare every interface (or pore) rule");
+  cmd->add_option("--target-error", o->target_error,
+                  "Pick N and solver tolerance from the saved error bench: the cheapest setting "
+                  "whose error on E, nu, C11, C12, C44 is at most this, e.g. 0.5% or 0.005");
+  cmd->add_option("--error-bench", o->error_bench,
+                  std::string("Saved error bench for --target-error (default ") +
+                      kDefaultErrorBench + ")")
+      ->check(CLI::ExistingFile);
   cmd->callback([o]() { homogenize(*o); });
 }
 

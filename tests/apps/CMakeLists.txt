@@ -14,3 +14,13 @@ add_test(NAME apps_batch
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_outputs
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_batch.cmake)
 set_tests_properties(apps_batch PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
+
+# dempc bench --error on a small grid: JSON, CSV and SVG parse, solver errors fall with the
+# tolerance; --target-error recommends from the result and refuses bad values.
+add_test(NAME apps_error_bench
+         COMMAND ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc> -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/error_bench
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_error_bench.cmake)
+set_tests_properties(apps_error_bench
+                     PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)

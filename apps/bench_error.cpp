@@ -1,0 +1,875 @@
+// Run time against error: the measurements, the rows, the fits, the CSV and the plot.
+// SPDX-License-Identifier: MIT
+#include "apps/bench_error.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <thread>
+#include <tuple>
+
+#include "apps/error_study.hpp"
+#include "apps/plot_sweep.hpp"
+#include "apps/report.hpp"
+#include "apps/rve_report.hpp"
+#include "core/error.hpp"
+#include "core/explicit_lab_test.hpp"
+#include "core/json_fields.hpp"
+#include "core/packing_generator.hpp"
+#include "core/rve_analysis.hpp"
+#include "core/scene.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
+namespace dem::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Peak resident memory of one setting: VmHWM of /proc/self/status, reset before the setting by
+// writing 5 to /proc/self/clear_refs (Linux >= 4.0) after freed heap memory has been returned to
+// the system (glibc malloc_trim), so the peak is the live data plus that setting's own. Where the
+// reset is refused, the process peak so far (sizes run in increasing order).
+class PeakMemory {
+ public:
+  void reset() {
+#ifdef __GLIBC__
+    malloc_trim(0);
+#endif
+    std::ofstream f("/proc/self/clear_refs");
+    f << "5";
+    f.flush();
+    is_reset_ = static_cast<bool>(f);
+  }
+  bool is_per_setting() const { return is_reset_; }
+  double bytes() const {
+    std::ifstream f("/proc/self/status");
+    std::string line;
+    while (std::getline(f, line)) {
+      if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));  // kB
+    }
+    return peak_memory_bytes();
+  }
+
+ private:
+  bool is_reset_ = false;
+};
+
+// The quantities compared with the reference. E and nu are the lab-test means (isotropic.E, .nu:
+// means of the three E_i and six nu_ij); C11, C12, C44 the cubic means of C (RVE only).
+constexpr int kQuantities = 5;
+const char* const kQuantityName[kQuantities] = {"E", "nu", "C11", "C12", "C44"};
+
+struct Run {
+  std::array<double, kQuantities> q{};
+  int quantities = 2;     // 2: E, nu; 5: also C11, C12, C44
+  double seconds = 0.0;   // wall of one run, packing excluded [s]
+  long iterations = 0;    // CG iterations (static) or steps (explicit) [-]
+  double peak_rss = 0.0;  // [bytes]
+  int seed = 0;
+};
+
+struct SettingKey {
+  std::string cell, path, rule;
+  std::size_t particles;
+  double tolerance;
+  bool operator<(const SettingKey& o) const {
+    return std::tie(cell, path, rule, particles, tolerance) <
+           std::tie(o.cell, o.path, o.rule, o.particles, o.tolerance);
+  }
+};
+
+struct Measurements {
+  std::map<SettingKey, std::vector<Run>> runs;
+  std::map<std::size_t, std::vector<double>> packing_seconds;  // per N, over seeds [s]
+  std::vector<std::string> explicit_not_reached;
+};
+
+// The RVE case: phases from the scene's calibration table, inclusions, bonding and the continuum
+// reference tensor of the scene's reference case.
+struct RveCase {
+  RveSetup setup;  // packing and base bonds unused: each (N, seed) gets its own
+  BondingOptions bonding;
+  std::array<double, 3> continuum{};  // C11, C12, C44 [Pa]
+  IsotropicModuli continuum_lab;      // lab-test E, nu of the continuum cubic tensor [Pa], [-]
+  std::string reference_source;
+};
+
+RveCase load_rve_case(const std::string& scene_path) {
+  Scene scene = load_scene(find_data_file(scene_path));
+  resolve_calibrated_materials(scene);
+  if (!scene.rve || scene.rve->spec.kind != InclusionKind::solid) {
+    throw InputError(scene_path + ": the error bench needs a two-phase (solid inclusion) RVE scene");
+  }
+  if (!scene.reference) {
+    throw InputError(scene_path + ": the error bench needs the scene's \"reference\" case with a "
+                                  "continuum tensor");
+  }
+  RveCase c;
+  rve_phases_from_scene(scene, c.setup);  // moduli come from the table: no packing needed
+  c.bonding = scene.bonding;
+  const nlohmann::json doc = read_json_file(scene.reference->file);
+  const std::string where = scene.reference->file + ": cases." + scene.reference->name;
+  const nlohmann::json* tensor = nullptr;
+  std::string tensor_name;
+  if (doc.contains("cases") && doc["cases"].contains(scene.reference->name) &&
+      doc["cases"][scene.reference->name].contains("tensors")) {
+    for (const auto& [name, t] : doc["cases"][scene.reference->name]["tensors"].items()) {
+      if (name.rfind("continuum", 0) == 0) {
+        tensor = &t;
+        tensor_name = name;
+      }
+    }
+  }
+  if (!tensor) throw InputError(where + " has no tensor named \"continuum ...\"");
+  JsonFields t(*tensor, where + ".tensors." + tensor_name);
+  const char* keys[3] = {"C11", "C12", "C44"};
+  for (int k = 0; k < 3; ++k) c.continuum[k] = 1e9 * t.number(keys[k], 0.0, 1e4);  // GPa -> Pa
+  Matrix6d C = Matrix6d::Zero();
+  C.topLeftCorner<3, 3>().setConstant(c.continuum[1]);
+  for (int i = 0; i < 3; ++i) {
+    C(i, i) = c.continuum[0];
+    C(i + 3, i + 3) = c.continuum[2];
+  }
+  c.continuum_lab = lab_average(lab_tests(C));
+  c.reference_source = scene.reference->file + " (case " + scene.reference->name + ", \"" +
+                       tensor_name + "\")";
+  return c;
+}
+
+// E and nu of the three servo-controlled tension tests (along x, y, z) combined step by step as
+// the lab-test means: E = mean of sigma_aa/eps_aa, nu = mean of the six -eps_bb/eps_aa. Wall time
+// at a step = the three tests' wall times to that step (run one after the other); a test that
+// has stopped keeps its last measurement and time.
+struct Trajectory {
+  std::vector<double> wall, E, nu;
+  std::vector<long> steps;  // steps of the three tests together
+};
+
+Trajectory tension_trajectory(ExplicitModel& model, const ExplicitOptions& options) {
+  std::vector<ExplicitTestResult> tests;
+  std::size_t length = 0;
+  for (int a = 0; a < 3; ++a) {
+    tests.push_back(run_explicit_test(model, ExplicitTestKind::uniaxial_tension, a, options));
+    if (tests.back().history.empty()) throw NumericalError("explicit test recorded no history");
+    length = std::max(length, tests.back().history.size());
+  }
+  Trajectory t;
+  for (std::size_t k = 0; k < length; ++k) {
+    double E = 0.0, nu = 0.0, wall = 0.0;
+    long steps = 0;
+    for (int a = 0; a < 3; ++a) {
+      const auto& h = tests[a].history;
+      const ExplicitHistoryPoint& p = h[std::min(k, h.size() - 1)];
+      E += p.stress[a] / p.strain[a] / 3.0;
+      for (int b = 0; b < 3; ++b)
+        if (b != a) nu -= p.strain[b] / p.strain[a] / 6.0;
+      wall += p.wall_seconds;
+      steps += std::min<long>(static_cast<long>(k), static_cast<long>(h.size()) - 1) + 1;
+    }
+    t.E.push_back(E);
+    t.nu.push_back(nu);
+    t.wall.push_back(wall);
+    t.steps.push_back(steps);
+  }
+  return t;
+}
+
+// The explicit path on one cell: the model, the three tension tests, and for each level the first
+// measurement from which E and nu stay within it of the static answer of the same cell (an
+// oracle stop: the explicit test itself cannot know that moment).
+void measure_explicit(const Sample& sample, const std::string& cell, const std::string& rule,
+                      std::size_t n, int seed, Measurements& m, PeakMemory& memory) {
+  StaticSolverOptions tight;
+  tight.tolerance = 1e-10;
+  tight.cases = LoadCases::normal;
+  const Homogenisation exact = homogenise(sample, tight);
+  memory.reset();
+  const auto start = Clock::now();
+  ExplicitOptions options;
+  options.record_history = true;
+  ExplicitModel model = build_explicit_model(sample, options);
+  const double setup = seconds_since(start);
+  const Trajectory t = tension_trajectory(model, options);
+  const double peak = memory.bytes();
+  std::vector<double> err;
+  for (std::size_t k = 0; k < t.E.size(); ++k) {
+    const double e = std::max(std::abs(t.E[k] / exact.isotropic.E - 1.0),
+                              std::abs(t.nu[k] / exact.isotropic.nu - 1.0));
+    err.push_back(std::isfinite(e) ? e : INFINITY);
+  }
+  std::string shown;
+  for (double level : {1e-2, 1e-3, 1e-4}) {
+    long first = -1;
+    for (std::size_t k = 0; k < err.size(); ++k) {
+      if (err[k] > level) first = -1;
+      else if (first < 0) first = static_cast<long>(k);
+    }
+    char text[96];
+    if (first < 0) {
+      std::snprintf(text, sizeof text, "%s %s N=%zu seed %d: never within %.0e", cell.c_str(),
+                    rule.c_str(), n, seed, level);
+      m.explicit_not_reached.push_back(text);
+      shown += std::string(" ") + text;
+      continue;
+    }
+    Run r;
+    r.q[0] = t.E[first];
+    r.q[1] = t.nu[first];
+    r.seconds = setup + t.wall[first];
+    r.iterations = t.steps[first];
+    r.peak_rss = peak;
+    r.seed = seed;
+    m.runs[{cell, "explicit", rule, n, level}].push_back(r);
+    std::snprintf(text, sizeof text, " %.0e: %.2f s (%ld steps)", level, r.seconds, r.iterations);
+    shown += text;
+  }
+  std::fprintf(stderr, "error bench:   explicit %s%s%s N=%zu seed %d, dt %.3g s:%s\n", cell.c_str(),
+               rule.empty() ? "" : " ", rule.c_str(), n, seed, model.time_step.dt, shown.c_str());
+}
+
+// Runs `run` (which returns its wall time [s]) once, and again while the runs so far total less
+// than 0.1 s (at most 5 runs): the median time of short runs is then robust to scheduling noise.
+double timed(const std::function<double()>& run) {
+  std::vector<double> t{run()};
+  double total = t[0];
+  while (total < 0.1 && t.size() < 5) {
+    t.push_back(run());
+    total += t.back();
+  }
+  return median(t);
+}
+
+struct Reference {
+  std::array<double, kQuantities> q{};
+  int quantities = 2;
+  std::string source;
+};
+
+nlohmann::json fit_scaling(const std::vector<std::pair<double, double>>& points) {
+  // log t = a + b log N by least squares.
+  const double n = static_cast<double>(points.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const auto& [N, t] : points) {
+    const double x = std::log(N), y = std::log(t);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  const double a = (sy - b * sx) / n;
+  double ss = 0.0;
+  for (const auto& [N, t] : points) ss += std::pow(std::log(t) - a - b * std::log(N), 2);
+  nlohmann::json sizes = nlohmann::json::array();
+  for (const auto& p : points) sizes.push_back(p.first);
+  return {{"exponent", b},
+          {"seconds_at_20000", std::exp(a + b * std::log(20000.0))},
+          {"rms_log_residual", std::sqrt(ss / n)},
+          {"sizes", sizes}};
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return text;
+}
+
+std::string first_line_of(const std::string& path, const std::string& key) {
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind(key, 0) == 0) {
+      const auto colon = line.find(':');
+      return colon == std::string::npos ? line : line.substr(colon + 2);
+    }
+  }
+  return "";
+}
+
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  f >> a >> b >> c;
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f %.2f %.2f", a, b, c);
+  return text;
+}
+
+}  // namespace
+
+nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
+  if (options.sizes.empty()) throw InputError("--sizes: give at least one particle count");
+  if (options.tolerances.empty()) throw InputError("--tolerances: give at least one tolerance");
+  if (options.seeds < 1) throw InputError("--seeds must be at least 1");
+  std::vector<std::size_t> sizes = options.sizes;
+  std::sort(sizes.begin(), sizes.end());
+  sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
+  std::vector<double> tolerances = options.tolerances;
+  std::sort(tolerances.rbegin(), tolerances.rend());  // loosest first, tightest last
+  const double tightest = tolerances.back();
+  std::vector<std::size_t> explicit_sizes = options.explicit_sizes;
+  std::sort(explicit_sizes.begin(), explicit_sizes.end());
+  std::vector<InterfaceRule> rules;
+  for (const std::string& r : {std::string("matrix"), std::string("series"), std::string("split")})
+    rules.push_back(interface_rule_from_string(r, "rules"));
+
+  const auto bench_start = Clock::now();
+  const std::string load_start = load_average();
+  const RveCase rve = load_rve_case(options.scene);
+  const BondMaterial& glass = rve.setup.phases.matrix;
+  Measurements m;
+  PeakMemory memory;
+
+  std::vector<std::size_t> all_sizes = sizes;
+  for (std::size_t n : explicit_sizes) all_sizes.push_back(n);
+  std::sort(all_sizes.begin(), all_sizes.end());
+  all_sizes.erase(std::unique(all_sizes.begin(), all_sizes.end()), all_sizes.end());
+  if (options.largest_seeds < 1) throw InputError("--largest-seeds must be at least 1");
+  const int seeds = std::max({options.seeds, options.largest_seeds, options.explicit_seeds});
+  const auto static_seeds = [&](std::size_t n) {
+    return n == sizes.back() ? std::min(options.largest_seeds, options.seeds) : options.seeds;
+  };
+
+  for (int seed = 1; seed <= seeds; ++seed) {
+    for (std::size_t n : all_sizes) {
+      const bool is_static = seed <= static_seeds(n) &&
+                             std::find(sizes.begin(), sizes.end(), n) != sizes.end();
+      const bool is_explicit =
+          seed <= options.explicit_seeds &&
+          std::find(explicit_sizes.begin(), explicit_sizes.end(), n) != explicit_sizes.end();
+      if (!is_static && !is_explicit) continue;
+      const auto cell_start = Clock::now();
+      PackingSpec spec;
+      spec.particles = n;
+      spec.seed = static_cast<std::uint64_t>(seed);
+      auto start = Clock::now();
+      Sample sample;
+      sample.packing = generate_packing(spec);
+      const double packing = seconds_since(start);
+      if (is_static) m.packing_seconds[n].push_back(packing);
+      sample.phase.assign(n, 0);
+      sample.materials = {glass};
+      sample.phase_names = {rve.setup.phases.matrix_name};
+      sample.bonding = rve.bonding;
+      sample.bonding.interface_rule = InterfaceRule::matrix;
+
+      double glass_s = 0.0, rve_s = 0.0;
+      if (is_static) {
+        // Glass cell: E and nu need the normal load cases only.
+        for (double tol : tolerances) {
+          StaticSolverOptions solver;
+          solver.tolerance = tol;
+          solver.cases = LoadCases::normal;
+          memory.reset();
+          Homogenisation h;
+          Run r;
+          r.seconds = timed([&] {
+            h = homogenise(sample, solver);
+            return h.seconds_bonding + h.seconds_setup + h.seconds_solve;
+          });
+          r.peak_rss = memory.bytes();
+          r.q[0] = h.isotropic.E;
+          r.q[1] = h.isotropic.nu;
+          r.iterations = h.solution.iterations;
+          r.seed = seed;
+          glass_s += r.seconds;
+          m.runs[{"glass", "static", "", n, tol}].push_back(r);
+        }
+        // RVE: the one-phase bonds once (as `dempc homogenize` does), then every rule and
+        // tolerance on them; their time is part of every run's.
+        memory.reset();
+        start = Clock::now();
+        const std::vector<Bond> base = build_bonds(sample.packing, sample.phase, {glass}, sample.bonding);
+        const double bonding = seconds_since(start);
+        const double base_peak = memory.bytes();
+        for (InterfaceRule rule : rules) {
+          for (double tol : tolerances) {
+            RveOptions ro = rve.setup.options;
+            ro.rules.interface = rule;
+            ro.solver.tolerance = tol;
+            ro.solver.cases = LoadCases::all;
+            ro.free_boundary = false;
+            memory.reset();
+            RveResult res;
+            Run r;
+            r.seconds = timed([&] {
+              res = analyse_rve(sample.packing, base, rve.setup.spec, rve.setup.phases, ro);
+              return bonding + res.seconds;
+            });
+            const Eigen::Vector3d c = cubic_means(res.periodic.solution.C);
+            r.quantities = 5;
+            r.q = {res.periodic.isotropic.E, res.periodic.isotropic.nu, c[0], c[1], c[2]};
+            r.iterations = res.periodic.solution.iterations;
+            r.peak_rss = std::max(base_peak, memory.bytes());
+            r.seed = seed;
+            rve_s += r.seconds;
+            m.runs[{"ga_50", "static", to_string(rule), n, tol}].push_back(r);
+          }
+        }
+      }
+      std::fprintf(stderr,
+                   "error bench: seed %d/%d N=%zu: packing %.2f s, glass %zu tolerances %.2f s, "
+                   "RVE %zu rules x %zu tolerances %.2f s (%.0f s elapsed)\n",
+                   seed, seeds, n, packing, is_static ? tolerances.size() : 0, glass_s,
+                   is_static ? rules.size() : 0, is_static ? tolerances.size() : 0, rve_s,
+                   seconds_since(bench_start));
+      if (is_explicit) {
+        measure_explicit(sample, "glass", "", n, seed, m, memory);
+        // The RVE with interface bonds in series, installed by build_bonds from the phase of
+        // each sphere centre (`split` needs the inclusion geometry, which only the RVE builder
+        // has).
+        Sample two = sample;
+        const Inclusions inc = place_inclusions(two.packing.cell, rve.setup.spec);
+        for (std::size_t p = 0; p < n; ++p)
+          two.phase[p] = inside_inclusion(two.packing.cell, inc, two.packing.x[p]) ? 1 : 0;
+        two.materials = {glass, rve.setup.phases.inclusion};
+        two.phase_names = {rve.setup.phases.matrix_name, rve.setup.phases.inclusion_name};
+        two.bonding.interface_rule = InterfaceRule::series;
+        measure_explicit(two, "ga_50", "series", n, seed, m, memory);
+      }
+      (void)cell_start;
+    }
+  }
+
+  // References. Glass: the mean over seeds at the largest N and tightest tolerance. RVE: the
+  // continuum tensor of the same cell.
+  std::map<std::string, Reference> refs;
+  {
+    const auto& best = m.runs.at({"glass", "static", "", sizes.back(), tightest});
+    Reference g;
+    for (const Run& r : best) {
+      g.q[0] += r.q[0] / best.size();
+      g.q[1] += r.q[1] / best.size();
+    }
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "mean over %zu seeds of the static answer at the largest N (%zu) and the "
+                  "tightest tolerance (%.0e)",
+                  best.size(), sizes.back(), tightest);
+    g.source = text;
+    refs["glass"] = g;
+    Reference c;
+    c.quantities = 5;
+    c.q = {rve.continuum_lab.E, rve.continuum_lab.nu, rve.continuum[0], rve.continuum[1],
+           rve.continuum[2]};
+    c.source = "continuum (FFT) tensor of the same FCC cell, " + rve.reference_source +
+               "; E, nu: the lab-test means of that cubic tensor";
+    refs["ga_50"] = c;
+  }
+
+  nlohmann::json rows = nlohmann::json::array();
+  ErrorBenchTable table;
+  table.source = "this run";
+  for (const auto& [key, runs] : m.runs) {
+    const Reference& ref = refs.at(key.cell);
+    const int nq = std::min(ref.quantities, runs.front().quantities);
+    nlohmann::json values, errors;
+    double error = 0.0, error_all = 0.0;
+    for (int q = 0; q < nq; ++q) {
+      std::vector<double> v, e;
+      for (const Run& r : runs) {
+        v.push_back(r.q[q]);
+        e.push_back(r.q[q] / ref.q[q] - 1.0);
+      }
+      const auto mean_std = [](const std::vector<double>& x) {
+        double mean = 0.0, ss = 0.0;
+        for (double a : x) mean += a / x.size();
+        for (double a : x) ss += (a - mean) * (a - mean);
+        return std::pair<double, double>{mean, x.size() > 1 ? std::sqrt(ss / (x.size() - 1)) : 0.0};
+      };
+      double worst = 0.0;
+      for (double a : e) worst = std::max(worst, std::abs(a));
+      const auto [vm, vs] = mean_std(v);
+      const auto [em, es] = mean_std(e);
+      values[kQuantityName[q]] = {{"mean", vm}, {"std", vs}};
+      errors[kQuantityName[q]] = {{"mean", em}, {"std", es}, {"worst", worst}};
+      if (q < 2) error = std::max(error, worst);
+      error_all = std::max(error_all, worst);
+    }
+    nlohmann::json quantity_list = nlohmann::json::array();
+    for (int q = 0; q < nq; ++q) quantity_list.push_back(kQuantityName[q]);
+    std::vector<double> seconds, iterations;
+    double peak = 0.0;
+    nlohmann::json seed_list = nlohmann::json::array();
+    for (const Run& r : runs) {
+      seconds.push_back(r.seconds);
+      iterations.push_back(static_cast<double>(r.iterations));
+      peak = std::max(peak, r.peak_rss);
+      seed_list.push_back(r.seed);
+    }
+    nlohmann::json row = {{"cell", key.cell},
+                          {"path", key.path},
+                          {"rule", key.rule},
+                          {"particles", key.particles},
+                          {"tolerance", key.tolerance},
+                          {"seeds", runs.size()},
+                          {"seed_list", seed_list},
+                          {"quantities", quantity_list},
+                          {"error", error},
+                          // Not measured when the row lacks some of the reference's quantities.
+                          {"error_all", nq < ref.quantities ? nlohmann::json(nullptr)
+                                                            : nlohmann::json(error_all)},
+                          {"values", values},
+                          {"errors", errors},
+                          {"seconds", median(seconds)},
+                          {"seconds_min", *std::min_element(seconds.begin(), seconds.end())},
+                          {"seconds_max", *std::max_element(seconds.begin(), seconds.end())},
+                          {key.path == "static" ? "iterations" : "steps", median(iterations)},
+                          {"peak_rss_bytes", peak}};
+    if (key.path == "static") {
+      // The digits the tolerance buys on its own: against the same cell at the tightest one.
+      const auto& tight = m.runs.at({key.cell, key.path, key.rule, key.particles, tightest});
+      double solver_error = 0.0;
+      for (std::size_t s = 0; s < runs.size(); ++s)
+        for (int q = 0; q < nq; ++q)
+          solver_error = std::max(solver_error, std::abs(runs[s].q[q] / tight[s].q[q] - 1.0));
+      row["solver_error"] = solver_error;
+      row["packing_seconds"] = median(m.packing_seconds.at(key.particles));
+    }
+    rows.push_back(row);
+    ErrorBenchSetting s;
+    s.cell = key.cell;
+    s.path = key.path;
+    s.rule = key.rule;
+    s.particles = key.particles;
+    s.tolerance = key.tolerance;
+    s.error = error;
+    s.error_all = nq < ref.quantities ? NAN : error_all;
+    s.seconds = median(seconds);
+    s.seeds = static_cast<int>(runs.size());
+    table.settings.push_back(s);
+  }
+
+  // Scaling of the median wall time with N, per method and tolerance (log-log least squares
+  // over the measured sizes), and of the packing generation.
+  nlohmann::json scaling = nlohmann::json::array();
+  std::map<std::tuple<std::string, std::string, std::string, double>,
+           std::vector<std::pair<double, double>>>
+      series;
+  for (const ErrorBenchSetting& s : table.settings)
+    series[{s.cell, s.path, s.rule, s.tolerance}].push_back(
+        {static_cast<double>(s.particles), s.seconds});
+  for (const auto& [k, points] : series) {
+    if (points.size() < 2) continue;
+    nlohmann::json f = fit_scaling(points);
+    f["cell"] = std::get<0>(k);
+    f["path"] = std::get<1>(k);
+    f["rule"] = std::get<2>(k);
+    f["tolerance"] = std::get<3>(k);
+    scaling.push_back(f);
+  }
+  nlohmann::json packing_fit;
+  if (m.packing_seconds.size() >= 2) {
+    std::vector<std::pair<double, double>> points;
+    for (const auto& [n, t] : m.packing_seconds) points.push_back({static_cast<double>(n), median(t)});
+    packing_fit = fit_scaling(points);
+  }
+
+  // Key points: the cheapest setting reaching 1 % and 0.1 %, per cell and method and overall.
+  nlohmann::json key_points = nlohmann::json::array();
+  std::vector<SettingFilter> filters = {{"glass", "", ""},
+                                        {"glass", "static", ""},
+                                        {"glass", "explicit", ""},
+                                        {"ga_50", "", ""}};
+  for (InterfaceRule rule : rules) filters.push_back({"ga_50", "static", to_string(rule)});
+  filters.push_back({"ga_50", "explicit", "series"});
+  for (const SettingFilter& f : filters) {
+    for (ErrorMeasure measure : {ErrorMeasure::E_nu, ErrorMeasure::all}) {
+      if (measure == ErrorMeasure::all && (f.cell == "glass" || f.path == "explicit")) continue;
+      for (double target : {1e-2, 1e-3}) {
+        const bool any = std::any_of(table.settings.begin(), table.settings.end(),
+                                     [&](const ErrorBenchSetting& s) {
+                                       return s.cell == f.cell &&
+                                              (f.path.empty() || s.path == f.path) &&
+                                              (f.rule.empty() || s.rule == f.rule);
+                                     });
+        if (!any) continue;
+        const Recommendation r = recommend(table, target, f, measure);
+        const ErrorBenchSetting& s = r.is_found ? r.setting : r.best;
+        key_points.push_back(
+            {{"cell", f.cell},
+             {"path", f.path.empty() ? "any" : f.path},
+             {"rule", f.rule.empty() ? "any" : f.rule},
+             {"measure", measure == ErrorMeasure::all ? "E, nu, C11, C12, C44" : "E and nu"},
+             {"target", target},
+             {"reached", r.is_found},
+             {"setting",
+              {{"path", s.path},
+               {"rule", s.rule},
+               {"particles", s.particles},
+               {"tolerance", s.tolerance},
+               {"error", measure == ErrorMeasure::all ? s.error_all : s.error},
+               {"seconds", s.seconds}}},
+             {"line", "[" + f.cell + ", " + (f.path.empty() ? "any path" : f.path) +
+                          (f.rule.empty() ? "" : ", " + f.rule) + "] " + r.line}});
+      }
+    }
+  }
+
+  int threads = 1;
+#ifdef _OPENMP
+  threads = omp_get_max_threads();
+#endif
+  char machine[400];
+  std::snprintf(machine, sizeof machine, "%u cores (%s), %d OpenMP threads, load average %s at "
+                "the start and %s at the end (shared machine)",
+                std::thread::hardware_concurrency(),
+                first_line_of("/proc/cpuinfo", "model name").c_str(), threads, load_start.c_str(),
+                load_average().c_str());
+  nlohmann::json tolerance_list = tolerances, size_list = sizes, explicit_list = explicit_sizes;
+  nlohmann::json glass_ref = {{"E", refs["glass"].q[0]},
+                              {"nu", refs["glass"].q[1]},
+                              {"source", refs["glass"].source}};
+  const Reference& cr = refs["ga_50"];
+  nlohmann::json rve_ref = {{"E", cr.q[0]}, {"nu", cr.q[1]}, {"C11", cr.q[2]},
+                            {"C12", cr.q[3]}, {"C44", cr.q[4]}, {"source", cr.source}};
+  nlohmann::json doc = {
+      {"format", "dempc-error-bench"},
+      {"version", 1},
+      {"units", "SI: moduli Pa, times s, memory bytes; errors relative [-]"},
+      {"command", options.command},
+      {"date", utc_now()},
+      {"machine",
+       {{"description", machine},
+        {"cores", std::thread::hardware_concurrency()},
+        {"threads", threads}}},
+      {"wall_seconds", seconds_since(bench_start)},
+      {"options",
+       {{"sizes", size_list},
+        {"seeds", options.seeds},
+        {"largest_seeds", options.largest_seeds},
+        {"tolerances", tolerance_list},
+        {"explicit_sizes", explicit_list},
+        {"explicit_seeds", options.explicit_seeds},
+        {"scene", options.scene}}},
+      {"cells",
+       {{"glass", "one-phase periodic cell of the scene's matrix phase (" +
+                      rve.setup.phases.matrix_name +
+                      ", local parameters from the scene's calibration table), random packing "
+                      "(PackingSpec defaults, seeds 1..), gap ratio " +
+                      std::to_string(rve.bonding.gap_ratio) + " of the mean radius"},
+        {"ga_50", "the scene's two-phase RVE (" + options.scene + ": " +
+                      to_string(rve.setup.spec.layout) + " inclusions of " +
+                      rve.setup.phases.inclusion_name + ", geometric fraction " +
+                      std::to_string(rve.setup.spec.fraction) +
+                      ") on the same packings, phases from its calibration table"}}},
+      {"definitions",
+       {{"E, nu", "lab-test means: E = mean of the three E_i (uniaxial stress along i, lateral "
+                  "stresses free), nu = mean of the six nu_ij = -eps_j/eps_i"},
+        {"C11, C12, C44", "cubic means of the 6x6 C (RVE only)"},
+        {"errors",
+         "per seed, value / reference - 1; per row mean and sample std over the seeds and worst = "
+         "max |.| over the seeds"},
+        {"error", "max over the seeds of max(|E error|, |nu error|) [-]"},
+        {"error_all", "the same over the row's quantities: E, nu, C11, C12, C44 for the static "
+                      "RVE; E, nu (= error) for the glass cell and the explicit path (tension "
+                      "tests only)"}, 
+        {"solver_error",
+         "static: max over seeds and quantities of |value / value at the tightest tolerance on "
+         "the same packing - 1|: the error due to the solver tolerance alone"},
+        {"tolerance",
+         "static: StaticSolverOptions::tolerance (estimated relative error of the diagonal of "
+         "C); explicit: the level within which E and nu of the explicit tests stay of the "
+         "static answer of the same cell (tolerance 1e-10) from that moment on (an oracle "
+         "stop)"},
+        {"seconds",
+         "median over the seeds of the wall time of one run from a packing in memory, packing "
+         "generation excluded (packing_seconds, on its own; `dempc pack` saves packings). Glass "
+         "static: bonding + operator set-up + solve of the 3 normal load cases (E, nu). RVE "
+         "static: one-phase bonding + RVE network + set-up + solve of all 6 load cases. "
+         "Explicit: model set-up (bonds, masses, time step) + the three servo-controlled tension "
+         "tests (x, y, z; PFC local damping 0.7, density scaling) up to the stop"},
+        {"peak_rss_bytes",
+         memory.is_per_setting()
+             ? "max over the seeds of the peak resident set size during the run (VmHWM, reset "
+               "before each run; includes the process's baseline and the packing)"
+             : "process peak so far (the per-run reset was refused)"},
+        {"scaling", "log-log least-squares fit seconds = a N^exponent over the sizes of a "
+                    "method at one tolerance"}}},
+      {"references", {{"glass", glass_ref}, {"ga_50", rve_ref}}},
+      {"settings", rows},
+      {"scaling", scaling},
+      {"packing_scaling", packing_fit},
+      {"key_points", key_points},
+      {"explicit_not_reached", m.explicit_not_reached}};
+  return doc;
+}
+
+void write_error_bench_csv(const nlohmann::json& doc, const std::string& path) {
+  std::string text =
+      "cell,path,rule,particles,tolerance,seeds,error,error_all,E_error_mean,E_error_std,"
+      "nu_error_mean,nu_error_std,C11_error_mean,C12_error_mean,C44_error_mean,solver_error,"
+      "seconds,seconds_min,seconds_max,iterations_or_steps,peak_rss_bytes,packing_seconds\n";
+  for (const auto& r : doc.at("settings")) {
+    const auto& e = r.at("errors");
+    const auto err = [&](const char* q, const char* stat) {
+      return e.contains(q) ? std::to_string(e.at(q).at(stat).get<double>()) : std::string();
+    };
+    char num[64];
+    const auto g = [&](double v) {
+      std::snprintf(num, sizeof num, "%.6g", v);
+      return std::string(num);
+    };
+    text += r.at("cell").get<std::string>() + "," + r.at("path").get<std::string>() + "," +
+            r.at("rule").get<std::string>() + "," + std::to_string(r.at("particles").get<long>()) +
+            "," + g(r.at("tolerance").get<double>()) + "," +
+            std::to_string(r.at("seeds").get<int>()) + "," + g(r.at("error").get<double>()) + "," +
+            (r.at("error_all").is_null() ? "" : g(r.at("error_all").get<double>())) + "," + err("E", "mean") + "," + err("E", "std") +
+            "," + err("nu", "mean") + "," + err("nu", "std") + "," + err("C11", "mean") + "," +
+            err("C12", "mean") + "," + err("C44", "mean") + "," +
+            (r.contains("solver_error") ? g(r.at("solver_error").get<double>()) : "") + "," +
+            g(r.at("seconds").get<double>()) + "," + g(r.at("seconds_min").get<double>()) + "," +
+            g(r.at("seconds_max").get<double>()) + "," +
+            g(r.contains("iterations") ? r.at("iterations").get<double>()
+                                       : r.at("steps").get<double>()) +
+            "," + g(r.at("peak_rss_bytes").get<double>()) + "," +
+            (r.contains("packing_seconds") ? g(r.at("packing_seconds").get<double>()) : "") + "\n";
+  }
+  write_file_atomically(path, text);
+}
+
+std::string write_error_bench_plot(const nlohmann::json& doc, const std::string& svg_path) {
+  namespace fs = std::filesystem;
+  const fs::path svg(svg_path);
+  const fs::path dir = svg.has_parent_path() ? svg.parent_path() : fs::path(".");
+  const std::string stem = svg.stem().string();
+  // One data block per (cell, method): every setting, then its front (the least error reached
+  // for each time: settings sorted by time, kept when more accurate than every cheaper one).
+  struct Point {
+    double seconds, error;
+    std::string label;
+  };
+  std::map<std::pair<std::string, std::string>, std::vector<Point>> methods;
+  for (const auto& r : doc.at("settings")) {
+    const std::string path = r.at("path"), rule = r.at("rule");
+    const std::string method = rule.empty() ? path : path + ", " + rule + " rule";
+    char label[64];
+    std::snprintf(label, sizeof label, "N=%ld/tol=%.0e", r.at("particles").get<long>(),
+                  r.at("tolerance").get<double>());
+    methods[{r.at("cell"), method}].push_back(
+        {r.at("seconds").get<double>(), std::max(1e-7, r.at("error").get<double>()), label});
+  }
+  std::ostringstream data;
+  data << "# dempc bench --error: wall time [s] (median over seeds, packing excluded) and error "
+          "[%] (worst over seeds of the E and nu errors against the reference)\n";
+  struct Block {
+    std::string cell, method;
+    int index;
+  };
+  std::vector<Block> blocks;
+  int index = 0;
+  for (auto& [key, points] : methods) {
+    std::sort(points.begin(), points.end(),
+              [](const Point& a, const Point& b) { return a.seconds < b.seconds; });
+    data << "# " << key.first << ": " << key.second << " (all settings)\n";
+    for (const Point& p : points) data << p.seconds << " " << 100.0 * p.error << " " << p.label << "\n";
+    data << "\n\n# " << key.first << ": " << key.second << " (front)\n";
+    double best = INFINITY;
+    for (const Point& p : points) {
+      if (p.error < best) {
+        best = p.error;
+        data << p.seconds << " " << 100.0 * p.error << " " << p.label << "\n";
+      }
+    }
+    data << "\n\n";
+    blocks.push_back({key.first, key.second, index});
+    index += 2;
+  }
+  const std::string base = (dir / stem).string();
+  write_file_atomically(base + ".dat", data.str());
+
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
+  std::ostringstream gp;
+  gp << "# Generated by dempc bench --error: time against error, one curve per method.\n"
+     << "set terminal svg size 1200,560 dynamic enhanced font 'sans,13'\n"
+     << "set output '" << stem << ".svg'\n"
+     << "set logscale xy\nset grid\nset key top right box opaque font ',11'\n"
+     << "set xlabel 'wall time of one run [s] (median over seeds, packing excluded)'\n"
+     << "set ylabel 'error of E and nu [%] (worst over seeds)'\n"
+     << "set multiplot layout 1,2\n";
+  for (const std::string cell : {"glass", "ga_50"}) {
+    const bool is_glass = cell == "glass";
+    gp << "set title '"
+       << (is_glass ? "glass cell (reference: largest N, tightest tolerance, seed mean)"
+                    : "50 % G/A FCC RVE (reference: continuum FFT tensor)")
+       << "'\nplot ";
+    int c = 0;
+    bool first = true;
+    for (const Block& b : blocks) {
+      if (b.cell != cell) continue;
+      const char* colour = colours[c++ % 6];
+      if (!first) gp << ", \\\n     ";
+      first = false;
+      gp << "'" << stem << ".dat' index " << b.index << " using 1:2 with points pt 7 ps 0.5 lc rgb '"
+         << colour << "' notitle, \\\n     '" << stem << ".dat' index " << b.index + 1
+         << " using 1:2 with linespoints lw 2 pt 7 ps 0.9 lc rgb '" << colour << "' title '"
+         << b.method << "'";
+    }
+    gp << ", \\\n     1 with lines dt 2 lw 1 lc rgb '#888888' title '1 %', 0.1 with lines dt 3 "
+          "lw 1 lc rgb '#888888' title '0.1 %'\n";
+  }
+  gp << "unset multiplot\n";
+  write_file_atomically(base + ".gp", gp.str());
+  if (!have_gnuplot()) return "";
+  const std::string command =
+      "cd '" + dir.string() + "' && gnuplot '" + stem + ".gp' > /dev/null 2>&1";
+  if (std::system(command.c_str()) != 0) return "";
+  return fs::exists(svg_path) ? svg_path : "";
+}
+
+void print_error_bench_summary(const nlohmann::json& doc, std::ostream& os) {
+  os << "Run time against error (" << doc.at("machine").at("description").get<std::string>()
+     << ")\nerror = worst over seeds of |value/reference - 1|; time = median wall of one run, "
+        "packing excluded\n";
+  for (const auto& [cell, ref] : doc.at("references").items()) {
+    os << "reference " << cell << ": " << ref.at("source").get<std::string>() << "\n";
+  }
+  os << "\nKey points (cheapest measured setting per target):\n";
+  for (const auto& k : doc.at("key_points")) os << "  " << k.at("line").get<std::string>() << "\n";
+  os << "\nScaling of the wall time with N (exponent b of a N^b):\n";
+  for (const auto& s : doc.at("scaling")) {
+    const double tol = s.at("tolerance");
+    if (s.at("path") == "static" && std::abs(tol - 1e-5) > 1e-12 && std::abs(tol - 1e-8) > 1e-12)
+      continue;
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-6s %-8s %-7s tolerance %.0e: b = %.3f (%.3g s at 20k)\n",
+                  s.at("cell").get<std::string>().c_str(), s.at("path").get<std::string>().c_str(),
+                  s.at("rule").get<std::string>().c_str(), tol, s.at("exponent").get<double>(),
+                  s.at("seconds_at_20000").get<double>());
+    os << line;
+  }
+  if (!doc.at("packing_scaling").is_null()) {
+    char line[120];
+    std::snprintf(line, sizeof line, "  packing generation: b = %.3f (%.3g s at 20k)\n",
+                  doc.at("packing_scaling").at("exponent").get<double>(),
+                  doc.at("packing_scaling").at("seconds_at_20000").get<double>());
+    os << line;
+  }
+}
+
+}  // namespace dem::app
