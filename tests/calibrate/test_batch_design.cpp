@@ -73,6 +73,27 @@ TEST_CASE("A batch designs every reachable phase and reports the unreachable one
   CHECK_FALSE(has_phase(saved, "rubbery"));
 }
 
+TEST_CASE("Batch phases may choose their gap by coordination number or leave it free",
+          "[calibrate][batch]") {
+  std::vector<PhaseTarget> phases{phase("by_coordination", 200e9, 0.2),
+                                  phase("free_gap", 100e9, 0.22)};
+  phases[0].coordination = 9.0;
+  phases[1].is_free_gap = true;
+  phases[1].modulus_ratio = 1.4;
+  EvaluatorPool pool(PackingSource::memory(test_packing()), EvaluatorOptions{}, 2);
+  const BatchRun run = design_phases(phases, BatchOptions{}, batch_surrogate(), pool, "");
+  REQUIRE(run.is_complete());
+  const PhaseCalibration& z = *run.phases[0].calibration;
+  CHECK(z.gap_mode == "coordination");
+  CHECK(std::abs(z.coordination - 9.0) < 0.01);  // one pair changes Z by 2/1500
+  const PhaseCalibration& f = *run.phases[1].calibration;
+  CHECK(f.gap_mode == "free");
+  CHECK(f.gap_ratio != 0.4);
+  // E*/E = 1.4 as closely as the surrogate's E/E* (1500 spheres: CV max ~2 %) allows.
+  CHECK(std::abs(f.material.E_star / f.E / 1.4 - 1.0) < 0.03);
+  CHECK(std::abs(f.nu - 0.22) <= 1e-4);
+}
+
 TEST_CASE("Batch results do not depend on the number of jobs", "[calibrate][batch]") {
   const std::vector<PhaseTarget> phases{phase("a", 100e9, 0.15), phase("b", 200e9, 0.22),
                                         phase("c", 300e9, 0.25)};
