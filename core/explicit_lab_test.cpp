@@ -215,18 +215,64 @@ ExplicitTestResult run_explicit_test(ExplicitModel& model, ExplicitTestKind kind
   std::deque<std::vector<double>> window;
   const Eigen::Matrix3d h0 = integ.h_reference();
   Vector6d stress = Vector6d::Zero(), strain = Vector6d::Zero();
+  // Divergence guard (see run_explicit_test's doc): the energy put in so far and the scale of the
+  // servo-held strains.
+  const double volume = std::abs(h0.determinant());
+  double initial_energy = 0.0, work = 0.0, affine_energy = 0.0;
+  Vector6d last_stress = Vector6d::Zero(), last_strain = Vector6d::Zero();
+  double servo_strain_scale = std::abs(options.strain);
+  for (int k = 0; k < 6; ++k) {
+    if (path.drive[k] == FrameDrive::stress) {
+      servo_strain_scale += std::abs(path.target[k]) / model.affine(k, k);
+    }
+  }
   bool settled = false;
   long step = 0;
   for (; step < options.max_steps; ++step) {
     const bool measure = step % options.measure_interval == 0;
-    integ.compute_forces(measure);
+    integ.compute_forces(measure, step == 0);
     if (measure) {
       stress = voigt_stress(integ.measurement().stress);
       strain = frame_strain(integ.h(), h0);
+      if (step == 0) initial_energy = std::max(0.0, integ.measurement().potential_energy);
     }
     integ.advance(control.velocity_gradient(step, stress, integ.dt()));
     if (!measure) continue;
     const ExplicitMeasurement& m = integ.measurement();
+    // Only the strain-driven components count: a servo that chases an unstable stress moves its
+    // strains in step with it and would otherwise raise the budget as fast as the instability.
+    Vector6d driven = strain, driven_step = strain - last_strain;
+    for (int k = 0; k < 6; ++k) {
+      if (path.drive[k] == FrameDrive::stress) driven[k] = driven_step[k] = 0.0;
+    }
+    work += 0.5 * volume * std::abs((stress + last_stress).dot(driven_step));
+    affine_energy = std::max(affine_energy, 0.5 * volume * driven.dot(model.affine * driven));
+    last_stress = stress;
+    last_strain = strain;
+    const double budget = initial_energy + work + affine_energy;
+    if (m.kinetic_energy > kDivergenceEnergyFactor * budget) {
+      std::ostringstream msg;
+      msg << "explicit test diverged after " << step + 1 << " steps: kinetic energy "
+          << m.kinetic_energy << " J exceeds " << kDivergenceEnergyFactor
+          << " x the energy the loading put in (" << budget << " J); time step " << integ.dt()
+          << " s is above the stable limit of the network (solver.time_step, "
+             "solver.time_step_safety in (0, 1]) or the servo is unstable (solver.servo_gain)";
+      throw NumericalError(msg.str());
+    }
+    for (int k = 0; k < 6; ++k) {
+      if (path.drive[k] == FrameDrive::stress &&
+          std::abs(strain[k]) > kDivergenceStrainFactor * servo_strain_scale) {
+        std::ostringstream msg;
+        msg << "explicit test diverged after " << step + 1 << " steps: servo-held strain "
+            << strain[k] << " (Voigt component " << k << ") exceeds " << kDivergenceStrainFactor
+            << " x its scale " << servo_strain_scale
+            << "; the servo gain is too high for the stiffness it controls (solver.servo_gain = "
+            << options.servo_gain
+            << ", allowed (0, 1] with the affine stiffness as estimate) or the time step "
+            << integ.dt() << " s is unstable";
+        throw NumericalError(msg.str());
+      }
+    }
     if (options.record_history) {
       r.history.push_back({step, seconds_since(start), strain, stress, m.unbalanced_force_ratio});
     }

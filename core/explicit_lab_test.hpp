@@ -131,9 +131,23 @@ struct ExplicitModel {
 /// @throws InputError for bad options or materials; NumericalError if nothing is bonded.
 ExplicitModel build_explicit_model(const Sample& sample, const ExplicitOptions& options);
 
+/// Divergence guard of run_explicit_test, energy: a stable damped run holds at most the energy the
+/// loading put in (initial elastic energy, plus the largest affine energy 1/2 V eps.A eps of the
+/// strain-driven frame strains so far, plus the work V sum |sigma . d eps| of the measured stress
+/// on them; a stable servo takes energy out);
+/// kinetic energy above this factor times that budget means the integration is unstable [-].
+constexpr double kDivergenceEnergyFactor = 100.0;
+/// Divergence guard, servo: a servo-held strain above this factor times its scale (the imposed
+/// strain plus |target stress| / A_kk) means the servo runs away [-].
+constexpr double kDivergenceStrainFactor = 1000.0;
+
 /// Runs one test from the reference state (the integrator is reset first). `component` is the
-/// axis 0..2 for tension, 3..5 for simple shear, 0..5 for a pure strain path.
+/// axis 0..2 for tension, 3..5 for simple shear, 0..5 for a pure strain path. Every measurement
+/// is checked for divergence (kDivergenceEnergyFactor, kDivergenceStrainFactor), so an unstable
+/// step or servo stops the test long before its numbers overflow.
 /// @throws std::invalid_argument for a component that does not fit the kind.
+/// @throws NumericalError naming the likely cause (time step, servo gain) when the run diverges
+/// or a force becomes non-finite.
 ExplicitTestResult run_explicit_test(ExplicitModel& model, ExplicitTestKind kind, int component,
                                      const ExplicitOptions& options);
 

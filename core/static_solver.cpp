@@ -111,6 +111,20 @@ struct ErrorEstimate {
   }
 };
 
+// Iterations the error estimate must stay below the tolerance before CG stops, from the stiffness
+// contrast c = max / median over spheres of the trace of the translational diagonal block. Stiff
+// clusters in a soft network (inclusions 1e2-1e6 times stiffer) make CG converge in bursts: the
+// energy decreases fall geometrically for several iterations, then rise by orders of magnitude
+// when CG resolves the near-rigid motions of a cluster. Inside such a trough the geometric tail
+// reads converged while the true error is 1e2-1e3 times the tolerance (measured on 1500-sphere FCC
+// RVEs at 30 %: troughs stay below the tolerance for up to ~2 log10(c) iterations). Requiring the
+// estimate to hold that long waits out the trough; below c = 10 (one-phase packings, the paper's
+// glass/alumina) a single iteration suffices, as before.
+int persistence_for_contrast(double contrast) {
+  if (!(contrast > 10.0)) return 1;
+  return 2 + static_cast<int>(std::ceil(2.0 * std::log10(std::min(contrast, 1e12))));
+}
+
 // Convergence bookkeeping shared by the preconditioned CG variants. Each CG step lowers the
 // energy by alpha gamma / 2, i.e. the diagonal C_rr by alpha gamma / V.
 template <int R>
@@ -119,6 +133,10 @@ struct Monitor {
   std::array<ErrorEstimate, R> estimate;
   std::array<bool, R> done{};
   double worst = INFINITY;
+  int persistence = 1;  // iterations the estimate must stay below the tolerance
+  int below = 0;        // consecutive iterations it has so far
+
+  bool met() const { return below >= persistence; }
 
   // Errors are relative to the largest diagonal entry of the current C estimate.
   bool converged(const std::array<double, R>& gamma, double tolerance) {
@@ -134,7 +152,10 @@ struct Monitor {
       if (!(gamma[r] > 1e-300)) done[r] = true;
       if (!done[r]) worst = std::max(worst, estimate[r].remaining() / scale);
     }
-    return worst <= tolerance;
+    below = worst <= tolerance ? below + 1 : 0;
+    // A problem that needs no iteration at all (every load vanishes) is converged at once.
+    if (worst == 0.0) below = persistence;
+    return met();
   }
 
   // Step lengths for the active cases (0 for the others), recording the energy decreases.
@@ -225,7 +246,7 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
       for (int r = 0; r < R; ++r) p[b * R + r] = z[b * R + r] + beta[r] * p[b * R + r];
   }
   out.iterations = it;
-  out.converged = monitor.worst <= options.tolerance;
+  out.converged = monitor.met();
   out.estimated_error = monitor.worst;
   return out;
 }
@@ -421,7 +442,7 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
   }
   IterationResult out;
   out.iterations = it;
-  out.converged = monitor.worst <= options.tolerance;
+  out.converged = monitor.met();
   out.estimated_error = monitor.worst;
   return out;
 }
@@ -465,6 +486,19 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
 
   Monitor<R> monitor;
   for (int r = 0; r < R; ++r) monitor.start[r] = affine(r, r);
+  {
+    std::vector<double> trace(spheres);
+    for (std::size_t b = 0; b < spheres; ++b) {
+      const Matrix6d block = unpack(&layout.block[detail::kBlockStride * b]);
+      trace[b] = block(0, 0) + block(1, 1) + block(2, 2);
+    }
+    if (!trace.empty()) {
+      const double largest = *std::max_element(trace.begin(), trace.end());
+      std::nth_element(trace.begin(), trace.begin() + trace.size() / 2, trace.end());
+      const double median = trace[trace.size() / 2];
+      monitor.persistence = persistence_for_contrast(median > 0.0 ? largest / median : INFINITY);
+    }
+  }
   if (guess) {
     // C_rr at the guess: affine + (2 f.q + q.K q) / V.
     op.apply<R>(q.data(), s.data());

@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <random>
 #ifdef _OPENMP
 #include <omp.h>
@@ -652,4 +654,106 @@ TEST_CASE("Scenes choose the solver and carry the explicit options", "[core][exp
   CHECK(
       refused(R"({"type": "explicit", "contacts": {"friction": -1}})", "solver.contacts.friction"));
   CHECK(refused(R"({"type": "explicit", "contacts": {"mu": 0.5}})", "solver.contacts.mu"));
+}
+
+TEST_CASE("Extreme damping, time step and servo gain values are refused naming field and range",
+          "[core][explicit][errors][stress]") {
+  // Each bad value must give an InputError whose text names the option and its allowed range;
+  // NaN and infinities included (JSON cannot carry them, the API can).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    const char* key;
+    const char* range;
+    double value;
+  };
+  const Case cases[] = {
+      {"local_damping", "[0, 0.999]", -0.1},  {"local_damping", "[0, 0.999]", 1.0},
+      {"local_damping", "[0, 0.999]", 1.5},   {"local_damping", "[0, 0.999]", nan},
+      {"local_damping", "[0, 0.999]", inf},   {"local_damping", "[0, 0.999]", -inf},
+      {"viscous_damping", "[0, 1]", -1e-3},   {"viscous_damping", "[0, 1]", 1.5},
+      {"viscous_damping", "[0, 1]", nan},     {"viscous_damping", "[0, 1]", inf},
+      {"time_step", ">= 0 s", -1e-9},         {"time_step", ">= 0 s", nan},
+      {"time_step", ">= 0 s", inf},           {"time_step_safety", "(0, 1]", 1.5},
+      {"time_step_safety", "(0, 1]", nan},    {"servo_gain", "(0, 1]", 0.0},
+      {"servo_gain", "(0, 1]", -0.5},         {"servo_gain", "(0, 1]", 1.5},
+      {"servo_gain", "(0, 1]", nan},          {"servo_gain", "(0, 1]", inf},
+  };
+  int refused = 0;
+  for (const Case& c : cases) {
+    dem::ExplicitOptions o;
+    const std::string key = c.key;
+    if (key == "local_damping") o.damping.local = c.value;
+    if (key == "viscous_damping") o.damping.viscous = c.value;
+    if (key == "time_step") o.time_step = c.value;
+    if (key == "time_step_safety") o.time_step_safety = c.value;
+    if (key == "servo_gain") o.servo_gain = c.value;
+    INFO(key << " = " << c.value);
+    try {
+      dem::validate(o, "solver");
+      FAIL("accepted");
+    } catch (const dem::InputError& e) {
+      CHECK_THAT(e.what(), Catch::Contains("solver." + key) && Catch::Contains(c.range));
+      ++refused;
+    }
+  }
+  CHECK(refused == static_cast<int>(std::size(cases)));
+  // The lower-level constructors keep their own preconditions.
+  const dem::Sample s = random_sample(200, 7);
+  const dem::SphereInertia in =
+      dem::solid_sphere_inertia(s.packing.radius, std::vector<double>(s.packing.x.size(), 2500.0));
+  for (double local : {-0.1, 1.0, nan}) {
+    dem::DampingOptions d;
+    d.local = local;
+    CHECK_THROWS_AS(dem::ExplicitIntegrator(s.packing.cell, s.packing.x, s.packing.radius,
+                                            bonds_of(s), in, 1e-9, d),
+                    std::invalid_argument);
+  }
+}
+
+TEST_CASE("A time step above the stable limit is stopped as a divergence before it overflows",
+          "[core][explicit][stress]") {
+  // The options cannot ask for an unstable step (it is reduced or refused), so force one into a
+  // built model: 2x the critical step of the masses in use. The energy guard must stop the test
+  // with a NumericalError naming the time step, not after the numbers overflow (whose message is
+  // "not finite") and never with a result.
+  const dem::Sample s = random_sample(300, 2);
+  dem::ExplicitOptions o;
+  dem::ExplicitModel m = dem::build_explicit_model(s, o);
+  const dem::ExplicitTestResult stable =
+      dem::run_explicit_test(m, dem::ExplicitTestKind::uniaxial_tension, 0, o);
+  CHECK(stable.converged);
+  m.integrator->set_inertia(m.integrator->inertia(), 2.0 * m.scaled.critical);
+  try {
+    dem::run_explicit_test(m, dem::ExplicitTestKind::uniaxial_tension, 0, o);
+    FAIL("an unstable step gave a result");
+  } catch (const dem::NumericalError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("diverged") && Catch::Contains("time step"));
+  }
+}
+
+TEST_CASE("A servo gain too high for the stiffness is stopped as a runaway, the largest allowed "
+          "one converges",
+          "[core][explicit][servo][stress]") {
+  const dem::Sample s = random_sample(300, 2);
+  dem::ExplicitOptions o;
+  o.servo_gain = 1.0;  // the largest allowed: stable by construction (A bounds the response)
+  dem::ExplicitModel m = dem::build_explicit_model(s, o);
+  const dem::ExplicitTestResult r =
+      dem::run_explicit_test(m, dem::ExplicitTestKind::uniaxial_tension, 0, o);
+  INFO(r.stop);
+  CHECK(r.converged);
+  dem::StaticSolverOptions so;
+  so.tolerance = 1e-10;
+  const dem::Homogenisation st = dem::homogenise(s, so);
+  CHECK(rel(r.modulus, st.tests.E[0]) < 2e-3);
+  // A stiffness estimate 50x too soft makes the effective gain 50: the lateral strains oscillate
+  // with growing amplitude. The guard must stop it naming the servo gain.
+  m.affine *= 0.02;
+  try {
+    dem::run_explicit_test(m, dem::ExplicitTestKind::uniaxial_tension, 0, o);
+    FAIL("a runaway servo gave a result");
+  } catch (const dem::NumericalError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("diverged") && Catch::Contains("servo_gain"));
+  }
 }

@@ -7,9 +7,12 @@
 #include <numeric>
 #include <random>
 
+#include "core/bond_operator.hpp"
 #include "core/error.hpp"
 #include "core/homogenisation.hpp"
+#include "core/network_topology.hpp"
 #include "core/packing_generator.hpp"
+#include "core/rve_builder.hpp"
 
 namespace {
 
@@ -48,6 +51,59 @@ dem::Matrix6d rotate_voigt(const dem::Matrix6d& C, const Eigen::Matrix3d& Q) {
       M(I, J) = (J < 3) ? direct : direct + swapped;
     }
   return M * C * M.transpose();
+}
+
+// Smallest eigenvalue of the symmetric part of A, relative to the largest |entry| of `scale`:
+// >= -eps means A >= 0 in the positive semi-definite order up to rounding eps.
+double min_relative_eigenvalue(const dem::Matrix6d& A, const dem::Matrix6d& scale) {
+  const dem::Matrix6d sym = 0.5 * (A + A.transpose());
+  return Eigen::SelfAdjointEigenSolver<dem::Matrix6d>(sym).eigenvalues().minCoeff() /
+         scale.cwiseAbs().maxCoeff();
+}
+
+// The RVE packing of the contrast and porosity tests: 1500 spheres, 4 FCC inclusion sites.
+const dem::Packing& rve_packing() {
+  static const dem::Packing p = [] {
+    dem::PackingSpec spec;
+    spec.particles = 1500;
+    spec.seed = 11;
+    return dem::generate_packing(spec);
+  }();
+  return p;
+}
+
+const std::vector<dem::Bond>& rve_base_bonds() {
+  static const std::vector<dem::Bond> b =
+      dem::build_bonds(rve_packing(), std::vector<int>(rve_packing().x.size(), 0),
+                       {dem::BondMaterial{}}, dem::BondingOptions{});
+  return b;
+}
+
+// Solves an RVE network; `sample.phase` follows the network.
+dem::Homogenisation solve_network(const dem::RveNetwork& rve, double tol) {
+  dem::Sample s;
+  s.packing = rve_packing();
+  s.phase = rve.phase;
+  dem::StaticSolverOptions o;
+  o.tolerance = tol;
+  return dem::homogenise(s, rve.bonds, o);
+}
+
+// Affine (Voigt-type) stiffness of a network: the energy of the uniform strain field, an upper
+// bound on C in the positive semi-definite order (minimum potential energy).
+dem::Matrix6d affine_of(const std::vector<dem::Bond>& bonds) {
+  const dem::Packing& p = rve_packing();
+  const dem::NetworkTopology t = dem::analyse_topology(p.x.size(), bonds);
+  return dem::BondOperator(p.cell, p.x, p.radius, bonds, t).affine_stiffness();
+}
+
+// A stiffness is usable: finite, converged, symmetric and positive definite.
+void check_usable(const dem::StaticSolution& s) {
+  CHECK(s.converged);
+  REQUIRE(s.C.allFinite());
+  CHECK((s.C - s.C.transpose()).cwiseAbs().maxCoeff() == 0.0);  // symmetrised
+  CHECK(s.asymmetry < 1e-6);  // the raw Love-Weber/energy tensor was symmetric already
+  CHECK(min_relative_eigenvalue(s.C, s.C) > 0.0);
 }
 
 }  // namespace
@@ -142,4 +198,148 @@ TEST_CASE("Rattlers are excluded and counted without harming the solve", "[core]
   CHECK(h.topology.loaded_spheres + h.topology.rattlers + h.topology.floating_spheres ==
         p.x.size());
   CHECK(h.solution.converged);
+}
+
+TEST_CASE("Inclusions 1e6 times stiffer: finite, SPD C between the network bounds, honest error",
+          "[core][stress][contrast]") {
+  // Every RVE bond is at least the matrix bond (series interface rule, equal K*), so by minimum
+  // potential energy C_matrix <= C_rve <= C_affine(rve) in the positive semi-definite order, and
+  // C_rve grows with the contrast towards the rigid-inclusion limit: C(1e6) - C(1e4) >= 0 and of
+  // order 1e-4 of C. The solver's error estimate must bound the true error (a 1e-12 solve).
+  const dem::Packing& p = rve_packing();
+  dem::InclusionSpec spec;
+  spec.fraction = 0.3;
+  const dem::Inclusions inc = dem::place_inclusions(p.cell, spec);
+  const dem::BondMaterial glass{1.0e11, 5.6, 1.0};
+  auto network = [&](double ratio) {
+    return dem::build_rve_network(p, rve_base_bonds(), inc, spec,
+                                  {glass, {ratio * glass.E_star, glass.K_star, 1.0}}, {});
+  };
+  const dem::Homogenisation matrix = solve_network(network(1.0), 1e-10);
+  const dem::RveNetwork stiff = network(1e6);
+  const dem::Homogenisation h = solve_network(stiff, 1e-5);
+  const dem::Homogenisation tight = solve_network(stiff, 1e-12);
+  const dem::Homogenisation h4 = solve_network(network(1e4), 1e-12);
+  INFO("iterations " << h.solution.iterations << " (1e-5), " << tight.solution.iterations
+                     << " (1e-12); estimated error " << h.solution.estimated_error);
+  check_usable(h.solution);
+  check_usable(tight.solution);
+  const double true_error = max_rel_diff(h.solution.C, tight.solution.C);
+  INFO("true error " << true_error);
+  CHECK(true_error <= h.solution.estimated_error);
+  CHECK(min_relative_eigenvalue(tight.solution.C - matrix.solution.C, tight.solution.C) > -1e-9);
+  CHECK(min_relative_eigenvalue(affine_of(stiff.bonds) - tight.solution.C, tight.solution.C) >
+        -1e-9);
+  CHECK(min_relative_eigenvalue(tight.solution.C - h4.solution.C, tight.solution.C) > -1e-9);
+  CHECK(max_rel_diff(tight.solution.C, h4.solution.C) < 1e-2);
+  // Rigid inclusions stiffen the cell markedly (HS- for rigid spheres at 30 %: E x ~1.7).
+  CHECK(tight.isotropic.E > 1.3 * matrix.isotropic.E);
+  CHECK(tight.isotropic.E < 10.0 * matrix.isotropic.E);
+}
+
+TEST_CASE("Inclusions 1e6 times softer: finite, SPD C between the pore and matrix networks",
+          "[core][stress][contrast]") {
+  // Every RVE bond is at most the matrix bond and at least zero, so
+  // C_pores <= C_rve <= C_matrix, where C_pores drops every bond that touches an inclusion
+  // sphere; as the contrast grows C_rve falls to C_pores, within O(1e-6) here.
+  const dem::Packing& p = rve_packing();
+  dem::InclusionSpec spec;
+  spec.fraction = 0.3;
+  const dem::Inclusions inc = dem::place_inclusions(p.cell, spec);
+  const dem::BondMaterial glass{1.0e11, 5.6, 1.0};
+  const dem::RveNetwork soft = dem::build_rve_network(
+      p, rve_base_bonds(), inc, spec, {glass, {1e-6 * glass.E_star, glass.K_star, 1.0}}, {});
+  const dem::RveNetwork same =
+      dem::build_rve_network(p, rve_base_bonds(), inc, spec, {glass, glass}, {});
+  dem::RveNetwork holes = soft;
+  holes.bonds.clear();
+  for (std::size_t b = 0; b < soft.bonds.size(); ++b)
+    if (soft.bond_class[b] == dem::BondClass::matrix) holes.bonds.push_back(soft.bonds[b]);
+  const dem::Homogenisation matrix = solve_network(same, 1e-10);
+  const dem::Homogenisation pores = solve_network(holes, 1e-12);
+  const dem::Homogenisation h = solve_network(soft, 1e-5);
+  const dem::Homogenisation tight = solve_network(soft, 1e-12);
+  INFO("iterations " << h.solution.iterations << " (1e-5), " << tight.solution.iterations
+                     << " (1e-12); estimated error " << h.solution.estimated_error);
+  check_usable(h.solution);
+  check_usable(tight.solution);
+  const double true_error = max_rel_diff(h.solution.C, tight.solution.C);
+  INFO("true error " << true_error);
+  CHECK(true_error <= h.solution.estimated_error);
+  CHECK(min_relative_eigenvalue(matrix.solution.C - tight.solution.C, matrix.solution.C) > -1e-9);
+  CHECK(min_relative_eigenvalue(tight.solution.C - pores.solution.C, tight.solution.C) > -1e-9);
+  CHECK(max_rel_diff(tight.solution.C, pores.solution.C) < 1e-4);
+  CHECK(tight.isotropic.E < 0.8 * matrix.isotropic.E);
+}
+
+TEST_CASE("Porosity up to 74 %: a correct, monotone answer with fragments counted, or a refusal",
+          "[core][stress][porosity]") {
+  // FCC pores on the same sites, growing: every bond's kept fraction (segment rule) or presence
+  // (centre rule) can only fall, so C falls in the positive semi-definite order. Once the pores
+  // leave no spanning network the build must refuse naming it, and never answer after that.
+  // With 27 unit cells of pores (108 pores, channels a few spheres wide) the centre rule cuts the
+  // network into fragments near close packing and loses percolation at 74 %.
+  const dem::Packing& p = rve_packing();
+  const dem::BondMaterial glass{1.0e11, 5.6, 1.0};
+  const std::size_t base_rattlers = dem::analyse_topology(p.x.size(), rve_base_bonds()).rattlers;
+  struct Series {
+    dem::PoreRule rule;
+    int cells;
+    bool must_refuse;
+  };
+  int tried = 0, answered = 0, refused_total = 0;
+  for (const Series& series : {Series{dem::PoreRule::segment, 1, false},
+                               Series{dem::PoreRule::centre, 1, false},
+                               Series{dem::PoreRule::centre, 3, true}}) {
+    dem::Matrix6d previous = solve_network(dem::build_rve_network(p, rve_base_bonds(), {}, {},
+                                                                  {glass, glass}, {}),
+                                           1e-10)
+                                 .solution.C;
+    bool refused = false;
+    for (double f : {0.3, 0.55, 0.7, 0.74}) {
+      INFO("pore rule " << dem::to_string(series.rule) << ", " << series.cells
+                        << " cells per edge, fraction " << f);
+      dem::InclusionSpec spec;
+      spec.kind = dem::InclusionKind::pore;
+      spec.fraction = f;
+      spec.cells = series.cells;
+      const dem::Inclusions inc = dem::place_inclusions(p.cell, spec);
+      dem::RveRules rules;
+      rules.pore = series.rule;
+      ++tried;
+      try {
+        const dem::RveNetwork rve =
+            dem::build_rve_network(p, rve_base_bonds(), inc, spec, {glass}, rules);
+        const dem::Homogenisation h = solve_network(rve, 1e-5);
+        const dem::Homogenisation tight = solve_network(rve, 1e-10);
+        CHECK_FALSE(refused);  // percolation, once lost, does not come back
+        check_usable(h.solution);
+        check_usable(tight.solution);
+        // The contract is the tolerance; the estimate (a geometric-tail extrapolation) must be
+        // right to within a factor 2 (measured here: within 1.2).
+        const double true_error = max_rel_diff(h.solution.C, tight.solution.C);
+        CHECK(true_error <= 1e-5);
+        CHECK(true_error <= 2.0 * h.solution.estimated_error);
+        // Book-keeping: every sphere is loaded, a base rattler, a pore sphere or a fragment.
+        CHECK(h.topology.floating_spheres == 0);
+        CHECK(h.topology.rattlers == base_rattlers + rve.pore_spheres + rve.fragment_spheres);
+        CHECK(h.topology.loaded_spheres + h.topology.rattlers == p.x.size());
+        CHECK(min_relative_eigenvalue(previous - tight.solution.C, previous) > -1e-9);
+        previous = tight.solution.C;
+        ++answered;
+      } catch (const dem::InputError& e) {
+        CHECK_THAT(e.what(), Catch::Contains("no bonded network spanning"));
+        refused = true;
+        ++refused_total;
+      } catch (const dem::NumericalError& e) {
+        CHECK_THAT(e.what(), Catch::Contains("does not span"));
+        refused = true;
+        ++refused_total;
+      }
+    }
+    CHECK(refused == series.must_refuse);
+  }
+  CHECK(tried == 12);
+  CHECK(answered + refused_total == tried);
+  CHECK(answered >= 9);
 }
