@@ -65,7 +65,7 @@ void run(const BatchCommandOptions& o) {
   const std::string path = surrogate_path(o.surrogate, folder.empty() ? "." : folder, pool);
   bool is_built = false;
   const calibrate::PhaseSurrogate surrogate = calibrate::obtain_phase_surrogate(
-      pool, o.surrogate.design, path, o.surrogate.is_rebuild, eval_options.progress, &is_built);
+      pool, o.surrogate.design, path, o.surrogate.is_rebuild, pool.progress(), &is_built);
   const double seconds_surrogate =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -75,7 +75,7 @@ void run(const BatchCommandOptions& o) {
   options.max_dem_runs = o.max_dem_runs;
   const auto design_start = std::chrono::steady_clock::now();
   const calibrate::BatchRun result =
-      calibrate::design_phases(phases, options, surrogate, pool, o.table, eval_options.progress);
+      calibrate::design_phases(phases, options, surrogate, pool, o.table, pool.progress());
   const double seconds_design =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - design_start).count();
 

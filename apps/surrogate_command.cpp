@@ -31,7 +31,7 @@ void build(const BuildOptions& o) {
   const std::string path = surrogate_path(o.surrogate, cache_folder(o.evaluation), pool);
   bool is_built = false;
   const calibrate::PhaseSurrogate s = calibrate::obtain_phase_surrogate(
-      pool, o.surrogate.design, path, o.surrogate.is_rebuild, eval_options.progress, &is_built);
+      pool, o.surrogate.design, path, o.surrogate.is_rebuild, pool.progress(), &is_built);
   print_surrogate_report(s, std::cerr);
   const calibrate::EvaluatorStats stats = pool.stats();
   std::fprintf(stderr, "%s %s: %zu DEM evaluations (%zu computed, %zu from cache)\n",

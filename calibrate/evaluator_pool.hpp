@@ -33,6 +33,10 @@ class EvaluatorPool {
   /// indices are skipped and the exception of the lowest index is rethrown.
   void for_each(std::size_t count, const std::function<void(Evaluator&, std::size_t)>& task);
 
+  /// The evaluators' progress callback, behind the pool's lock: safe from any job, and lines
+  /// sent through it never interleave with the evaluators' own.
+  const Progress& progress() const { return options_.progress; }
+
   /// Counts summed over the evaluators.
   EvaluatorStats stats() const;
 
