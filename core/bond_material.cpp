@@ -14,6 +14,7 @@ std::string to_string(InterfaceRule rule) {
     case InterfaceRule::matrix: return "matrix";
     case InterfaceRule::series: return "series";
     case InterfaceRule::split: return "split";
+    case InterfaceRule::majority: return "majority";
   }
   return "unknown";
 }
@@ -22,8 +23,13 @@ InterfaceRule interface_rule_from_string(const std::string& name, const std::str
   if (name == "matrix") return InterfaceRule::matrix;
   if (name == "series") return InterfaceRule::series;
   if (name == "split") return InterfaceRule::split;
+  if (name == "majority") return InterfaceRule::majority;
   throw InputError(field + ": unknown interface rule \"" + name +
-                   "\" (allowed: \"matrix\", \"series\", \"split\")");
+                   "\" (allowed: \"matrix\", \"series\", \"split\", \"majority\")");
+}
+
+bool needs_geometry(InterfaceRule rule) {
+  return rule == InterfaceRule::split || rule == InterfaceRule::majority;
 }
 
 void validate(const BondMaterial& material, const std::string& field) {

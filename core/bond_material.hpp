@@ -21,9 +21,18 @@ enum class InterfaceRule {
   /// 1/k = (R_1 + R_2) (s_m / E*_m + s_i / E*_i), s the fractions of the segment in each phase.
   /// Needs the inclusion geometry: only the RVE builder (core/rve_builder.hpp) installs it.
   split,
+  /// `series` with each sphere in the phase that holds the larger part of its own volume (the
+  /// exact lens volume of the sphere inside the inclusions) instead of the phase at its centre:
+  /// a sphere is a grain of one material, the one it mostly consists of. Against the centre rule
+  /// this moves the grain boundary by the curvature of the inclusion surface (a sphere centred on
+  /// a convex surface lies less than half inside). Needs the inclusion geometry.
+  majority,
 };
 
-/// Name used in scene files and results ("matrix", "series", "split").
+/// True for the rules that need the inclusion geometry (`split`, `majority`).
+bool needs_geometry(InterfaceRule rule);
+
+/// Name used in scene files and results ("matrix", "series", "split", "majority").
 std::string to_string(InterfaceRule rule);
 /// @throws InputError naming `field` for an unknown name.
 InterfaceRule interface_rule_from_string(const std::string& name, const std::string& field);

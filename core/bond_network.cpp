@@ -60,11 +60,12 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
                        std::to_string(materials.size()) + ")");
     }
   }
-  if (options.interface_rule == InterfaceRule::split &&
+  if (needs_geometry(options.interface_rule) &&
       std::any_of(phase.begin(), phase.end(), [](int k) { return k != 0; })) {
     throw InputError(
-        "bonding.interface_rule \"split\" needs the inclusion geometry: build the sample as an "
-        "RVE (core/rve_builder.hpp) or use \"matrix\" or \"series\"");
+        "bonding.interface_rule \"" + to_string(options.interface_rule) +
+        "\" needs the inclusion geometry: build the sample as an RVE (core/rve_builder.hpp) or "
+        "use \"matrix\" or \"series\"");
   }
   const double max_gap = options.gap_ratio * mean_radius(packing);
   const std::vector<NeighbourPair> pairs =

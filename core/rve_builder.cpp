@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: MIT
 #include "core/rve_builder.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -79,6 +80,8 @@ std::string to_string(PoreRule rule) {
       return "contact";
     case PoreRule::segment:
       return "segment";
+    case PoreRule::fibre:
+      return "fibre";
   }
   return "unknown";
 }
@@ -103,8 +106,9 @@ PoreRule pore_rule_from_string(const std::string& name, const std::string& field
   if (name == "centre") return PoreRule::centre;
   if (name == "contact") return PoreRule::contact;
   if (name == "segment") return PoreRule::segment;
+  if (name == "fibre") return PoreRule::fibre;
   throw InputError(field + ": unknown pore rule \"" + name +
-                   "\" (allowed: \"centre\", \"contact\", \"segment\")");
+                   "\" (allowed: \"centre\", \"contact\", \"segment\", \"fibre\")");
 }
 
 std::vector<Eigen::Vector3d> lattice_sites(InclusionLayout layout, double edge, int cells) {
@@ -233,6 +237,73 @@ double segment_fraction_inside(const Cell& cell, const Inclusions& inclusions,
   return std::min(1.0, inside);
 }
 
+double sphere_fraction_inside(const Cell& cell, const Inclusions& inclusions,
+                              const Eigen::Vector3d& x, double r) {
+  const double R = inclusions.radius;
+  const double own = 4.0 / 3.0 * kPi * r * r * r;
+  double volume = 0.0;
+  for (const Eigen::Vector3d& c : inclusions.centre) {
+    for_each_image(cell, c, x, [&](const Eigen::Vector3d& image) {
+      const double d = (image - x).norm();
+      if (d >= R + r) return;
+      if (d <= std::abs(R - r)) {
+        volume += r <= R ? own : 4.0 / 3.0 * kPi * R * R * R;
+        return;
+      }
+      // Lens of two spheres at distance d.
+      const double h = R + r - d;
+      volume += kPi * h * h * (d * d + 2.0 * d * r - 3.0 * r * r + 2.0 * d * R + 6.0 * r * R -
+                               3.0 * R * R) / (12.0 * d);
+    });
+  }
+  return std::min(1.0, volume / own);
+}
+
+const std::vector<DiskPoint>& bond_disk_quadrature() {
+  // Midpoint rule in area: rings of equal area, sectors of equal angle, alternate rings rotated
+  // by half a sector.
+  static const std::vector<DiskPoint> points = [] {
+    constexpr int kRings = 6, kSectors = 16;
+    std::vector<DiskPoint> q;
+    for (int k = 0; k < kRings; ++k) {
+      const double r = std::sqrt((k + 0.5) / kRings);
+      for (int m = 0; m < kSectors; ++m) {
+        const double phi = 2.0 * kPi * (m + 0.5 * (k % 2)) / kSectors;
+        q.push_back({r * std::cos(phi), r * std::sin(phi), 1.0 / (kRings * kSectors)});
+      }
+    }
+    return q;
+  }();
+  return points;
+}
+
+std::vector<double> fibre_fractions_inside(const Cell& cell, const Inclusions& inclusions,
+                                           const Eigen::Vector3d& a, const Eigen::Vector3d& l,
+                                           double r_b) {
+  const std::vector<DiskPoint>& q = bond_disk_quadrature();
+  std::vector<double> s(q.size(), 0.0);
+  const double length = l.norm();
+  if (!(length > 0.0)) return s;
+  const Eigen::Vector3d t = l / length;
+  const Eigen::Vector3d helper =
+      std::abs(t.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e1 = t.cross(helper).normalized();
+  const Eigen::Vector3d e2 = t.cross(e1);
+  const Eigen::Vector3d mid = a + 0.5 * l;
+  const double reach = inclusions.radius + std::hypot(0.5 * length, r_b);
+  for (const Eigen::Vector3d& c : inclusions.centre) {
+    for_each_image(cell, c, mid, [&](const Eigen::Vector3d& image) {
+      if ((image - mid).squaredNorm() >= reach * reach) return;
+      for (std::size_t k = 0; k < q.size(); ++k) {
+        const Eigen::Vector3d start = a + r_b * (q[k].u * e1 + q[k].v * e2);
+        s[k] += chord_fraction(start, l, image, inclusions.radius);
+      }
+    });
+  }
+  for (double& v : s) v = std::min(1.0, v);
+  return s;
+}
+
 RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& base_bonds,
                              const Inclusions& inclusions, const InclusionSpec& spec,
                              const std::vector<BondMaterial>& materials, const RveRules& rules) {
@@ -253,6 +324,13 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
   }
   std::vector<char> had_bond(n, 0);
   for (const Bond& b : base_bonds) had_bond[b.i] = had_bond[b.j] = 1;
+  if (!pores && rules.interface == InterfaceRule::majority) {
+    for (std::size_t p = 0; p < n; ++p) {
+      const double inside =
+          sphere_fraction_inside(packing.cell, inclusions, packing.x[p], packing.radius[p]);
+      rve.phase[p] = inside > 0.5 ? 1 : 0;
+    }
+  }
 
   const BondMaterial& matrix = materials[0];
   std::vector<Bond> bonds;
@@ -264,30 +342,47 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
     const int pi = rve.phase[base.i], pj = rve.phase[base.j];
     Bond b;
     if (pores) {
-      double keep = 1.0;
+      // Kept fractions: `area` scales k_n A and k_s A, `inertia` k_n I and k_s J.
+      double area = 1.0, inertia = 1.0;
       switch (rules.pore) {
         case PoreRule::centre:
-          keep = (pi == 0 && pj == 0) ? 1.0 : 0.0;
+          area = (pi == 0 && pj == 0) ? 1.0 : 0.0;
+          inertia = area;
           break;
         case PoreRule::contact: {
           const double length = l.norm();
           const double gap = length - ri - rj;
           const Eigen::Vector3d contact = xi + (ri + 0.5 * gap) / length * l;
-          keep = inside_inclusion(packing.cell, inclusions, contact) ? 0.0 : 1.0;
+          area = inside_inclusion(packing.cell, inclusions, contact) ? 0.0 : 1.0;
+          inertia = area;
           break;
         }
         case PoreRule::segment:
-          keep = 1.0 - segment_fraction_inside(packing.cell, inclusions, xi, l);
-          if (keep < 1e-9) keep = 0.0;
+          area = 1.0 - segment_fraction_inside(packing.cell, inclusions, xi, l);
+          inertia = area;
           break;
+        case PoreRule::fibre: {
+          const double r_b = matrix.radius_factor * std::min(ri, rj);
+          const std::vector<double> s = fibre_fractions_inside(packing.cell, inclusions, xi, l, r_b);
+          const std::vector<DiskPoint>& q = bond_disk_quadrature();
+          if (std::all_of(s.begin(), s.end(), [](double v) { return v == 0.0; })) break;
+          area = inertia = 0.0;
+          for (std::size_t k = 0; k < q.size(); ++k) {
+            const double kept = 1.0 - s[k];
+            area += q[k].w * kept;
+            // sum w rho^2 = 1/2 for the whole disk
+            inertia += 2.0 * q[k].w * kept * (q[k].u * q[k].u + q[k].v * q[k].v);
+          }
+          break;
+        }
       }
-      if (keep == 0.0) continue;
+      if (area < 1e-9) continue;
       b = flat_joint_bond(ri, matrix, rj, matrix);
-      if (keep < 1.0) {
-        b.normal *= keep;
-        b.shear *= keep;
-        b.bending *= keep;
-        b.twisting *= keep;
+      if (area < 1.0 || inertia < 1.0) {
+        b.normal *= area;
+        b.shear *= area;
+        b.bending *= inertia;
+        b.twisting *= inertia;
       }
     } else {
       const BondMaterial& inclusion = materials[1];
@@ -299,6 +394,7 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
           case InterfaceRule::matrix:
             b = flat_joint_bond(ri, matrix, rj, matrix);
             break;
+          case InterfaceRule::majority:
           case InterfaceRule::series:
             b = flat_joint_bond(ri, materials[pi], rj, materials[pj]);
             break;

@@ -40,6 +40,10 @@ enum class PoreRule {
   /// stiffnesses are scaled by s (a bond stands for the material along its segment); bonds with
   /// s = 0 are removed, and spheres left without bonds.
   segment,
+  /// `segment` over the bond's cross-section: the bond is a bundle of parallel fibres (the disk of
+  /// radius R_b), each keeps the fraction of its length that lies in the matrix; k_n, k_s scale by
+  /// the matrix volume fraction of the bond's cylinder, bending and twisting by its second moment.
+  fibre,
 };
 
 std::string to_string(InclusionLayout layout);
@@ -104,6 +108,25 @@ bool inside_inclusion(const Cell& cell, const Inclusions& inclusions, const Eige
 double segment_fraction_inside(const Cell& cell, const Inclusions& inclusions,
                                const Eigen::Vector3d& a, const Eigen::Vector3d& l);
 
+/// Fraction of the sphere (x, r) that lies inside the inclusions (any periodic image; exact lens
+/// volumes for non-overlapping inclusions) [-].
+double sphere_fraction_inside(const Cell& cell, const Inclusions& inclusions,
+                              const Eigen::Vector3d& x, double r);
+
+/// Fractions inside the inclusions of the fibres of a bond from a to a + l with cross-section
+/// radius r_b: one per point of `bond_disk_quadrature()` [-].
+std::vector<double> fibre_fractions_inside(const Cell& cell, const Inclusions& inclusions,
+                                           const Eigen::Vector3d& a, const Eigen::Vector3d& l,
+                                           double r_b);
+
+/// A point of the bond's cross-section disk in units of R_b, with its area weight (the weights
+/// sum to 1 and the second moment sum w (u^2 + v^2) is exactly 1/2, so a uniform bundle is the
+/// flat-joint bond).
+struct DiskPoint {
+  double u = 0.0, v = 0.0, w = 0.0;
+};
+const std::vector<DiskPoint>& bond_disk_quadrature();
+
 /// Which phases a bond joins.
 enum class BondClass : std::uint8_t {
   matrix = 0,     ///< both spheres in the matrix
@@ -116,7 +139,9 @@ enum class BondClass : std::uint8_t {
 struct RveNetwork {
   Inclusions inclusions;
   InclusionSpec spec;
-  std::vector<int> phase;              ///< per sphere: 0 matrix, 1 inclusion (by centre)
+  /// Per sphere: 0 matrix, 1 inclusion; by centre, or by the larger part of the sphere's volume
+  /// under InterfaceRule::majority.
+  std::vector<int> phase;
   std::vector<char> removed;           ///< per sphere: 1 if removed (pore or fragment)
   std::vector<Bond> bonds;             ///< the installed bonds, stiffness per rule
   std::vector<BondClass> bond_class;   ///< per installed bond (by sphere centres)
@@ -132,12 +157,13 @@ struct RveNetwork {
 /// The defaults are the most accurate rules measured against the continuum (FFT) tensors of the
 /// FCC cells (50 % alumina, 30 % pores) at the geometric fraction; see data/reference/README.md.
 struct RveRules {
-  InterfaceRule interface = InterfaceRule::series;  ///< solid inclusions
-  PoreRule pore = PoreRule::segment;                ///< pores
+  InterfaceRule interface = InterfaceRule::majority;  ///< solid inclusions
+  PoreRule pore = PoreRule::fibre;                    ///< pores
 };
 
 /// Builds an RVE network on a packing from its base bonds (build_bonds on the one-phase packing:
-/// only i, j and image are used). Phase by sphere centre. Solid inclusions: materials[0] is the
+/// only i, j and image are used). Phase by sphere centre (by majority volume under
+/// InterfaceRule::majority). Solid inclusions: materials[0] is the
 /// matrix, materials[1] the inclusion; bonds inside one phase take its flat-joint law, interface
 /// bonds follow `rules.interface` (`split` uses the segment geometry). Pores: materials[0] only;
 /// bonds and spheres are removed per `rules.pore`, then every cluster that no longer spans the

@@ -18,8 +18,8 @@ namespace dem {
 struct RveScene {
   InclusionSpec spec;
   std::string material;  ///< name of the inclusion material (solid inclusions; "" for pores)
-  /// bonding.interface_rule (default "series") and bonding.pore_rule (default "segment").
-  RveRules rules{InterfaceRule::series, PoreRule::segment};
+  /// bonding.interface_rule (default "majority") and bonding.pore_rule (default "fibre").
+  RveRules rules{InterfaceRule::majority, PoreRule::fibre};
 };
 
 /// Published values to print next to a result (scene key "reference"): a case of a

@@ -172,6 +172,94 @@ TEST_CASE("The interface rule changes only interface bonds", "[core][rve][physic
     CHECK(paper.phase[q] == (dem::inside_inclusion(p.cell, inc, p.x[q]) ? 1 : 0));
 }
 
+TEST_CASE("Sphere volume inside an inclusion: exact lens volumes", "[core][rve]") {
+  const dem::Cell cell = dem::Cell::cube(1.0);
+  dem::Inclusions inc;
+  inc.centre = {Eigen::Vector3d(0.5, 0.5, 0.5)};
+  inc.radius = 0.2;
+  const Eigen::Vector3d c = inc.centre[0];
+  CHECK(dem::sphere_fraction_inside(cell, inc, c, 0.05) == 1.0);
+  CHECK(dem::sphere_fraction_inside(cell, inc, c + Eigen::Vector3d(0.26, 0, 0), 0.05) == 0.0);
+  // Equal radii at distance R: the lens is 5 pi R^3 / 12, i.e. 5/16 of either sphere.
+  CHECK_THAT(dem::sphere_fraction_inside(cell, inc, c + Eigen::Vector3d(0, 0.2, 0), 0.2),
+             WithinRel(5.0 / 16.0, 1e-12));
+  // Across the periodic boundary: an inclusion at the corner, the sphere at the far corner.
+  dem::Inclusions corner;
+  corner.centre = {Eigen::Vector3d::Zero()};
+  corner.radius = 0.2;
+  CHECK_THAT(dem::sphere_fraction_inside(cell, corner, Eigen::Vector3d(1.0, 1.0, 0.8), 0.2),
+             WithinRel(5.0 / 16.0, 1e-12));
+  // A sphere centred on a convex surface lies less than half inside, by 3 r / (16 R) to first order.
+  const double r = 0.01;
+  const double f = dem::sphere_fraction_inside(cell, inc, c + Eigen::Vector3d(0.2, 0, 0), r);
+  CHECK(f < 0.5);
+  CHECK_THAT(0.5 - f, WithinRel(3.0 * r / (16.0 * 0.2), 0.05));
+}
+
+TEST_CASE("The majority rule: phase by the larger part of the sphere, series bonds",
+          "[core][rve][physics]") {
+  const dem::Packing& p = small_packing();
+  const std::vector<dem::Bond> base = one_phase_bonds(p, 0.4);
+  dem::InclusionSpec spec;
+  spec.fraction = 0.4;
+  const dem::Inclusions inc = dem::place_inclusions(p.cell, spec);
+  const dem::BondMaterial glass{1.0e11, 5.7, 1.0}, alumina{5.0e11, 12.2, 1.0};
+  dem::RveRules rules;
+  rules.interface = dem::InterfaceRule::series;
+  const dem::RveNetwork series =
+      dem::build_rve_network(p, base, inc, spec, {glass, alumina}, rules);
+  rules.interface = dem::InterfaceRule::majority;
+  const dem::RveNetwork major = dem::build_rve_network(p, base, inc, spec, {glass, alumina}, rules);
+  REQUIRE(major.bonds.size() == base.size());
+  std::size_t moved = 0;
+  for (std::size_t q = 0; q < p.x.size(); ++q) {
+    const double inside = dem::sphere_fraction_inside(p.cell, inc, p.x[q], p.radius[q]);
+    CHECK(major.phase[q] == (inside > 0.5 ? 1 : 0));
+    // A sphere centred outside a convex inclusion is less than half inside: the rule only moves
+    // spheres centred inside, near the surface, to the matrix.
+    CHECK(major.phase[q] <= series.phase[q]);
+    moved += major.phase[q] != series.phase[q] ? 1 : 0;
+  }
+  CHECK(moved > 0);
+  const dem::BondMaterial materials[2] = {glass, alumina};
+  std::size_t changed = 0;
+  for (std::size_t b = 0; b < base.size(); ++b) {
+    const dem::Bond& m = major.bonds[b];
+    const int pi = major.phase[m.i], pj = major.phase[m.j];
+    // Every bond is the series flat-joint law of its two spheres' (majority) phases: bonds inside
+    // one phase are that phase's bonds, only interface bonds mix.
+    const dem::Bond expect =
+        dem::flat_joint_bond(p.radius[m.i], materials[pi], p.radius[m.j], materials[pj]);
+    CHECK(m.normal == expect.normal);
+    CHECK(m.shear == expect.shear);
+    CHECK(m.bending == expect.bending);
+    CHECK(m.twisting == expect.twisting);
+    CHECK((major.bond_class[b] == dem::BondClass::interface) == (pi != pj));
+    // Against the centre rule, only bonds touching a moved sphere change.
+    const bool touches = major.phase[m.i] != series.phase[m.i] ||
+                         major.phase[m.j] != series.phase[m.j];
+    if (!touches) CHECK(m.normal == series.bonds[b].normal);
+    changed += m.normal != series.bonds[b].normal ? 1 : 0;
+  }
+  CHECK(changed > 0);
+}
+
+TEST_CASE("Bond disk quadrature: unit area, polar second moment 1/2", "[core][rve]") {
+  const std::vector<dem::DiskPoint>& q = dem::bond_disk_quadrature();
+  double w = 0.0, rho2 = 0.0, ux = 0.0, uy = 0.0;
+  for (const dem::DiskPoint& d : q) {
+    CHECK(d.u * d.u + d.v * d.v < 1.0);
+    w += d.w;
+    rho2 += d.w * (d.u * d.u + d.v * d.v);
+    ux += d.w * d.u * d.u;
+    uy += d.w * d.v * d.v;
+  }
+  CHECK_THAT(w, WithinAbs(1.0, 1e-14));
+  CHECK_THAT(rho2, WithinAbs(0.5, 1e-14));
+  CHECK_THAT(ux, WithinAbs(0.25, 1e-14));  // bending about either axis: I = A R^2 / 4
+  CHECK_THAT(uy, WithinAbs(0.25, 1e-14));
+}
+
 TEST_CASE("A pore RVE removes the fragments it cuts loose and counts them", "[core][rve]") {
   // Simple cubic lattice of spacing a: each sphere bonds to its six face neighbours. Pores of
   // radius 0.3 a centred on the ten lattice sites around the pair (2,2,2)-(3,2,2) remove those
@@ -214,7 +302,8 @@ TEST_CASE("A pore RVE removes the fragments it cuts loose and counts them", "[co
         Approx(12 * 4.0 / 3.0 * kPi * std::pow(0.5 * a, 3)).epsilon(1e-12));
 }
 
-TEST_CASE("Pore rules: centre removes most, segment keeps partial bonds", "[core][rve][physics]") {
+TEST_CASE("Pore rules: centre removes most, segment and fibre keep partial bonds",
+          "[core][rve][physics]") {
   const dem::Packing& p = small_packing();
   const std::vector<dem::Bond> base = one_phase_bonds(p, 0.4);
   dem::InclusionSpec spec;
@@ -222,24 +311,42 @@ TEST_CASE("Pore rules: centre removes most, segment keeps partial bonds", "[core
   spec.fraction = 0.3;
   const dem::Inclusions inc = dem::place_inclusions(p.cell, spec);
   const dem::BondMaterial glass{1.0e11, 5.7, 1.0};
-  std::size_t removed[3];
-  for (int k = 0; k < 3; ++k) {
+  std::size_t removed[4];
+  for (int k = 0; k < 4; ++k) {
     dem::RveRules rules;
     rules.pore = static_cast<dem::PoreRule>(k);
     const dem::RveNetwork rve = dem::build_rve_network(p, base, inc, spec, {glass}, rules);
     removed[k] = rve.removed_bonds;
-    if (rules.pore == dem::PoreRule::segment) {
+    if (rules.pore == dem::PoreRule::segment || rules.pore == dem::PoreRule::fibre) {
       bool partial = false;
       for (const dem::Bond& b : rve.bonds) {
         const dem::Bond full = dem::flat_joint_bond(p.radius[b.i], glass, p.radius[b.j], glass);
         CHECK(b.normal <= full.normal * (1.0 + 1e-12));
+        CHECK(b.twisting <= full.twisting * (1.0 + 1e-12));
         partial = partial || b.normal < 0.999 * full.normal;
+        // Fibre: a bond whose whole cylinder lies in the matrix is the plain flat-joint bond.
+        if (rules.pore == dem::PoreRule::fibre) {
+          const std::vector<double> s = dem::fibre_fractions_inside(
+              p.cell, inc, p.x[b.i], p.cell.branch(p.x[b.i], p.x[b.j], b.image),
+              std::min(p.radius[b.i], p.radius[b.j]));
+          bool clear = true;
+          double kept = 0.0;
+          for (std::size_t k = 0; k < s.size(); ++k) {
+            clear = clear && s[k] == 0.0;
+            kept += dem::bond_disk_quadrature()[k].w * (1.0 - s[k]);
+          }
+          if (clear) CHECK(b.normal == full.normal);
+          CHECK_THAT(b.normal, WithinRel(kept * full.normal, 1e-12));
+        }
       }
       CHECK(partial);
     }
   }
   CHECK(removed[0] > removed[1]);
   CHECK(removed[1] > removed[2]);
+  // Fibre removes a bond only when its whole cylinder is in a pore, segment when its centre line
+  // is: fibre removes no more.
+  CHECK(removed[3] <= removed[2]);
   CHECK_THROWS_AS(dem::build_rve_network(p, base, inc, dem::InclusionSpec{}, {glass}, {}),
                   dem::InputError);
 }

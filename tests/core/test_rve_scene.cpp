@@ -26,8 +26,8 @@ TEST_CASE("RVE scenes read inclusions, rules, moduli and references", "[core][rv
   CHECK(s.rve->spec.layout == dem::InclusionLayout::fcc);
   CHECK(s.rve->spec.fraction == 0.5);
   CHECK(s.rve->material == "alumina");
-  CHECK(s.rve->rules.interface == dem::InterfaceRule::series);  // the RVE default
-  CHECK(s.rve->rules.pore == dem::PoreRule::segment);
+  CHECK(s.rve->rules.interface == dem::InterfaceRule::majority);  // the RVE defaults
+  CHECK(s.rve->rules.pore == dem::PoreRule::fibre);
   REQUIRE(s.moduli.count("glass"));
   CHECK(s.moduli.at("glass").E == Approx(78e9));
   CHECK(s.moduli.count("alumina") == 0);
