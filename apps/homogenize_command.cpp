@@ -89,7 +89,7 @@ void homogenize(const HomogenizeOptions& o) {
     std::cout
         << "\nInterface rules (cubic means [GPa] at the geometric fraction; E, nu lab tests):\n";
     nlohmann::json rules = nlohmann::json::array();
-    const int count = 3;
+    const int count = 4;  // every PoreRule or InterfaceRule
     for (int k = 0; k < count; ++k) {
       RveOptions options = setup.options;
       options.free_boundary = false;
@@ -106,7 +106,7 @@ void homogenize(const HomogenizeOptions& o) {
       const Eigen::Vector3d c = cubic_means(rr.periodic.solution.C) / 1e9;
       char line[256];
       std::snprintf(line, sizeof line,
-                    "  %-8s C11 %8.2f  C12 %7.2f  C44 %7.2f  E %7.2f  nu %.4f  f: geo %.4f, "
+                    "  %-12s C11 %8.2f  C12 %7.2f  C44 %7.2f  E %7.2f  nu %.4f  f: geo %.4f, "
                     "vol %.4f, bonds %.4f\n",
                     name.c_str(), c[0], c[1], c[2], rr.periodic.isotropic.E / 1e9,
                     rr.periodic.isotropic.nu, rr.fractions.geometric, rr.fractions.sphere_volume,
@@ -148,8 +148,8 @@ void add_homogenize_command(CLI::App& app) {
   cmd->add_option("--vtk", o->vtk, "Write STEM_spheres.vtu and STEM_bonds.vtu for ParaView");
   cmd->add_option("--fraction", o->fraction, "Override the scene's inclusion fraction [-]")
       ->check(CLI::Range(0.0, 0.75));
-  cmd->add_option("--interface-rule", o->interface_rule, "matrix | series | split");
-  cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment");
+  cmd->add_option("--interface-rule", o->interface_rule, "matrix | series | split | majority");
+  cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment | fibre");
   cmd->add_flag("--fbc", o->free_boundary, "Also run the free-boundary (FBC) tension tests");
   cmd->add_flag("--all-rules", o->all_rules, "Also compare every interface (or pore) rule");
   cmd->add_option("--target-error", o->target_error,
