@@ -202,21 +202,7 @@ void bench_error(BenchOptions options, CLI::App* cmd) {
             << (svg.empty() ? plot + " not drawn (no gnuplot; the .gp script is written)" : svg)
             << "\n";
   if (target > 0.0) {
-    ErrorBenchTable table;
-    table.source = out;
-    for (const auto& r : doc.at("settings")) {
-      ErrorBenchSetting s;
-      s.cell = r.at("cell");
-      s.path = r.at("path");
-      s.rule = r.at("rule");
-      s.particles = r.at("particles");
-      s.tolerance = r.at("tolerance");
-      s.error = r.at("error");
-      s.error_all = r.at("error_all");
-      s.seconds = r.at("seconds");
-      s.seeds = r.at("seeds");
-      table.settings.push_back(s);
-    }
+    const ErrorBenchTable table = error_bench_table(doc, out);
     std::cout << recommend(table, target, {}, ErrorMeasure::E_nu).line << "\n";
   }
 }
@@ -303,7 +289,9 @@ void add_bench_command(CLI::App& app) {
       ->check(CLI::Range(1e-14, 0.1));
   cmd->add_option("--scene", options->error_options.scene,
                   "--error: RVE scene (phases, inclusions, continuum reference)");
-  cmd->add_option("--plot", options->plot, "--error: SVG plot of time against error");
+  cmd->add_option("--plot", options->plot,
+                  "--error: SVG plot of time against error (without --error: redraw the plot of "
+                  "--error-bench)");
   cmd->add_option("--target-error", options->target_error,
                   "Print the cheapest setting (N, tolerance, path, rule) whose error in E and nu "
                   "is at most this, e.g. 0.5% or 0.005; from --error's run or a saved one");
@@ -312,7 +300,15 @@ void add_bench_command(CLI::App& app) {
                       kDefaultErrorBench + ")")
       ->check(CLI::ExistingFile);
   cmd->callback([options, cmd]() {
-    if (options->error || !options->target_error.empty()) {
+    if (!options->error && options->target_error.empty() && !options->plot.empty()) {
+      // Redraw the plot of a saved error bench.
+      const std::string path = options->error_bench.empty() ? find_data_file(kDefaultErrorBench)
+                                                            : options->error_bench;
+      const std::string svg = write_error_bench_plot(read_json_file(path), options->plot);
+      std::cout << (svg.empty() ? "plot not drawn (no gnuplot; the .gp script is written)"
+                                : "plot of " + path + ": " + svg)
+                << "\n";
+    } else if (options->error || !options->target_error.empty()) {
       options->error_options.command = command_line();
       bench_error(*options, cmd);
     } else {

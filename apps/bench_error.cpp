@@ -334,9 +334,13 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
   const double tightest = tolerances.back();
   std::vector<std::size_t> explicit_sizes = options.explicit_sizes;
   std::sort(explicit_sizes.begin(), explicit_sizes.end());
+  // The paper's rule, the two half-bond rules and the default of RveRules (what homogenize uses
+  // when a scene names none), so that --target-error always finds the default.
   std::vector<InterfaceRule> rules;
   for (const std::string& r : {std::string("matrix"), std::string("series"), std::string("split")})
     rules.push_back(interface_rule_from_string(r, "rules"));
+  if (std::find(rules.begin(), rules.end(), RveRules{}.interface) == rules.end())
+    rules.push_back(RveRules{}.interface);
 
   const auto bench_start = Clock::now();
   const std::string load_start = load_average();
@@ -482,9 +486,11 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
     refs["ga_50"] = c;
   }
 
+  // Rows whose error is measured against their own mean (the glass cell at the reference N).
+  const auto is_reference = [&](const SettingKey& key) {
+    return key.cell == "glass" && key.particles == sizes.back();
+  };
   nlohmann::json rows = nlohmann::json::array();
-  ErrorBenchTable table;
-  table.source = "this run";
   for (const auto& [key, runs] : m.runs) {
     const Reference& ref = refs.at(key.cell);
     const int nq = std::min(ref.quantities, runs.front().quantities);
@@ -529,6 +535,7 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
                           {"tolerance", key.tolerance},
                           {"seeds", runs.size()},
                           {"seed_list", seed_list},
+                          {"is_reference", is_reference(key)},
                           {"quantities", quantity_list},
                           {"error", error},
                           // Not measured when the row lacks some of the reference's quantities.
@@ -540,7 +547,11 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
                           {"seconds_min", *std::min_element(seconds.begin(), seconds.end())},
                           {"seconds_max", *std::max_element(seconds.begin(), seconds.end())},
                           {key.path == "static" ? "iterations" : "steps", median(iterations)},
-                          {"peak_rss_bytes", peak}};
+                          {"is_reference",
+         "true for the glass rows at the reference N: their error is only the seed scatter "
+         "about their own mean; never recommended (run --large to measure 68000 against "
+         "200000)"},
+        {"peak_rss_bytes", peak}};
     if (key.path == "static") {
       // The digits the tolerance buys on its own: against the same cell at the tightest one.
       const auto& tight = m.runs.at({key.cell, key.path, key.rule, key.particles, tightest});
@@ -552,18 +563,9 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
       row["packing_seconds"] = median(m.packing_seconds.at(key.particles));
     }
     rows.push_back(row);
-    ErrorBenchSetting s;
-    s.cell = key.cell;
-    s.path = key.path;
-    s.rule = key.rule;
-    s.particles = key.particles;
-    s.tolerance = key.tolerance;
-    s.error = error;
-    s.error_all = nq < ref.quantities ? NAN : error_all;
-    s.seconds = median(seconds);
-    s.seeds = static_cast<int>(runs.size());
-    table.settings.push_back(s);
   }
+  const ErrorBenchTable table = error_bench_table(
+      {{"format", "dempc-error-bench"}, {"version", 1}, {"settings", rows}}, "this run");
 
   // Scaling of the median wall time with N, per method and tolerance (log-log least squares
   // over the measured sizes), and of the packing generation.
@@ -704,6 +706,10 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
          "static: one-phase bonding + RVE network + set-up + solve of all 6 load cases. "
          "Explicit: model set-up (bonds, masses, time step) + the three servo-controlled tension "
          "tests (x, y, z; PFC local damping 0.7, density scaling) up to the stop"},
+        {"is_reference",
+         "true for the glass rows at the reference N: their error is only the seed scatter "
+         "about their own mean; never recommended (run --large to measure 68000 against "
+         "200000)"},
         {"peak_rss_bytes",
          memory.is_per_setting()
              ? "max over the seeds of the peak resident set size during the run (VmHWM, reset "
@@ -766,6 +772,8 @@ std::string write_error_bench_plot(const nlohmann::json& doc, const std::string&
   };
   std::map<std::pair<std::string, std::string>, std::vector<Point>> methods;
   for (const auto& r : doc.at("settings")) {
+    // Rows measured against their own mean (the glass reference N) would show only seed scatter.
+    if (r.value("is_reference", false)) continue;
     const std::string path = r.at("path"), rule = r.at("rule");
     const std::string method = rule.empty() ? path : path + ", " + rule + " rule";
     char label[64];
@@ -815,7 +823,8 @@ std::string write_error_bench_plot(const nlohmann::json& doc, const std::string&
   for (const std::string cell : {"glass", "ga_50"}) {
     const bool is_glass = cell == "glass";
     gp << "set title '"
-       << (is_glass ? "glass cell (reference: largest N, tightest tolerance, seed mean)"
+       << (is_glass ? "glass cell (reference: largest N, tightest tolerance, seed mean; "
+                      "largest N not drawn)"
                     : "50 % G/A FCC RVE (reference: continuum FFT tensor)")
        << "'\nplot ";
     int c = 0;

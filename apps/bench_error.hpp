@@ -16,7 +16,7 @@ struct ErrorBenchOptions {
   /// Static solver tolerances (StaticSolverOptions::tolerance) [-]; the smallest is the tightest.
   std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-8, 1e-10};
   std::vector<std::size_t> explicit_sizes{2000, 5000, 10000, 20000};  ///< explicit path N [-]
-  int explicit_seeds = 2;  ///< packings per N on the explicit path (seeds 1..) [-]
+  int explicit_seeds = 5;  ///< packings per N on the explicit path (seeds 1..) [-]
   /// RVE scene: its phases (calibration table), inclusions, bonding and continuum reference.
   std::string scene = "data/scenes/ga_50.json";
   std::string command;  ///< the command line, for the record

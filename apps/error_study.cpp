@@ -55,7 +55,10 @@ std::string find_data_file(const std::string& relative) {
 }
 
 ErrorBenchTable load_error_bench(const std::string& path) {
-  const nlohmann::json doc = read_json_file(path);
+  return error_bench_table(read_json_file(path), path);
+}
+
+ErrorBenchTable error_bench_table(const nlohmann::json& doc, const std::string& path) {
   JsonFields top(doc, path);
   top.expect("format", "dempc-error-bench");
   top.integer("version", 1, 1);
@@ -86,6 +89,7 @@ ErrorBenchTable load_error_bench(const std::string& path) {
                       : row.number("error_all", 0.0, inf);
     s.seconds = row.number("seconds", 0.0, inf);
     s.seeds = static_cast<int>(row.integer("seeds", 1, 1000));
+    s.is_reference = row.flag_or("is_reference", false);
     table.settings.push_back(s);
   }
   return table;
@@ -115,7 +119,7 @@ Recommendation recommend(const ErrorBenchTable& table, double target, const Sett
     if (!filter.cell.empty() && s.cell != filter.cell) continue;
     if (!filter.path.empty() && s.path != filter.path) continue;
     if (!filter.rule.empty() && s.rule != filter.rule) continue;
-    if (std::isnan(error_of(s))) continue;  // not measured
+    if (std::isnan(error_of(s)) || s.is_reference) continue;  // not measured / self-referenced
     if (!any || error_of(s) < error_of(r.best)) r.best = s;
     any = true;
     if (error_of(s) <= target && (!r.is_found || s.seconds < r.setting.seconds)) {

@@ -3,6 +3,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <cstddef>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct ErrorBenchSetting {
   double error_all = 0.0;
   double seconds = 0.0;  ///< median wall time of one run over the seeds, packing excluded [s]
   int seeds = 0;         ///< packings (seeds) measured [-]
+  /// The row is (at the N of) its cell's own reference (glass: the largest N), so its error is
+  /// only the seed scatter about that mean: never recommended.
+  bool is_reference = false;
 };
 
 /// A saved bench result (format "dempc-error-bench").
@@ -50,6 +54,10 @@ struct ErrorBenchTable {
   std::string machine;  ///< where it ran (cores, threads)
   std::vector<ErrorBenchSetting> settings;
 };
+
+/// The settings of a bench document (format "dempc-error-bench"); `source` names it in errors and
+/// recommendations. @throws InputError naming the key when a row lacks one or has a bad value.
+ErrorBenchTable error_bench_table(const nlohmann::json& doc, const std::string& source);
 
 /// Reads the settings of a saved bench. @throws InputError naming the file and key when it is not
 /// a dempc-error-bench document or a row lacks a key.

@@ -93,9 +93,10 @@ endforeach()
 if(NOT previous_se GREATER first_se)
   message(FATAL_ERROR "${previous_key}: the solver error does not fall with the tolerance")
 endif()
-# 2 sizes x (glass + 3 interface rules).
-if(NOT groups EQUAL 8)
-  message(FATAL_ERROR "eb.json: expected 8 static methods (2 N x glass + 3 rules), got ${groups}")
+# 2 sizes x (glass + at least the matrix, series and split interface rules).
+if(groups LESS 8)
+  message(FATAL_ERROR "eb.json: expected at least 8 static methods (2 N x glass + 3 rules), got "
+                      "${groups}")
 endif()
 if(explicit_rows EQUAL 0)
   message(FATAL_ERROR "eb.json: no explicit rows")
