@@ -138,6 +138,15 @@ run(${DEMPC} homogenize ${DATA}/small_ga.json --target-error 50% --error-bench $
 if(NOT last_output MATCHES "--target-error 50 %: picked N = [0-9]+ spheres and solver tolerance")
   message(FATAL_ERROR "homogenize --target-error printed:\n${last_output}")
 endif()
+# The shipped result (data/reference/error_bench.json), found from outside the source tree.
+run(${DEMPC} bench --target-error 1%)
+if(NOT last_output MATCHES "data/reference/error_bench.json")
+  message(FATAL_ERROR "bench --target-error 1% did not use the shipped result:\n${last_output}")
+endif()
+run(${DEMPC} homogenize ${SOURCE}/data/scenes/ga_50.json --target-error 1%)
+if(NOT last_output MATCHES "--target-error 1 %: picked N = [0-9]+ spheres")
+  message(FATAL_ERROR "homogenize ga_50.json --target-error 1% printed:\n${last_output}")
+endif()
 # Out of reach: bench says so with the most accurate setting measured; homogenize refuses.
 run(${DEMPC} bench --target-error 1e-9 --error-bench ${OUT}/eb.json)
 if(NOT last_output MATCHES "is not reached by any setting measured.*the most accurate is N = ")
