@@ -233,8 +233,8 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--out-dir,-o", o->out_dir, "Output folder (default sweep_out)");
   cmd->add_flag("--fbc", o->free_boundary, "Also run the free-boundary tension tests (slower)");
   cmd->add_flag("--no-plots", o->no_plots, "Skip the gnuplot scripts and plots");
-  cmd->add_option("--interface-rule", o->interface_rule, "matrix | series | split");
-  cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment");
+  cmd->add_option("--interface-rule", o->interface_rule, "matrix | series | split | majority");
+  cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment | fibre");
   cmd->callback([o]() { sweep(*o); });
 }
 
