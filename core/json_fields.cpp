@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -122,7 +123,18 @@ nlohmann::json read_json_file(const std::string& path) {
 }
 
 std::string shown(const nlohmann::json& value) {
-  if (value.is_array()) return "an array of " + std::to_string(value.size()) + " values";
+  if (value.is_array()) {
+    // A short array of scalars is shown as it is (one level deep, so still non-recursive).
+    const bool is_flat = value.size() <= 8 && std::all_of(value.begin(), value.end(),
+                                                          [](const nlohmann::json& v) {
+                                                            return v.is_primitive();
+                                                          });
+    std::string text = is_flat ? value.dump() : std::string();
+    if (!is_flat || text.size() > 60) {
+      return "an array of " + std::to_string(value.size()) + " values";
+    }
+    return text;
+  }
   if (value.is_object()) return "an object with " + std::to_string(value.size()) + " keys";
   std::string text = value.dump();
   if (text.size() > 60) text = text.substr(0, 57) + "...";

@@ -56,8 +56,9 @@ std::string read_text_file(const std::string& path);
 nlohmann::json read_json_file(const std::string& path);
 
 /// A short, non-recursive rendering of a value for messages: scalars as JSON (strings cut at 60
-/// characters), containers by kind and size ("an array of 3 values"), so a deeply nested input
-/// cannot exhaust the stack while an error is reported.
+/// characters), arrays of at most 8 scalars as JSON ("[1.0,2.0]"), other containers by kind and
+/// size ("an array of 3 values"), so a deeply nested input cannot exhaust the stack while an
+/// error is reported.
 std::string shown(const nlohmann::json& value);
 
 /// Writes text to `path` atomically: a temporary file in the same folder, flushed, then renamed
