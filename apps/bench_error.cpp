@@ -367,7 +367,6 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
           seed <= options.explicit_seeds &&
           std::find(explicit_sizes.begin(), explicit_sizes.end(), n) != explicit_sizes.end();
       if (!is_static && !is_explicit) continue;
-      const auto cell_start = Clock::now();
       PackingSpec spec;
       spec.particles = n;
       spec.seed = static_cast<std::uint64_t>(seed);
@@ -456,7 +455,6 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
         two.bonding.interface_rule = InterfaceRule::series;
         measure_explicit(two, "ga_50", "series", n, seed, m, memory);
       }
-      (void)cell_start;
     }
   }
 
