@@ -42,9 +42,12 @@ dem::PackingSpec small_spec(std::size_t particles = 1000, std::uint64_t seed = 1
 }
 
 bool same_bits(const dem::Packing& a, const dem::Packing& b) {
+  // memcmp must not see the null data() of an empty vector (UBSan: nonnull argument).
   return a.x.size() == b.x.size() && a.radius.size() == b.radius.size() &&
-         std::memcmp(a.x.data(), b.x.data(), a.x.size() * sizeof(Eigen::Vector3d)) == 0 &&
-         std::memcmp(a.radius.data(), b.radius.data(), a.radius.size() * sizeof(double)) == 0 &&
+         (a.x.empty() ||
+          std::memcmp(a.x.data(), b.x.data(), a.x.size() * sizeof(Eigen::Vector3d)) == 0) &&
+         (a.radius.empty() ||
+          std::memcmp(a.radius.data(), b.radius.data(), a.radius.size() * sizeof(double)) == 0) &&
          std::memcmp(a.cell.h().data(), b.cell.h().data(), 9 * sizeof(double)) == 0;
 }
 
