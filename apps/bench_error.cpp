@@ -122,11 +122,13 @@ RveCase load_rve_case(const std::string& scene_path) {
   Scene scene = load_scene(find_data_file(scene_path));
   resolve_calibrated_materials(scene);
   if (!scene.rve || scene.rve->spec.kind != InclusionKind::solid) {
-    throw InputError(scene_path + ": the error bench needs a two-phase (solid inclusion) RVE scene");
+    throw InputError(scene_path +
+                     ": the error bench needs a two-phase (solid inclusion) RVE scene");
   }
   if (!scene.reference) {
-    throw InputError(scene_path + ": the error bench needs the scene's \"reference\" case with a "
-                                  "continuum tensor");
+    throw InputError(scene_path +
+                     ": the error bench needs the scene's \"reference\" case with a "
+                     "continuum tensor");
   }
   RveCase c;
   rve_phases_from_scene(scene, c.setup);  // moduli come from the table: no packing needed
@@ -155,8 +157,8 @@ RveCase load_rve_case(const std::string& scene_path) {
     C(i + 3, i + 3) = c.continuum[2];
   }
   c.continuum_lab = lab_average(lab_tests(C));
-  c.reference_source = scene.reference->file + " (case " + scene.reference->name + ", \"" +
-                       tensor_name + "\")";
+  c.reference_source =
+      scene.reference->file + " (case " + scene.reference->name + ", \"" + tensor_name + "\")";
   return c;
 }
 
@@ -225,8 +227,10 @@ void measure_explicit(const Sample& sample, const std::string& cell, const std::
   for (double level : {1e-2, 1e-3, 1e-4}) {
     long first = -1;
     for (std::size_t k = 0; k < err.size(); ++k) {
-      if (err[k] > level) first = -1;
-      else if (first < 0) first = static_cast<long>(k);
+      if (err[k] > level)
+        first = -1;
+      else if (first < 0)
+        first = static_cast<long>(k);
     }
     char text[96];
     if (first < 0) {
@@ -361,8 +365,8 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
 
   for (int seed = 1; seed <= seeds; ++seed) {
     for (std::size_t n : all_sizes) {
-      const bool is_static = seed <= static_seeds(n) &&
-                             std::find(sizes.begin(), sizes.end(), n) != sizes.end();
+      const bool is_static =
+          seed <= static_seeds(n) && std::find(sizes.begin(), sizes.end(), n) != sizes.end();
       const bool is_explicit =
           seed <= options.explicit_seeds &&
           std::find(explicit_sizes.begin(), explicit_sizes.end(), n) != explicit_sizes.end();
@@ -407,7 +411,8 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
         // tolerance on them; their time is part of every run's.
         memory.reset();
         start = Clock::now();
-        const std::vector<Bond> base = build_bonds(sample.packing, sample.phase, {glass}, sample.bonding);
+        const std::vector<Bond> base =
+            build_bonds(sample.packing, sample.phase, {glass}, sample.bonding);
         const double bonding = seconds_since(start);
         const double base_peak = memory.bytes();
         for (InterfaceRule rule : rules) {
@@ -526,26 +531,26 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
       peak = std::max(peak, r.peak_rss);
       seed_list.push_back(r.seed);
     }
-    nlohmann::json row = {{"cell", key.cell},
-                          {"path", key.path},
-                          {"rule", key.rule},
-                          {"particles", key.particles},
-                          {"tolerance", key.tolerance},
-                          {"seeds", runs.size()},
-                          {"seed_list", seed_list},
-                          {"is_reference", is_reference(key)},
-                          {"quantities", quantity_list},
-                          {"error", error},
-                          // Not measured when the row lacks some of the reference's quantities.
-                          {"error_all", nq < ref.quantities ? nlohmann::json(nullptr)
-                                                            : nlohmann::json(error_all)},
-                          {"values", values},
-                          {"errors", errors},
-                          {"seconds", median(seconds)},
-                          {"seconds_min", *std::min_element(seconds.begin(), seconds.end())},
-                          {"seconds_max", *std::max_element(seconds.begin(), seconds.end())},
-                          {key.path == "static" ? "iterations" : "steps", median(iterations)},
-                          {"is_reference",
+    nlohmann::json row = {
+        {"cell", key.cell},
+        {"path", key.path},
+        {"rule", key.rule},
+        {"particles", key.particles},
+        {"tolerance", key.tolerance},
+        {"seeds", runs.size()},
+        {"seed_list", seed_list},
+        {"is_reference", is_reference(key)},
+        {"quantities", quantity_list},
+        {"error", error},
+        // Not measured when the row lacks some of the reference's quantities.
+        {"error_all", nq < ref.quantities ? nlohmann::json(nullptr) : nlohmann::json(error_all)},
+        {"values", values},
+        {"errors", errors},
+        {"seconds", median(seconds)},
+        {"seconds_min", *std::min_element(seconds.begin(), seconds.end())},
+        {"seconds_max", *std::max_element(seconds.begin(), seconds.end())},
+        {key.path == "static" ? "iterations" : "steps", median(iterations)},
+        {"is_reference",
          "true for the glass rows at the reference N: their error is only the seed scatter "
          "about their own mean; never recommended (run --large to measure 68000 against "
          "200000)"},
@@ -586,28 +591,26 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
   nlohmann::json packing_fit;
   if (m.packing_seconds.size() >= 2) {
     std::vector<std::pair<double, double>> points;
-    for (const auto& [n, t] : m.packing_seconds) points.push_back({static_cast<double>(n), median(t)});
+    for (const auto& [n, t] : m.packing_seconds)
+      points.push_back({static_cast<double>(n), median(t)});
     packing_fit = fit_scaling(points);
   }
 
   // Key points: the cheapest setting reaching 1 % and 0.1 %, per cell and method and overall.
   nlohmann::json key_points = nlohmann::json::array();
-  std::vector<SettingFilter> filters = {{"glass", "", ""},
-                                        {"glass", "static", ""},
-                                        {"glass", "explicit", ""},
-                                        {"ga_50", "", ""}};
+  std::vector<SettingFilter> filters = {
+      {"glass", "", ""}, {"glass", "static", ""}, {"glass", "explicit", ""}, {"ga_50", "", ""}};
   for (InterfaceRule rule : rules) filters.push_back({"ga_50", "static", to_string(rule)});
   filters.push_back({"ga_50", "explicit", "series"});
   for (const SettingFilter& f : filters) {
     for (ErrorMeasure measure : {ErrorMeasure::E_nu, ErrorMeasure::all}) {
       if (measure == ErrorMeasure::all && (f.cell == "glass" || f.path == "explicit")) continue;
       for (double target : {1e-2, 1e-3}) {
-        const bool any = std::any_of(table.settings.begin(), table.settings.end(),
-                                     [&](const ErrorBenchSetting& s) {
-                                       return s.cell == f.cell &&
-                                              (f.path.empty() || s.path == f.path) &&
-                                              (f.rule.empty() || s.rule == f.rule);
-                                     });
+        const bool any = std::any_of(
+            table.settings.begin(), table.settings.end(), [&](const ErrorBenchSetting& s) {
+              return s.cell == f.cell && (f.path.empty() || s.path == f.path) &&
+                     (f.rule.empty() || s.rule == f.rule);
+            });
         if (!any) continue;
         const Recommendation r = recommend(table, target, f, measure);
         const ErrorBenchSetting& s = r.is_found ? r.setting : r.best;
@@ -636,17 +639,17 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
   threads = omp_get_max_threads();
 #endif
   char machine[400];
-  std::snprintf(machine, sizeof machine, "%u cores (%s), %d OpenMP threads, load average %s at "
+  std::snprintf(machine, sizeof machine,
+                "%u cores (%s), %d OpenMP threads, load average %s at "
                 "the start and %s at the end (shared machine)",
                 std::thread::hardware_concurrency(),
                 first_line_of("/proc/cpuinfo", "model name").c_str(), threads, load_start.c_str(),
                 load_average().c_str());
   nlohmann::json tolerance_list = tolerances, size_list = sizes, explicit_list = explicit_sizes;
-  nlohmann::json glass_ref = {{"E", refs["glass"].q[0]},
-                              {"nu", refs["glass"].q[1]},
-                              {"source", refs["glass"].source}};
+  nlohmann::json glass_ref = {
+      {"E", refs["glass"].q[0]}, {"nu", refs["glass"].q[1]}, {"source", refs["glass"].source}};
   const Reference& cr = refs["ga_50"];
-  nlohmann::json rve_ref = {{"E", cr.q[0]}, {"nu", cr.q[1]}, {"C11", cr.q[2]},
+  nlohmann::json rve_ref = {{"E", cr.q[0]},   {"nu", cr.q[1]},  {"C11", cr.q[2]},
                             {"C12", cr.q[3]}, {"C44", cr.q[4]}, {"source", cr.source}};
   nlohmann::json doc = {
       {"format", "dempc-error-bench"},
@@ -679,16 +682,18 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
                       std::to_string(rve.setup.spec.fraction) +
                       ") on the same packings, phases from its calibration table"}}},
       {"definitions",
-       {{"E, nu", "lab-test means: E = mean of the three E_i (uniaxial stress along i, lateral "
-                  "stresses free), nu = mean of the six nu_ij = -eps_j/eps_i"},
+       {{"E, nu",
+         "lab-test means: E = mean of the three E_i (uniaxial stress along i, lateral "
+         "stresses free), nu = mean of the six nu_ij = -eps_j/eps_i"},
         {"C11, C12, C44", "cubic means of the 6x6 C (RVE only)"},
         {"errors",
          "per seed, value / reference - 1; per row mean and sample std over the seeds and worst = "
          "max |.| over the seeds"},
         {"error", "max over the seeds of max(|E error|, |nu error|) [-]"},
-        {"error_all", "the same over the row's quantities: E, nu, C11, C12, C44 for the static "
-                      "RVE; E, nu (= error) for the glass cell and the explicit path (tension "
-                      "tests only)"}, 
+        {"error_all",
+         "the same over the row's quantities: E, nu, C11, C12, C44 for the static "
+         "RVE; E, nu (= error) for the glass cell and the explicit path (tension "
+         "tests only)"},
         {"solver_error",
          "static: max over seeds and quantities of |value / value at the tightest tolerance on "
          "the same packing - 1|: the error due to the solver tolerance alone"},
@@ -713,8 +718,9 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
              ? "max over the seeds of the peak resident set size during the run (VmHWM, reset "
                "before each run; includes the process's baseline and the packing)"
              : "process peak so far (the per-run reset was refused)"},
-        {"scaling", "log-log least-squares fit seconds = a N^exponent over the sizes of a "
-                    "method at one tolerance"}}},
+        {"scaling",
+         "log-log least-squares fit seconds = a N^exponent over the sizes of a "
+         "method at one tolerance"}}},
       {"references", {{"glass", glass_ref}, {"ga_50", rve_ref}}},
       {"settings", rows},
       {"scaling", scaling},
@@ -743,9 +749,10 @@ void write_error_bench_csv(const nlohmann::json& doc, const std::string& path) {
             r.at("rule").get<std::string>() + "," + std::to_string(r.at("particles").get<long>()) +
             "," + g(r.at("tolerance").get<double>()) + "," +
             std::to_string(r.at("seeds").get<int>()) + "," + g(r.at("error").get<double>()) + "," +
-            (r.at("error_all").is_null() ? "" : g(r.at("error_all").get<double>())) + "," + err("E", "mean") + "," + err("E", "std") +
-            "," + err("nu", "mean") + "," + err("nu", "std") + "," + err("C11", "mean") + "," +
-            err("C12", "mean") + "," + err("C44", "mean") + "," +
+            (r.at("error_all").is_null() ? "" : g(r.at("error_all").get<double>())) + "," +
+            err("E", "mean") + "," + err("E", "std") + "," + err("nu", "mean") + "," +
+            err("nu", "std") + "," + err("C11", "mean") + "," + err("C12", "mean") + "," +
+            err("C44", "mean") + "," +
             (r.contains("solver_error") ? g(r.at("solver_error").get<double>()) : "") + "," +
             g(r.at("seconds").get<double>()) + "," + g(r.at("seconds_min").get<double>()) + "," +
             g(r.at("seconds_max").get<double>()) + "," +
@@ -793,7 +800,8 @@ std::string write_error_bench_plot(const nlohmann::json& doc, const std::string&
     std::sort(points.begin(), points.end(),
               [](const Point& a, const Point& b) { return a.seconds < b.seconds; });
     data << "# " << key.first << ": " << key.second << " (all settings)\n";
-    for (const Point& p : points) data << p.seconds << " " << 100.0 * p.error << " " << p.label << "\n";
+    for (const Point& p : points)
+      data << p.seconds << " " << 100.0 * p.error << " " << p.label << "\n";
     data << "\n\n# " << key.first << ": " << key.second << " (front)\n";
     double best = INFINITY;
     for (const Point& p : points) {
@@ -832,8 +840,9 @@ std::string write_error_bench_plot(const nlohmann::json& doc, const std::string&
       const char* colour = colours[c++ % 6];
       if (!first) gp << ", \\\n     ";
       first = false;
-      gp << "'" << stem << ".dat' index " << b.index << " using 1:2 with points pt 7 ps 0.5 lc rgb '"
-         << colour << "' notitle, \\\n     '" << stem << ".dat' index " << b.index + 1
+      gp << "'" << stem << ".dat' index " << b.index
+         << " using 1:2 with points pt 7 ps 0.5 lc rgb '" << colour << "' notitle, \\\n     '"
+         << stem << ".dat' index " << b.index + 1
          << " using 1:2 with linespoints lw 2 pt 7 ps 0.9 lc rgb '" << colour << "' title '"
          << b.method << "'";
     }

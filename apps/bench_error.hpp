@@ -11,7 +11,7 @@ namespace dem::app {
 
 struct ErrorBenchOptions {
   std::vector<std::size_t> sizes{2000, 5000, 10000, 20000, 68000};  ///< static path N [-]
-  int seeds = 5;  ///< packings per N below the largest (PackingSpec seeds 1..seeds) [-]
+  int seeds = 5;          ///< packings per N below the largest (PackingSpec seeds 1..seeds) [-]
   int largest_seeds = 2;  ///< packings at the largest N (its runs dominate the cost) [-]
   /// Static solver tolerances (StaticSolverOptions::tolerance) [-]; the smallest is the tightest.
   std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-8, 1e-10};

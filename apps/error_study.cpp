@@ -15,8 +15,9 @@ namespace dem::app {
 
 double parse_target_error(const std::string& text, const std::string& option) {
   const auto refuse = [&](const std::string& why) -> double {
-    throw InputError(option + " must be a relative error in (0, 100 %), written as a percentage "
-                              "(0.5%) or a fraction (0.005); got '" +
+    throw InputError(option +
+                     " must be a relative error in (0, 100 %), written as a percentage "
+                     "(0.5%) or a fraction (0.005); got '" +
                      text + "'" + why);
   };
   std::string number = text;
@@ -128,8 +129,8 @@ Recommendation recommend(const ErrorBenchTable& table, double target, const Sett
     }
   }
   if (!any) {
-    throw InputError(table.source + " has no measured setting for cell '" + filter.cell +
-                     "'" + (filter.path.empty() ? "" : ", path " + filter.path) +
+    throw InputError(table.source + " has no measured setting for cell '" + filter.cell + "'" +
+                     (filter.path.empty() ? "" : ", path " + filter.path) +
                      (filter.rule.empty() ? "" : ", interface rule " + filter.rule));
   }
   char line[640];
@@ -164,11 +165,13 @@ TargetSetting pick_for_target(const std::string& text, const std::string& option
   t.particles = r.setting.particles;
   t.tolerance = r.setting.tolerance;
   t.line = option + " " + percent(t.target) + ": picked N = " + std::to_string(t.particles) +
-           " spheres and solver tolerance " + [&] {
+           " spheres and solver tolerance " +
+           [&] {
              char s[16];
              std::snprintf(s, sizeof s, "%.0e", t.tolerance);
              return std::string(s);
-           }() + " (" + r.line + ")";
+           }() +
+           " (" + r.line + ")";
   return t;
 }
 

@@ -74,8 +74,8 @@ foreach(k RANGE ${last})
     # Allow 1e-9 of noise where both are at rounding level.
     if(se LESS previous_se)
       if(previous_se GREATER 1e-9)
-        message(FATAL_ERROR "${key}: solver error ${se} at tolerance ${tol} is below ${previous_se} "
-                            "at the tighter tolerance ${previous_tol}")
+        message(FATAL_ERROR "${key}: solver error ${se} at tolerance ${tol} is below "
+                            "${previous_se} at the tighter tolerance ${previous_tol}")
       endif()
     endif()
   else()
