@@ -11,10 +11,14 @@ namespace dem {
 
 std::string to_string(InterfaceRule rule) {
   switch (rule) {
-    case InterfaceRule::matrix: return "matrix";
-    case InterfaceRule::series: return "series";
-    case InterfaceRule::split: return "split";
-    case InterfaceRule::majority: return "majority";
+    case InterfaceRule::matrix:
+      return "matrix";
+    case InterfaceRule::series:
+      return "series";
+    case InterfaceRule::split:
+      return "split";
+    case InterfaceRule::majority:
+      return "majority";
   }
   return "unknown";
 }

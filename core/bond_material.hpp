@@ -7,9 +7,9 @@ namespace dem {
 
 /// Local parameters of one bond material (the elastic part of PFC's flat-joint model).
 struct BondMaterial {
-  double E_star = 1.0e9;        ///< local modulus E* [Pa]: normal stiffness per area k_n = E*/L
-  double K_star = 2.5;          ///< stiffness ratio K* = k_n / k_s [-]
-  double radius_factor = 1.0;   ///< lambda: interface radius R_b = lambda * min(R_1, R_2) [-]
+  double E_star = 1.0e9;       ///< local modulus E* [Pa]: normal stiffness per area k_n = E*/L
+  double K_star = 2.5;         ///< stiffness ratio K* = k_n / k_s [-]
+  double radius_factor = 1.0;  ///< lambda: interface radius R_b = lambda * min(R_1, R_2) [-]
 };
 
 /// How a bond between spheres of two different phases gets its stiffness.

@@ -17,7 +17,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-
 // Length fraction of the segment a + t l, t in [0, 1], inside the sphere (c, R).
 double chord_fraction(const Eigen::Vector3d& a, const Eigen::Vector3d& l, const Eigen::Vector3d& c,
                       double R) {
@@ -252,8 +251,9 @@ double sphere_fraction_inside(const Cell& cell, const Inclusions& inclusions,
       }
       // Lens of two spheres at distance d.
       const double h = R + r - d;
-      volume += kPi * h * h * (d * d + 2.0 * d * r - 3.0 * r * r + 2.0 * d * R + 6.0 * r * R -
-                               3.0 * R * R) / (12.0 * d);
+      volume += kPi * h * h *
+                (d * d + 2.0 * d * r - 3.0 * r * r + 2.0 * d * R + 6.0 * r * R - 3.0 * R * R) /
+                (12.0 * d);
     });
   }
   return std::min(1.0, volume / own);
@@ -363,7 +363,8 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
           break;
         case PoreRule::fibre: {
           const double r_b = matrix.radius_factor * std::min(ri, rj);
-          const std::vector<double> s = fibre_fractions_inside(packing.cell, inclusions, xi, l, r_b);
+          const std::vector<double> s =
+              fibre_fractions_inside(packing.cell, inclusions, xi, l, r_b);
           const std::vector<DiskPoint>& q = bond_disk_quadrature();
           if (std::all_of(s.begin(), s.end(), [](double v) { return v == 0.0; })) break;
           area = inertia = 0.0;

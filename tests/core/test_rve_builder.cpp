@@ -189,7 +189,8 @@ TEST_CASE("Sphere volume inside an inclusion: exact lens volumes", "[core][rve]"
   corner.radius = 0.2;
   CHECK_THAT(dem::sphere_fraction_inside(cell, corner, Eigen::Vector3d(1.0, 1.0, 0.8), 0.2),
              WithinRel(5.0 / 16.0, 1e-12));
-  // A sphere centred on a convex surface lies less than half inside, by 3 r / (16 R) to first order.
+  // A sphere centred on a convex surface lies less than half inside, by 3 r / (16 R) to first
+  // order.
   const double r = 0.01;
   const double f = dem::sphere_fraction_inside(cell, inc, c + Eigen::Vector3d(0.2, 0, 0), r);
   CHECK(f < 0.5);
@@ -236,8 +237,8 @@ TEST_CASE("The majority rule: phase by the larger part of the sphere, series bon
     CHECK(m.twisting == expect.twisting);
     CHECK((major.bond_class[b] == dem::BondClass::interface) == (pi != pj));
     // Against the centre rule, only bonds touching a moved sphere change.
-    const bool touches = major.phase[m.i] != series.phase[m.i] ||
-                         major.phase[m.j] != series.phase[m.j];
+    const bool touches =
+        major.phase[m.i] != series.phase[m.i] || major.phase[m.j] != series.phase[m.j];
     if (!touches) CHECK(m.normal == series.bonds[b].normal);
     changed += m.normal != series.bonds[b].normal ? 1 : 0;
   }
