@@ -16,7 +16,9 @@ namespace {
 
 #define DEM_ALWAYS_INLINE inline __attribute__((always_inline))
 
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+// GCC only: clang ignores `#pragma GCC target`, so the packs' intrinsics would not compile there
+// (the clang fuzz build then uses the generic kernels, as explicit_simd.hpp does).
+#if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
 #define DEM_KERNEL_X86 1
 #endif
 
