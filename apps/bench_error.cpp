@@ -19,6 +19,7 @@
 #include "apps/error_study.hpp"
 #include "apps/plot_sweep.hpp"
 #include "apps/report.hpp"
+#include "apps/reference_io.hpp"
 #include "apps/rve_report.hpp"
 #include "core/error.hpp"
 #include "core/explicit_lab_test.hpp"
@@ -133,23 +134,17 @@ RveCase load_rve_case(const std::string& scene_path) {
   RveCase c;
   rve_phases_from_scene(scene, c.setup);  // moduli come from the table: no packing needed
   c.bonding = scene.bonding;
-  const nlohmann::json doc = read_json_file(scene.reference->file);
+  const ReferenceFile file = load_reference_file(scene.reference->file);
   const std::string where = scene.reference->file + ": cases." + scene.reference->name;
-  const nlohmann::json* tensor = nullptr;
-  std::string tensor_name;
-  if (doc.contains("cases") && doc["cases"].contains(scene.reference->name) &&
-      doc["cases"][scene.reference->name].contains("tensors")) {
-    for (const auto& [name, t] : doc["cases"][scene.reference->name]["tensors"].items()) {
-      if (name.rfind("continuum", 0) == 0) {
-        tensor = &t;
-        tensor_name = name;
-      }
+  const ReferenceTensor* tensor = nullptr;
+  if (const auto found = file.cases.find(scene.reference->name); found != file.cases.end()) {
+    for (const ReferenceTensor& t : found->second.tensors) {
+      if (t.name.rfind("continuum", 0) == 0) tensor = &t;
     }
   }
   if (!tensor) throw InputError(where + " has no tensor named \"continuum ...\"");
-  JsonFields t(*tensor, where + ".tensors." + tensor_name);
-  const char* keys[3] = {"C11", "C12", "C44"};
-  for (int k = 0; k < 3; ++k) c.continuum[k] = 1e9 * t.number(keys[k], 0.0, 1e4);  // GPa -> Pa
+  const std::string tensor_name = tensor->name;
+  for (int k = 0; k < 3; ++k) c.continuum[k] = 1e9 * tensor->cubic_GPa[k];  // GPa -> Pa
   Matrix6d C = Matrix6d::Zero();
   C.topLeftCorner<3, 3>().setConstant(c.continuum[1]);
   for (int i = 0; i < 3; ++i) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "apps/reference_io.hpp"
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/error.hpp"
@@ -266,26 +267,19 @@ void print_reference_comparison(const RveResult& r, const SceneReference* refere
       {std::string("HS") + (r.reference_is_upper ? "+" : "-") + " isotropic at geometric f",
        cubic_means(C_hs) / 1e9}};
   if (reference) {
-    const nlohmann::json doc = read_json_file(reference->file);
-    JsonFields top(doc, reference->file);
-    top.expect("format", "dempc-reference");
-    const nlohmann::json& cases = top.member("cases");
-    if (!cases.contains(reference->name)) {
+    const ReferenceFile file = load_reference_file(reference->file);
+    const auto found = file.cases.find(reference->name);
+    if (found == file.cases.end()) {
       throw InputError(reference->file + ": no reference case \"" + reference->name + "\"");
     }
-    const nlohmann::json& item = cases.at(reference->name);
-    const double fraction = item.value("fraction", -1.0);
+    const double fraction = found->second.fraction;
     if (std::abs(fraction - r.spec.fraction) > 1e-9) {
       os << "\n(reference case \"" << reference->name << "\" is for fraction " << fraction
          << ", not " << r.spec.fraction << ": published tensors not shown)\n";
       rows.resize(2);
       return print_reference_comparison(r, nullptr, os);
     }
-    for (const auto& t : item.at("tensors").items()) {
-      const nlohmann::json& v = t.value();
-      rows.push_back({t.key(), Eigen::Vector3d(v.at("C11").get<double>(), v.at("C12").get<double>(),
-                                               v.at("C44").get<double>())});
-    }
+    for (const ReferenceTensor& t : found->second.tensors) rows.push_back({t.name, t.cubic_GPa});
   }
   // Differences are against the last reference row named "continuum" if present, else HS.
   Eigen::Vector3d base = rows[1].c;

@@ -8,6 +8,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/plot_sweep.hpp"
+#include "apps/reference_io.hpp"
 #include "apps/report.hpp"
 #include "apps/rve_report.hpp"
 #include "core/error.hpp"
@@ -48,11 +49,8 @@ void sweep(const SweepOptions& o) {
   out["sweep"] = o.sweep;
   std::string csv = rve_csv_header() + "\n";
   std::ostringstream summary;
-  nlohmann::json paper;
-  if (!reference_file.empty()) {
-    const nlohmann::json ref = read_json_file(reference_file);
-    if (ref.contains("cases")) paper = ref.at("cases");
-  }
+  ReferenceFile paper;
+  if (!reference_file.empty()) paper = load_reference_file(reference_file);
   double seconds_rves = 0.0;
   std::size_t rves = 0;
   for (const SweepSeries& s : series) {
@@ -177,15 +175,12 @@ void sweep(const SweepOptions& o) {
                        {"scale_nu", scale_nu}};
       }
     }
-    if (!s.paper_table.empty() && paper.contains(s.paper_table)) {
-      for (const auto& row : paper.at(s.paper_table).at("rows").items()) {
-        const nlohmann::json& v = row.value();
+    if (!s.paper_table.empty() && paper.tables.count(s.paper_table)) {
+      for (const DeviationRow& row : paper.tables.at(s.paper_table).rows) {
         std::snprintf(line, sizeof line,
                       "  %-40s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n",
-                      ("paper " + row.key()).c_str(), 100 * v.at("E")[0].get<double>(),
-                      100 * v.at("E")[1].get<double>(), 100 * v.at("E")[2].get<double>(),
-                      100 * v.at("nu")[0].get<double>(), 100 * v.at("nu")[1].get<double>(),
-                      100 * v.at("nu")[2].get<double>());
+                      ("paper " + row.name).c_str(), 100 * row.E[0], 100 * row.E[1],
+                      100 * row.E[2], 100 * row.nu[0], 100 * row.nu[1], 100 * row.nu[2]);
         summary << line;
       }
     }

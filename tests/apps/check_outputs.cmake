@@ -73,4 +73,18 @@ if(GNUPLOT)
 else()
   message(STATUS "gnuplot not installed: plots not checked (scripts were)")
 endif()
+# A reference file with an unknown key is refused, naming the key (every JSON read is checked).
+file(WRITE ${OUT}/bad_reference.json "{ \"format\": \"dempc-reference\", \"version\": 1,
+  \"units\": \"GPa\", \"cases\": { \"small\": { \"fraction\": 0.3,
+  \"tensors\": { \"continuum\": { \"C11\": 100, \"C12\": 30, \"C44\": 35, \"C13\": 1 } } } } }")
+file(READ ${DATA}/small_ga.json scene)
+string(REPLACE "\"matrix\":" "\"reference\": { \"file\": \"bad_reference.json\", \"case\": \"small\" },
+  \"matrix\":" scene "${scene}")
+file(WRITE ${OUT}/bad_reference_scene.json "${scene}")
+execute_process(COMMAND ${DEMPC} homogenize ${OUT}/bad_reference_scene.json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(FIND "${err}" "C13 is not a known key" at)
+if(rc EQUAL 0 OR at EQUAL -1)
+  message(FATAL_ERROR "a reference file with an unknown key was not refused (${rc}):\n${err}")
+endif()
 message(STATUS "dempc homogenize and sweep outputs are complete")
