@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <limits>
 
 #include "core/error.hpp"
@@ -59,6 +60,17 @@ ErrorBenchTable load_error_bench(const std::string& path) {
   return error_bench_table(read_json_file(path), path);
 }
 
+namespace {
+
+// Keys the bench writes for people and plots but recommendations do not use: known, not errors.
+void skip_recorded(JsonFields& fields, std::initializer_list<const char*> keys) {
+  for (const char* key : keys) {
+    if (fields.has(key)) fields.member(key);
+  }
+}
+
+}  // namespace
+
 ErrorBenchTable error_bench_table(const nlohmann::json& doc, const std::string& path) {
   JsonFields top(doc, path);
   top.expect("format", "dempc-error-bench");
@@ -69,6 +81,8 @@ ErrorBenchTable error_bench_table(const nlohmann::json& doc, const std::string& 
   if (top.has("machine")) {
     JsonFields machine(top.member("machine"), top.path("machine"));
     table.machine = machine.text_or("description", "");
+    skip_recorded(machine, {"cores", "threads"});
+    machine.finish();
   }
   const nlohmann::json& rows = top.member("settings");
   if (!rows.is_array() || rows.empty()) {
@@ -91,8 +105,16 @@ ErrorBenchTable error_bench_table(const nlohmann::json& doc, const std::string& 
     s.seconds = row.number("seconds", 0.0, inf);
     s.seeds = static_cast<int>(row.integer("seeds", 1, 1000));
     s.is_reference = row.flag_or("is_reference", false);
+    skip_recorded(row, {"errors", "iterations", "packing_seconds", "peak_rss_bytes", "quantities",
+                        "seconds_max", "seconds_min", "seed_list", "solver_error", "steps",
+                        "values"});
+    row.finish();
     table.settings.push_back(s);
   }
+  skip_recorded(top, {"cells", "date", "definitions", "explicit_not_reached", "key_points",
+                      "options", "packing_scaling", "references", "scaling", "units",
+                      "wall_seconds"});
+  top.finish();
   return table;
 }
 

@@ -167,3 +167,10 @@ endforeach()
 refused("--target-error" ${DEMPC} calibrate --name glass --E 78e9 --nu 0.206 --no-cache
         --target-error 1% --particles 1000 --error-bench ${OUT}/eb.json)
 message(STATUS "dempc bench --error outputs are complete; --target-error picks and refuses")
+
+# A saved result with a key the bench never writes is refused, naming the key.
+file(READ ${OUT}/eb.json saved)
+string(REPLACE "\"format\":" "\"colour\": \"blue\", \"format\":" saved "${saved}")
+file(WRITE ${OUT}/eb_unknown_key.json "${saved}")
+refused("colour is not a known key" ${DEMPC} bench --target-error 5%
+        --error-bench ${OUT}/eb_unknown_key.json)
