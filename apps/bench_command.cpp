@@ -295,10 +295,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--target-error", options->target_error,
                   "Print the cheapest setting (N, tolerance, path, rule) whose error in E and nu "
                   "is at most this, e.g. 0.5% or 0.005; from --error's run or a saved one");
-  cmd->add_option("--error-bench", options->error_bench,
-                  std::string("Saved error bench for --target-error (default ") +
-                      kDefaultErrorBench + ")")
-      ->check(CLI::ExistingFile);
+  add_error_bench_option(cmd, options->error_bench);
   cmd->callback([options, cmd]() {
     if (!options->error && options->target_error.empty() && !options->plot.empty()) {
       // Redraw the plot of a saved error bench.

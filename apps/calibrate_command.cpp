@@ -170,10 +170,7 @@ void add_calibrate_command(CLI::App& app) {
       ->excludes("--particles")
       ->excludes("--solver-tolerance")
       ->excludes("--packing");
-  cmd->add_option("--error-bench", o->error_bench,
-                  std::string("Saved error bench for --target-error (default ") +
-                      kDefaultErrorBench + ")")
-      ->check(CLI::ExistingFile);
+  add_error_bench_option(cmd, o->error_bench);
   auto* gap = cmd->add_option("--gap", o->gap, "Bonding gap / MEAN sphere radius [-]")
                   ->capture_default_str();
   auto* free_gap =

@@ -56,6 +56,13 @@ std::string find_data_file(const std::string& relative) {
                    tree.string() + "; give the file explicitly");
 }
 
+void add_error_bench_option(CLI::App* cmd, std::string& path) {
+  cmd->add_option("--error-bench", path,
+                  std::string("Saved error bench for --target-error (default ") +
+                      kDefaultErrorBench + ")")
+      ->check(CLI::ExistingFile);
+}
+
 ErrorBenchTable load_error_bench(const std::string& path) {
   return error_bench_table(read_json_file(path), path);
 }

@@ -2,6 +2,7 @@
 // cheapest measured setting that reaches a target error, shared by bench, homogenize and calibrate.
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <CLI/CLI.hpp>
 #include <cstddef>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -24,6 +25,10 @@ std::string find_data_file(const std::string& relative);
 
 /// The saved bench shipped with the project.
 constexpr const char* kDefaultErrorBench = "data/reference/error_bench.json";
+
+/// Adds --error-bench FILE (an existing saved error bench; default kDefaultErrorBench), the
+/// file --target-error reads, to a command.
+void add_error_bench_option(CLI::App* cmd, std::string& path);
 
 /// One measured setting of the bench (a row of its "settings" array).
 struct ErrorBenchSetting {

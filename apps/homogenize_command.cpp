@@ -155,10 +155,7 @@ void add_homogenize_command(CLI::App& app) {
   cmd->add_option("--target-error", o->target_error,
                   "Pick N and solver tolerance from the saved error bench: the cheapest setting "
                   "whose error on E, nu, C11, C12, C44 is at most this, e.g. 0.5% or 0.005");
-  cmd->add_option("--error-bench", o->error_bench,
-                  std::string("Saved error bench for --target-error (default ") +
-                      kDefaultErrorBench + ")")
-      ->check(CLI::ExistingFile);
+  add_error_bench_option(cmd, o->error_bench);
   cmd->callback([o]() { homogenize(*o); });
 }
 
