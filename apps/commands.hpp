@@ -10,6 +10,7 @@ void add_bench_command(CLI::App& app);  ///< dempc bench
 void add_pack_command(CLI::App& app);   ///< dempc pack --particles N --out FILE
 void add_homogenize_command(CLI::App& app);  ///< dempc homogenize SCENE.json (RVEs)
 void add_sweep_command(CLI::App& app);       ///< dempc sweep SWEEP.json
+void add_continuum_command(CLI::App& app);   ///< dempc continuum SCENE.json | --sweep SWEEP.json
 void add_calibrate_command(CLI::App& app);  ///< dempc calibrate --name N --E E --nu NU
 void add_batch_command(CLI::App& app);      ///< dempc batch PHASES.json
 void add_surrogate_command(CLI::App& app);  ///< dempc surrogate build|show

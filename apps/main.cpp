@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   dem::app::add_batch_command(app);
   dem::app::add_surrogate_command(app);
   dem::app::add_table_command(app);
+  dem::app::add_continuum_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "apps/commands.hpp"
+#include "apps/continuum_comparison.hpp"
 #include "apps/plot_sweep.hpp"
 #include "apps/reference_io.hpp"
 #include "apps/report.hpp"
@@ -51,6 +52,8 @@ void sweep(const SweepOptions& o) {
   std::ostringstream summary;
   ReferenceFile paper;
   if (!reference_file.empty()) paper = load_reference_file(reference_file);
+  ContinuumTable continuum;
+  if (!file.continuum.empty()) continuum = load_continuum_table(file.continuum);
   double seconds_rves = 0.0;
   std::size_t rves = 0;
   for (const SweepSeries& s : series) {
@@ -184,10 +187,16 @@ void sweep(const SweepOptions& o) {
         summary << line;
       }
     }
+    nlohmann::json against_continuum;
+    if (continuum.count(s.name)) {
+      summary << compare_with_continuum(continuum.at(s.name), results, setup.phases,
+                                        against_continuum);
+    }
     nlohmann::json entry = {{"name", s.name},
                             {"title", s.title},
                             {"scene", s.scene},
                             {"summary", table},
+                            {"continuum", against_continuum},
                             {"results", items}};
     if (!o.no_plots) {
       const std::vector<std::string> svgs =

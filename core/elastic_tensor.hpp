@@ -6,6 +6,7 @@
 namespace dem {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 /// Results of the virtual laboratory tests of the paper (section 3.7), computed exactly from C
 /// (Voigt order 11, 22, 33, 23, 13, 12; engineering shear strains).

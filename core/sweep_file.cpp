@@ -19,6 +19,7 @@ SweepFile parse_sweep_file(const std::string& text, const std::string& source,
   SweepFile sweep;
   sweep.is_free_boundary = top.flag_or("free_boundary", false);
   if (top.has("reference")) sweep.reference = (dir / top.text("reference")).string();
+  if (top.has("continuum")) sweep.continuum = (dir / top.text("continuum")).string();
   const nlohmann::json& list = top.member("series");
   if (!list.is_array() || list.empty()) {
     throw InputError(top.path("series") + " must be a non-empty list");

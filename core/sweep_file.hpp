@@ -17,11 +17,14 @@ struct SweepSeries {
 
 /// Contents of a sweep file (keys documented in data/README.md):
 ///   { "format": "dempc-sweep", "version": 1, "reference": "../reference/paper.json",
-///     "free_boundary": false,
+///     "continuum": "../reference/continuum_fcc.json", "free_boundary": false,
 ///     "series": [ { "name", "title", "scene", "paper_table", "fractions": [f, ...] } ... ] }
 struct SweepFile {
   bool is_free_boundary = false;  ///< add the free-boundary tension tests
   std::string reference;          ///< reference file resolved against the sweep's folder, or ""
+  /// Continuum (FFT) tensors of the series' cells ("dempc-continuum", made by `dempc continuum
+  /// --sweep`), resolved against the sweep's folder, or "".
+  std::string continuum;
   std::vector<SweepSeries> series;
 };
 

@@ -24,3 +24,11 @@ add_test(NAME apps_error_bench
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_error_bench.cmake)
 set_tests_properties(apps_error_bench
                      PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
+
+# dempc continuum on a scene and a sweep; dempc sweep reads the continuum table it wrote.
+add_test(NAME apps_continuum
+         COMMAND ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc>
+                 -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/continuum
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_continuum.cmake)
+set_tests_properties(apps_continuum PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
