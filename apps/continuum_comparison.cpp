@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "apps/rve_report.hpp"
+#include "core/hashin_shtrikman.hpp"
 
 namespace dem::app {
 namespace {
@@ -46,8 +47,9 @@ std::string compare_with_continuum(const ContinuumSeries& continuum,
   Eigen::Matrix<double, 5, 1> worst = Eigen::Matrix<double, 5, 1>::Zero(),
                               sum = Eigen::Matrix<double, 5, 1>::Zero();
   std::size_t count = 0;
+  std::vector<double> bound_E, bound_nu;  // the continuum's own deviations from the bound
   nlohmann::json rows = nlohmann::json::array();
-  char line[160];
+  char line[256];
   for (const RveResult& r : results) {
     const ContinuumPoint* p = continuum.at(r.spec.fraction);
     if (!p) {
@@ -64,6 +66,11 @@ std::string compare_with_continuum(const ContinuumSeries& continuum,
     nlohmann::json row = {{"fraction", r.spec.fraction}};
     for (int k = 0; k < 5; ++k) row[names[k]] = d[k];
     rows.push_back(row);
+    const HashinShtrikmanBounds& b = r.comparisons[0].bounds;
+    const IsotropicModuli& bound = r.reference_is_upper ? b.upper : b.lower;
+    const IsotropicModuli exact = lab_average(lab_tests(p->C));
+    bound_E.push_back(relative_deviation(exact.E, bound.E));
+    bound_nu.push_back(relative_deviation(exact.nu, bound.nu));
     worst = worst.cwiseMax(d.cwiseAbs());
     sum += d;
     ++count;
@@ -71,7 +78,7 @@ std::string compare_with_continuum(const ContinuumSeries& continuum,
   if (count > 0) {
     const Eigen::Matrix<double, 5, 1> mean = sum / static_cast<double>(count);
     std::snprintf(line, sizeof line,
-                  "    max |.| %6.2f%%   %6.2f%%   %6.2f%%   %6.2f%%   %6.2f%%\n"
+                  "    max |.|%6.2f%%  %6.2f%%  %6.2f%%  %6.2f%%  %6.2f%%\n"
                   "    mean   %+6.2f%%  %+6.2f%%  %+6.2f%%  %+6.2f%%  %+6.2f%%\n",
                   100 * worst[0], 100 * worst[1], 100 * worst[2], 100 * worst[3], 100 * worst[4],
                   100 * mean[0], 100 * mean[1], 100 * mean[2], 100 * mean[3], 100 * mean[4]);
@@ -80,6 +87,18 @@ std::string compare_with_continuum(const ContinuumSeries& continuum,
       json["max_abs"][names[k]] = worst[k];
       json["mean"][names[k]] = mean[k];
     }
+    // What the exact answer itself scores on the paper's measure (Eq. 5-6): a DEM that matches
+    // the continuum cannot deviate less from the bound than this.
+    const DeviationSummary e = summarise(bound_E), n = summarise(bound_nu);
+    const bool upper = results.front().reference_is_upper;
+    std::snprintf(line, sizeof line,
+                  "  continuum itself vs HS%s (lab tests, f geometric): E min / max / mean "
+                  "%.2f / %.2f / %.2f %%, nu %.2f / %.2f / %.2f %%\n",
+                  upper ? "+" : "-", 100 * e.min, 100 * e.max, 100 * e.mean, 100 * n.min,
+                  100 * n.max, 100 * n.mean);
+    os << line;
+    json["continuum_vs_bound"] = {{"E", {{"min", e.min}, {"max", e.max}, {"mean", e.mean}}},
+                                  {"nu", {{"min", n.min}, {"max", n.max}, {"mean", n.mean}}}};
   }
   json["compared"] = true;
   json["rows"] = rows;

@@ -12,7 +12,9 @@ namespace dem::app {
 
 /// Per RVE the relative differences DEM / continuum - 1 of the cubic means C11, C12, C44 and of
 /// the lab-test E and nu (both from C at the same geometric fraction), then their largest
-/// magnitude and mean over the series; written as text lines and into `json`. RVEs whose
+/// magnitude and mean over the series, and the continuum's own deviations from the paper's
+/// reference bound (Eq. 5-6, HS- or HS+ at the geometric fraction); written as text lines and
+/// into `json`. RVEs whose
 /// fraction the table lacks are listed as such; a table made for other phase moduli (relative
 /// difference above 1e-6) is not compared, and the text says so.
 std::string compare_with_continuum(const ContinuumSeries& continuum,
