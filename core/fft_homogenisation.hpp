@@ -60,7 +60,7 @@ using FftProgress = std::function<void(int, int, double)>;
 /// (continuous wave vectors; a Nyquist component of an even grid is dropped from the wave
 /// vector, which keeps the operator real and symmetric; the rotated scheme needs no such rule). Deterministic for any thread count:
 /// FFTs are single-threaded plans run one component per thread, sums in fixed chunks.
-/// Memory: about 290 bytes per voxel.
+/// Memory: about 300 bytes per voxel (128^3: 0.67 GB).
 /// @throws InputError if the resolution is odd, a column is out of 0..5 or repeated, or the
 /// tolerance / iteration limit are not positive; NumericalError if CG does not reach the
 /// tolerance within max_iterations.

@@ -3,22 +3,7 @@
 # Arguments: -DDEMPC=<binary> -DDATA=<folder> -DOUT=<scratch folder>.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
-
-function(run expected_rc)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL expected_rc)
-    message(FATAL_ERROR "exit ${rc}, expected ${expected_rc}: ${ARGN}\n${out}\n${err}")
-  endif()
-  set(last_output "${out}" PARENT_SCOPE)
-  set(last_error "${err}" PARENT_SCOPE)
-endfunction()
-
-function(require_text text what)
-  string(FIND "${text}" "${what}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "expected '${what}' in:\n${text}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/helpers.cmake)
 
 set(small --particles 1500 --no-cache --samples 48 --max-degree 6)
 run(2 ${DEMPC} batch ${DATA}/batch_phases.json ${small} --table ${OUT}/table.json

@@ -3,22 +3,7 @@
 # Arguments: -DDEMPC=<binary> -DDATA=<folder> -DOUT=<scratch folder>.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
-
-function(run expected_rc)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL expected_rc)
-    message(FATAL_ERROR "exit ${rc}, expected ${expected_rc}: ${ARGN}\n${out}\n${err}")
-  endif()
-  set(last_output "${out}" PARENT_SCOPE)
-  set(last_error "${err}" PARENT_SCOPE)
-endfunction()
-
-function(require_text text what)
-  string(FIND "${text}" "${what}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "expected '${what}' in:\n${text}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/helpers.cmake)
 
 # One scene: two resolutions and their extrapolation, with the scene's phase moduli.
 run(0 ${DEMPC} continuum ${DATA}/small_ga.json --fraction 0.4 --resolution 8 16 -o ${OUT}/one.json)

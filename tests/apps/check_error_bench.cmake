@@ -5,28 +5,9 @@
 # Arguments: -DDEMPC=<binary> -DSOURCE=<source tree> -DDATA=<tests/apps/data> -DOUT=<scratch>.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
+include(${CMAKE_CURRENT_LIST_DIR}/helpers.cmake)
 
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(last_output "${out}" PARENT_SCOPE)
-endfunction()
-
-# A refused command: non-zero exit and an error message that contains `expected`.
-function(refused expected)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(rc EQUAL 0)
-    message(FATAL_ERROR "accepted, should have been refused: ${ARGN}\n${out}")
-  endif()
-  string(FIND "${err}" "${expected}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "refused without naming '${expected}': ${ARGN}\n${err}")
-  endif()
-endfunction()
-
-run(${DEMPC} bench --error --sizes 500,1000 --seeds 2 --explicit-sizes 500 --explicit-seeds 1
+run(0 ${DEMPC} bench --error --sizes 500,1000 --seeds 2 --explicit-sizes 500 --explicit-seeds 1
     --scene ${SOURCE}/data/scenes/ga_50.json --out ${OUT}/eb.json --csv ${OUT}/eb.csv
     --plot ${OUT}/eb.svg)
 foreach(f eb.json eb.csv eb.gp eb.dat)
@@ -130,25 +111,25 @@ else()
 endif()
 
 # Recommendations from the saved result.
-run(${DEMPC} bench --target-error 5% --error-bench ${OUT}/eb.json)
+run(0 ${DEMPC} bench --target-error 5% --error-bench ${OUT}/eb.json)
 if(NOT last_output MATCHES "target error 5 % on E and nu")
   message(FATAL_ERROR "bench --target-error printed:\n${last_output}")
 endif()
-run(${DEMPC} homogenize ${DATA}/small_ga.json --target-error 50% --error-bench ${OUT}/eb.json)
+run(0 ${DEMPC} homogenize ${DATA}/small_ga.json --target-error 50% --error-bench ${OUT}/eb.json)
 if(NOT last_output MATCHES "--target-error 50 %: picked N = [0-9]+ spheres and solver tolerance")
   message(FATAL_ERROR "homogenize --target-error printed:\n${last_output}")
 endif()
 # The shipped result (data/reference/error_bench.json), found from outside the source tree.
-run(${DEMPC} bench --target-error 1%)
+run(0 ${DEMPC} bench --target-error 1%)
 if(NOT last_output MATCHES "data/reference/error_bench.json")
   message(FATAL_ERROR "bench --target-error 1% did not use the shipped result:\n${last_output}")
 endif()
-run(${DEMPC} homogenize ${SOURCE}/data/scenes/ga_50.json --target-error 1%)
+run(0 ${DEMPC} homogenize ${SOURCE}/data/scenes/ga_50.json --target-error 1%)
 if(NOT last_output MATCHES "--target-error 1 %: picked N = [0-9]+ spheres")
   message(FATAL_ERROR "homogenize ga_50.json --target-error 1% printed:\n${last_output}")
 endif()
 # Out of reach: bench says so with the most accurate setting measured; homogenize refuses.
-run(${DEMPC} bench --target-error 1e-9 --error-bench ${OUT}/eb.json)
+run(0 ${DEMPC} bench --target-error 1e-9 --error-bench ${OUT}/eb.json)
 if(NOT last_output MATCHES "is not reached by any setting measured.*the most accurate is N = ")
   message(FATAL_ERROR "bench --target-error 1e-9 printed:\n${last_output}")
 endif()

@@ -3,23 +3,10 @@
 # and well-formed. Arguments: -DDEMPC=<binary> -DDATA=<folder> -DOUT=<scratch folder>.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
-
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(last_output "${out}" PARENT_SCOPE)
-endfunction()
-
-function(require_file path)
-  if(NOT EXISTS ${path})
-    message(FATAL_ERROR "missing output ${path}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/helpers.cmake)
 
 # One RVE with VTK output: counts in the .vtu headers match the result's sphere and bond counts.
-run(${DEMPC} homogenize ${DATA}/small_gp.json --vtk ${OUT}/rve -o ${OUT}/rve.json --all-rules)
+run(0 ${DEMPC} homogenize ${DATA}/small_gp.json --vtk ${OUT}/rve -o ${OUT}/rve.json --all-rules)
 foreach(f rve.json rve_spheres.vtu rve_bonds.vtu)
   require_file(${OUT}/${f})
 endforeach()
@@ -48,7 +35,7 @@ foreach(f rve_spheres.vtu rve_bonds.vtu)
 endforeach()
 
 # A small sweep with free boundaries: JSON, CSV, summary, gnuplot scripts and plots.
-run(${DEMPC} sweep ${DATA}/small_sweep.json -o ${OUT}/sweep)
+run(0 ${DEMPC} sweep ${DATA}/small_sweep.json -o ${OUT}/sweep)
 foreach(f sweep.json sweep.csv summary.txt ga.gp ga.dat ga_points.dat gp.gp)
   require_file(${OUT}/sweep/${f})
 endforeach()
