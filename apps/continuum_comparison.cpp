@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "apps/rve_report.hpp"
+#include "core/elastic_tensor.hpp"
 #include "core/hashin_shtrikman.hpp"
 
 namespace dem::app {

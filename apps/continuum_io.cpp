@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "apps/report.hpp"
-#include "apps/rve_report.hpp"
 #include "core/error.hpp"
 #include "core/json_fields.hpp"
 
@@ -17,7 +16,7 @@ const char* kDefinitions =
     "isotropic with its target E and nu) by FFT-Galerkin on voxel images with composite voxels; "
     "C: first-order Richardson extrapolation of the two finest resolutions (Voigt order 11, 22, "
     "33, 23, 13, 12, engineering shear), C_finest: the finest resolution, extrapolation_step: "
-    "max |C - C_finest| / max |C_finest|.";
+    "the largest relative change of the cubic means C11, C12, C44 from C_finest to C.";
 
 Matrix6d matrix_from(const nlohmann::json& value, const std::string& where) {
   if (!value.is_array() || value.size() != 6) {

@@ -30,11 +30,6 @@ const char* kDefinitions[3] = {"geometric", "sphere_volume", "bond_count"};
 
 }  // namespace
 
-Eigen::Vector3d cubic_means(const Matrix6d& C) {
-  return {(C(0, 0) + C(1, 1) + C(2, 2)) / 3.0, (C(0, 1) + C(0, 2) + C(1, 2)) / 3.0,
-          (C(3, 3) + C(4, 4) + C(5, 5)) / 3.0};
-}
-
 void resolve_calibrated_materials(Scene& scene) {
   for (const auto& [name, ref] : scene.calibrations) {
 #ifdef DEM_HAVE_CALIBRATION_TABLES

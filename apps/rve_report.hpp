@@ -43,9 +43,6 @@ nlohmann::json rve_result_json(const RveResult& r, const RvePhases& phases);
 std::string rve_csv_header();
 std::string rve_csv_row(const std::string& series, const RveResult& r);
 
-/// The cubic means (C11, C12, C44) of a tensor [Pa].
-Eigen::Vector3d cubic_means(const Matrix6d& C);
-
 /// Prints one RVE: C [GPa], fractions, E/nu against HS at each definition.
 void print_rve(const RveResult& r, const RvePhases& phases, std::ostream& os);
 

@@ -34,8 +34,8 @@ struct ContinuumEstimate {
   /// C = (n2 C(n2) - n1 C(n1)) / (n2 - n1) (the voxel-surface error falls as 1/n); the finest
   /// solution itself when only one resolution is given [Pa].
   Matrix6d C = Matrix6d::Zero();
-  /// max |C - C(finest)| / max |C(finest)| over the entries: the size of the extrapolation step,
-  /// an estimate of the discretisation error left in C(finest) [-].
+  /// The largest relative change of the cubic means C11, C12, C44 from C(finest) to C: the size
+  /// of the extrapolation step, an estimate of the discretisation error left in C(finest) [-].
   double extrapolation_step = 0.0;
   FftScheme scheme = FftScheme::spectral;
 };

@@ -99,11 +99,14 @@ IsotropicModuli hill_average(const Matrix6d& C) {
   return from_bulk_shear(0.5 * (v.K + r.K), 0.5 * (v.G + r.G));
 }
 
+Eigen::Vector3d cubic_means(const Matrix6d& C) {
+  return {(C(0, 0) + C(1, 1) + C(2, 2)) / 3.0, (C(0, 1) + C(0, 2) + C(1, 2)) / 3.0,
+          (C(3, 3) + C(4, 4) + C(5, 5)) / 3.0};
+}
+
 double zener_ratio(const Matrix6d& C) {
-  const double c11 = (C(0, 0) + C(1, 1) + C(2, 2)) / 3.0;
-  const double c12 = (C(0, 1) + C(0, 2) + C(1, 2)) / 3.0;
-  const double c44 = (C(3, 3) + C(4, 4) + C(5, 5)) / 3.0;
-  return 2.0 * c44 / (c11 - c12);
+  const Eigen::Vector3d c = cubic_means(C);
+  return 2.0 * c[2] / (c[0] - c[1]);
 }
 
 double universal_anisotropy(const Matrix6d& C) {

@@ -50,6 +50,10 @@ IsotropicModuli reuss_average(const Matrix6d& C);
 /// Hill average: K and G the means of the Voigt and Reuss values.
 IsotropicModuli hill_average(const Matrix6d& C);
 
+/// The cubic means C11 = (C11 + C22 + C33) / 3, C12 = (C12 + C13 + C23) / 3,
+/// C44 = (C44 + C55 + C66) / 3 of a tensor [Pa].
+Eigen::Vector3d cubic_means(const Matrix6d& C);
+
 /// Zener ratio 2 C44 / (C11 - C12) with cubic means of the entries; 1 for isotropy [-].
 double zener_ratio(const Matrix6d& C);
 /// Universal anisotropy index A^U = 5 G_V/G_R + K_V/K_R - 6 >= 0; 0 for isotropy [-].
