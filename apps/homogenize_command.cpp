@@ -22,6 +22,7 @@ struct HomogenizeOptions {
   std::string vtk;
   std::string interface_rule, pore_rule;
   double fraction = -1.0;
+  std::size_t realisations = 1;
   bool free_boundary = false;
   bool all_rules = false;
   std::string target_error, error_bench;  ///< --target-error: N and tolerance from a saved bench
@@ -78,8 +79,9 @@ void homogenize(const HomogenizeOptions& o) {
             << " bonds; phase moduli: " << setup.phase_source << "\n";
 
   RveNetwork network;
-  const RveResult r = analyse_rve(setup.packing, setup.base_bonds, setup.spec, setup.phases,
-                                  setup.options, o.vtk.empty() ? nullptr : &network);
+  const RveResult r =
+      analyse_rve_realisations(setup.packing, setup.base_bonds, setup.spec, setup.phases,
+                               setup.options, o.realisations, o.vtk.empty() ? nullptr : &network);
   print_rve(r, setup.phases, std::cout);
   print_reference_comparison(r, scene.reference ? &*scene.reference : nullptr, std::cout);
 
@@ -151,6 +153,10 @@ void add_homogenize_command(CLI::App& app) {
   cmd->add_option("--interface-rule", o->interface_rule, "matrix | series | split | majority");
   cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment | fibre");
   cmd->add_flag("--fbc", o->free_boundary, "Also run the free-boundary (FBC) tension tests");
+  cmd->add_option("--realisations", o->realisations,
+                  "Average over K placements of the inclusions in the packing (lattice shifts, "
+                  "or seeds for random layouts) and report standard errors (default 1)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_flag("--all-rules", o->all_rules, "Also compare every interface (or pore) rule");
   cmd->add_option("--target-error", o->target_error,
                   "Pick N and solver tolerance from the saved error bench: the cheapest setting "

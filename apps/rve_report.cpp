@@ -113,6 +113,11 @@ nlohmann::json rve_result_json(const RveResult& r, const RvePhases& phases) {
                                   {"K_star", phases.inclusion.K_star},
                                   {"moduli", moduli_json(phases.inclusion_moduli)}};
   }
+  doc["realisations"] = r.realisations;
+  doc["standard_error"] = {{"C", matrix_json(r.C_standard_error)},
+                           {"C11", r.cubic_standard_error[0]},
+                           {"C12", r.cubic_standard_error[1]},
+                           {"C44", r.cubic_standard_error[2]}};
   doc["fractions"] = {{"geometric", r.fractions.geometric},
                       {"sphere_volume", r.fractions.sphere_volume},
                       {"bond_count", r.fractions.bond_count}};
@@ -199,6 +204,15 @@ void print_rve(const RveResult& r, const RvePhases& phases, std::ostream& os) {
                 r.spec.kind == InclusionKind::pore ? to_string(r.rules.pore).c_str()
                                                    : to_string(r.rules.interface).c_str());
   os << line;
+  if (r.realisations > 1) {
+    const Eigen::Vector3d c = cubic_means(h.solution.C), se = r.cubic_standard_error;
+    std::snprintf(line, sizeof line,
+                  "mean of %zu realisations (inclusion placements in this packing); standard "
+                  "error of the mean: C11 %.3f, C12 %.3f, C44 %.3f GPa (%.2f / %.2f / %.2f %%)\n",
+                  r.realisations, se[0] / 1e9, se[1] / 1e9, se[2] / 1e9, 100 * se[0] / c[0],
+                  100 * se[1] / c[1], 100 * se[2] / c[2]);
+    os << line;
+  }
   os << "C [GPa] (PBC, Voigt order 11 22 33 23 13 12):\n";
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < 6; ++j) {

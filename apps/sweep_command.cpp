@@ -24,6 +24,7 @@ struct SweepOptions {
   std::string out_dir = "sweep_out";
   bool free_boundary = false;
   bool no_plots = false;
+  std::size_t realisations = 1;
   std::string interface_rule, pore_rule;
 };
 
@@ -88,8 +89,8 @@ void sweep(const SweepOptions& o) {
     for (double f : s.fractions) {
       InclusionSpec spec = setup.spec;
       spec.fraction = f;
-      const RveResult r =
-          analyse_rve(setup.packing, setup.base_bonds, spec, setup.phases, setup.options);
+      const RveResult r = analyse_rve_realisations(setup.packing, setup.base_bonds, spec,
+                                                   setup.phases, setup.options, o.realisations);
       seconds_rves += r.seconds;
       ++rves;
       char line[256];
@@ -237,6 +238,9 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--out-dir,-o", o->out_dir, "Output folder (default sweep_out)");
   cmd->add_flag("--fbc", o->free_boundary, "Also run the free-boundary tension tests (slower)");
   cmd->add_flag("--no-plots", o->no_plots, "Skip the gnuplot scripts and plots");
+  cmd->add_option("--realisations", o->realisations,
+                  "Average every RVE over K placements of its inclusions (default 1)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--interface-rule", o->interface_rule, "matrix | series | split | majority");
   cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment | fibre");
   cmd->callback([o]() { sweep(*o); });

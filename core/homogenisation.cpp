@@ -49,6 +49,11 @@ Homogenisation homogenise(const Sample& sample, const std::vector<Bond>& bonds,
   h.solution = solve_static(op, solver);
   h.seconds_solve = seconds_since(start);
 
+  derive_properties(h);
+  return h;
+}
+
+void derive_properties(Homogenisation& h) {
   const Matrix6d& C = h.solution.C;
   if (h.solution.cases == 6) {
     h.tests = lab_tests(C);
@@ -65,7 +70,6 @@ Homogenisation homogenise(const Sample& sample, const std::vector<Bond>& bonds,
     h.tests = uniaxial_tests(C.topLeftCorner<3, 3>());
     h.isotropic = lab_average(h.tests);
   }
-  return h;
 }
 
 }  // namespace dem

@@ -48,4 +48,8 @@ Homogenisation homogenise(const Sample& sample, const StaticSolverOptions& solve
 Homogenisation homogenise(const Sample& sample, const std::vector<Bond>& bonds,
                           const StaticSolverOptions& solver);
 
+/// Fills the lab tests, isotropic values, projections and anisotropy measures of `h` from
+/// h.solution.C and its case count (what homogenise() derives after the solve).
+void derive_properties(Homogenisation& h);
+
 }  // namespace dem

@@ -3,6 +3,10 @@
 #include "core/rve_analysis.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <type_traits>
+
+#include "core/error.hpp"
 
 namespace dem {
 
@@ -64,6 +68,87 @@ RveResult analyse_rve(const Packing& packing, const std::vector<Bond>& base_bond
     r.free_boundary = free_boundary_tests(packing, rve.bonds, options.free_boundary_options);
   }
 
+  compare_with_bounds(phases, r);
+  if (network) *network = std::move(rve);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+InclusionSpec realisation(const InclusionSpec& spec, std::size_t k) {
+  InclusionSpec s = spec;
+  if (k == 0) return s;
+  if (spec.layout == InclusionLayout::random) {
+    s.seed = spec.seed + k;
+    return s;
+  }
+  // The R3 sequence: g is the real root of g^3 = g + 1.
+  const double g = 1.22074408460575947536;
+  const Eigen::Vector3d alpha(1.0 / g, 1.0 / (g * g), 1.0 / (g * g * g));
+  for (int d = 0; d < 3; ++d) {
+    const double shifted = spec.offset(d) + static_cast<double>(k) * alpha(d);
+    s.offset(d) = shifted - std::floor(shifted);
+  }
+  return s;
+}
+
+RveResult analyse_rve_realisations(const Packing& packing, const std::vector<Bond>& base_bonds,
+                                   const InclusionSpec& spec, const RvePhases& phases,
+                                   const RveOptions& options, std::size_t count,
+                                   RveNetwork* network) {
+  if (count < 1 || count > 1000) {
+    throw InputError("realisations must be in [1, 1000], got " + std::to_string(count));
+  }
+  std::vector<RveResult> all;
+  for (std::size_t k = 0; k < count; ++k) {
+    all.push_back(analyse_rve(packing, base_bonds, realisation(spec, k), phases, options,
+                              k == 0 ? network : nullptr));
+  }
+  RveResult mean = all.front();
+  mean.spec = spec;
+  mean.realisations = count;
+  if (count == 1) return mean;
+  const double n = static_cast<double>(count);
+  // Standard error of the mean: sample standard deviation / sqrt(n); max() guards rounding.
+  const auto standard_error = [n](const auto& sum, const auto& sum_sq) {
+    using T = std::decay_t<decltype(sum)>;
+    const T variance = ((sum_sq - sum.cwiseProduct(sum) / n) / (n - 1.0)).cwiseMax(0.0);
+    return T((variance / n).cwiseSqrt());
+  };
+  Matrix6d sum = Matrix6d::Zero(), sum_sq = Matrix6d::Zero();
+  Eigen::Vector3d cubic_sum = Eigen::Vector3d::Zero(), cubic_sum_sq = Eigen::Vector3d::Zero();
+  mean.fractions = PhaseFractions{};
+  mean.seconds = 0.0;
+  for (const RveResult& r : all) {
+    sum += r.periodic.solution.C;
+    sum_sq += r.periodic.solution.C.cwiseProduct(r.periodic.solution.C);
+    const Eigen::Vector3d c = cubic_means(r.periodic.solution.C);
+    cubic_sum += c;
+    cubic_sum_sq += c.cwiseProduct(c);
+    mean.fractions.geometric += r.fractions.geometric / n;
+    mean.fractions.sphere_volume += r.fractions.sphere_volume / n;
+    mean.fractions.bond_count += r.fractions.bond_count / n;
+    mean.seconds += r.seconds;
+  }
+  mean.periodic.solution.C = sum / n;
+  mean.C_standard_error = standard_error(sum, sum_sq);
+  mean.cubic_standard_error = standard_error(cubic_sum, cubic_sum_sq);
+  derive_properties(mean.periodic);
+  if (mean.free_boundary) {
+    LabTests& t = mean.free_boundary->tests;
+    t.E.setZero();
+    t.nu.setZero();
+    for (const RveResult& r : all) {
+      t.E += r.free_boundary->tests.E / n;
+      t.nu += r.free_boundary->tests.nu / n;
+    }
+    mean.free_boundary->isotropic = lab_average(t);
+  }
+  compare_with_bounds(phases, mean);
+  return mean;
+}
+
+void compare_with_bounds(const RvePhases& phases, RveResult& r) {
+  const bool pores = r.spec.kind == InclusionKind::pore;
   const IsotropicModuli inclusion = pores ? IsotropicModuli{} : phases.inclusion_moduli;
   r.reference_is_upper = pores || inclusion.G < phases.matrix_moduli.G;
   const FractionDefinition definitions[3] = {FractionDefinition::geometric,
@@ -85,9 +170,6 @@ RveResult analyse_rve(const Packing& packing, const std::vector<Bond>& base_bond
       c.nu_deviation_fbc = relative_deviation(r.free_boundary->isotropic.nu, ref.nu);
     }
   }
-  if (network) *network = std::move(rve);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return r;
 }
 
 }  // namespace dem

@@ -61,6 +61,12 @@ struct RveResult {
   std::size_t interface_bonds = 0, inclusion_bonds = 0, matrix_bonds = 0;
   std::size_t removed_bonds = 0, pore_spheres = 0, fragment_clusters = 0, fragment_spheres = 0;
   double seconds = 0.0;  ///< wall time of the whole analysis [s]
+  /// Realisations averaged (analyse_rve_realisations); 1 for a single cell.
+  std::size_t realisations = 1;
+  /// Standard error of the mean of each entry of C over the realisations; 0 for one [Pa].
+  Matrix6d C_standard_error = Matrix6d::Zero();
+  /// The same for the cubic means C11, C12, C44 [Pa].
+  Eigen::Vector3d cubic_standard_error = Eigen::Vector3d::Zero();
 };
 
 /// Builds the RVE on `packing` from its one-phase `base_bonds` (one network serves a sweep),
@@ -69,6 +75,27 @@ struct RveResult {
 RveResult analyse_rve(const Packing& packing, const std::vector<Bond>& base_bonds,
                       const InclusionSpec& spec, const RvePhases& phases, const RveOptions& options,
                       RveNetwork* network = nullptr);
+
+/// The k-th realisation of an RVE in the same packing (k = 0: the spec itself). Lattice layouts
+/// shift the lattice to frac(offset + k alpha), alpha = (1/g, 1/g^2, 1/g^3) with g^3 = g + 1 (the
+/// R3 low-discrepancy sequence, Roberts 2018), so the shifts cover the cell evenly; random
+/// layouts take seed + k.
+InclusionSpec realisation(const InclusionSpec& spec, std::size_t k);
+
+/// The RVE averaged over `count` realisations in one packing (ensemble averaging: the
+/// cell-to-cell scatter of a finite RVE falls as 1/sqrt(count)). C, the three fractions and the
+/// free-boundary tests are the means; everything derived from them (lab tests, projections, HS
+/// comparisons) is recomputed from the means; network counts (and `network`, if given) are
+/// those of realisation 0; `seconds` is the total. The standard errors are those of the mean.
+/// @throws InputError if count is not in [1, 1000]; the errors of analyse_rve.
+RveResult analyse_rve_realisations(const Packing& packing, const std::vector<Bond>& base_bonds,
+                                   const InclusionSpec& spec, const RvePhases& phases,
+                                   const RveOptions& options, std::size_t count,
+                                   RveNetwork* network = nullptr);
+
+/// Fills r.reference_is_upper and r.comparisons (HS bounds and Eq. 5-6 deviations at each
+/// fraction definition) from r.fractions, r.periodic and r.free_boundary.
+void compare_with_bounds(const RvePhases& phases, RveResult& r);
 
 /// Continuum moduli of a one-phase material on this packing: lab-test E and nu of the
 /// homogeneous network (normal load cases only), for phases whose target moduli are not given.

@@ -34,6 +34,17 @@ foreach(f rve_spheres.vtu rve_bonds.vtu)
   endforeach()
 endforeach()
 
+# Three placements of the inclusions: the mean and its standard error, free boundaries averaged.
+run(0 ${DEMPC} homogenize ${DATA}/small_ga.json --realisations 3 --fbc -o ${OUT}/r3.json)
+require_text("${last_output}" "mean of 3 realisations")
+file(READ ${OUT}/r3.json r3)
+string(JSON realisations GET "${r3}" realisations)
+string(JSON se GET "${r3}" standard_error C11)
+if(NOT realisations EQUAL 3 OR NOT se GREATER 0)
+  message(FATAL_ERROR "r3.json: expected 3 realisations and a positive standard error:\n${r3}")
+endif()
+refused("--realisations" ${DEMPC} homogenize ${DATA}/small_ga.json --realisations 0)
+
 # A small sweep with free boundaries: JSON, CSV, summary, gnuplot scripts and plots.
 run(0 ${DEMPC} sweep ${DATA}/small_sweep.json -o ${OUT}/sweep)
 foreach(f sweep.json sweep.csv summary.txt ga.gp ga.dat ga_points.dat gp.gp)
