@@ -69,16 +69,16 @@ ContinuumEstimate solve(const ContinuumProblem& p, const ContinuumCommandOptions
       cell, inclusions, isotropic_tensor(p.matrix.E, p.matrix.nu), inclusion, options,
       [&](const ContinuumSolution& s) {
         const Eigen::Vector3d c = cubic_means(s.C) / 1e9;
-        std::fprintf(stderr,
-                     "%s %d^3: C11 %.3f C12 %.3f C44 %.3f GPa (%d CG iterations, %.1f s)\n",
+        std::fprintf(stderr, "%s %d^3: C11 %.3f C12 %.3f C44 %.3f GPa (%d CG iterations, %.1f s)\n",
                      label.c_str(), s.resolution, c[0], c[1], c[2], s.iterations, s.seconds);
       });
 }
 
 void print_estimate(const ContinuumProblem& p, const ContinuumEstimate& e) {
-  std::printf("Continuum (FFT-Galerkin, %s scheme, composite voxels) of the %s cell, %s at f %.4f\n",
-              to_string(e.scheme).c_str(), to_string(p.spec.layout).c_str(),
-              p.spec.kind == InclusionKind::pore ? "pores" : "inclusions", p.spec.fraction);
+  std::printf(
+      "Continuum (FFT-Galerkin, %s scheme, composite voxels) of the %s cell, %s at f %.4f\n",
+      to_string(e.scheme).c_str(), to_string(p.spec.layout).c_str(),
+      p.spec.kind == InclusionKind::pore ? "pores" : "inclusions", p.spec.fraction);
   std::printf("  resolution  voxel f     C11 [GPa]  C12 [GPa]  C44 [GPa]  CG its  time [s]\n");
   for (const ContinuumSolution& s : e.solutions) {
     const Eigen::Vector3d c = cubic_means(s.C) / 1e9;
@@ -86,17 +86,18 @@ void print_estimate(const ContinuumProblem& p, const ContinuumEstimate& e) {
                 s.voxel_fraction, c[0], c[1], c[2], s.iterations, s.seconds);
   }
   const Eigen::Vector3d c = cubic_means(e.C) / 1e9;
-  std::printf("  extrapolated           %9.3f  %9.3f  %9.3f   (step %.3f %%: first-order "
-              "Richardson of the two finest)\n",
-              c[0], c[1], c[2], 100 * e.extrapolation_step);
+  std::printf(
+      "  extrapolated           %9.3f  %9.3f  %9.3f   (step %.3f %%: first-order "
+      "Richardson of the two finest)\n",
+      c[0], c[1], c[2], 100 * e.extrapolation_step);
   const IsotropicModuli lab = lab_average(lab_tests(e.C)), hill = hill_average(e.C);
-  const HashinShtrikmanBounds hs =
-      hashin_shtrikman_bounds(p.matrix, p.inclusion, p.spec.fraction);
-  std::printf("  E %.3f GPa, nu %.4f (lab tests: means of E_i and of the uniaxial -eps_lat/eps_ax); "
-              "Hill E %.3f GPa, nu %.4f; Zener ratio %.4f\n",
-              lab.E / 1e9, lab.nu, hill.E / 1e9, hill.nu, zener_ratio(e.C));
-  std::printf("  HS- E %.3f GPa, nu %.4f; HS+ E %.3f GPa, nu %.4f\n", hs.lower.E / 1e9,
-              hs.lower.nu, hs.upper.E / 1e9, hs.upper.nu);
+  const HashinShtrikmanBounds hs = hashin_shtrikman_bounds(p.matrix, p.inclusion, p.spec.fraction);
+  std::printf(
+      "  E %.3f GPa, nu %.4f (lab tests: means of E_i and of the uniaxial -eps_lat/eps_ax); "
+      "Hill E %.3f GPa, nu %.4f; Zener ratio %.4f\n",
+      lab.E / 1e9, lab.nu, hill.E / 1e9, hill.nu, zener_ratio(e.C));
+  std::printf("  HS- E %.3f GPa, nu %.4f; HS+ E %.3f GPa, nu %.4f\n", hs.lower.E / 1e9, hs.lower.nu,
+              hs.upper.E / 1e9, hs.upper.nu);
 }
 
 void continuum_scene(const ContinuumCommandOptions& o) {

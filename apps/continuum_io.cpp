@@ -82,12 +82,9 @@ nlohmann::json continuum_estimate_json(const ContinuumEstimate& e) {
 }
 
 nlohmann::json continuum_table_json(const ContinuumTable& table, const std::string& source) {
-  nlohmann::json doc = {{"format", "dempc-continuum"},
-                        {"version", 1},
-                        {"units", "GPa for tensors and moduli"},
-                        {"definitions", kDefinitions},
-                        {"source", source},
-                        {"dempc_version", DEM_VERSION}};
+  nlohmann::json doc = {
+      {"format", "dempc-continuum"}, {"version", 1},     {"units", "GPa for tensors and moduli"},
+      {"definitions", kDefinitions}, {"source", source}, {"dempc_version", DEM_VERSION}};
   for (const auto& [name, s] : table) {
     nlohmann::json cells = nlohmann::json::array();
     for (const ContinuumPoint& p : s.points) {

@@ -15,10 +15,10 @@ namespace dem::app {
 
 /// One cell of a series: the extrapolated tensor and the finest solution.
 struct ContinuumPoint {
-  double fraction = 0.0;                ///< geometric inclusion (pore) fraction [-]
-  Matrix6d C = Matrix6d::Zero();        ///< extrapolated, Voigt [Pa]
+  double fraction = 0.0;                 ///< geometric inclusion (pore) fraction [-]
+  Matrix6d C = Matrix6d::Zero();         ///< extrapolated, Voigt [Pa]
   Matrix6d C_finest = Matrix6d::Zero();  ///< at the finest resolution [Pa]
-  double extrapolation_step = 0.0;      ///< [-], see ContinuumEstimate
+  double extrapolation_step = 0.0;       ///< [-], see ContinuumEstimate
 };
 
 struct ContinuumSeries {

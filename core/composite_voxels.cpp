@@ -143,9 +143,9 @@ VoxelMaterials voxelise_inclusions(const Cell& cell, const Inclusions& inclusion
             }
           const Eigen::Vector3d radial = corner + 0.5 * voxel * Eigen::Vector3d::Ones() - c;
           const double r = radial.norm();
-          partial.push_back({index, inside / (voxel * columns * columns),
-                             r > 1e-12 * voxel ? Eigen::Vector3d(radial / r)
-                                               : Eigen::Vector3d::UnitX()});
+          partial.push_back(
+              {index, inside / (voxel * columns * columns),
+               r > 1e-12 * voxel ? Eigen::Vector3d(radial / r) : Eigen::Vector3d::UnitX()});
         }
   }
 
@@ -186,9 +186,9 @@ VoxelMaterials voxelise_inclusions(const Cell& cell, const Inclusions& inclusion
     out.material[v] = static_cast<std::uint32_t>(out.stiffness.size());
     // A laminate with a void layer has no normal stiffness at any fraction, which would grow a
     // pore by a shell of voxels: a voxel cut by a pore keeps its matrix fraction of the stiffness.
-    out.stiffness.push_back(void_phase ? (1.0 - fraction) * out.stiffness[0]
-                                       : laminate_stiffness(out.stiffness[1], out.stiffness[0],
-                                                            fraction, normal));
+    out.stiffness.push_back(
+        void_phase ? (1.0 - fraction) * out.stiffness[0]
+                   : laminate_stiffness(out.stiffness[1], out.stiffness[0], fraction, normal));
     ++out.composite_voxels;
   }
   out.inclusion_fraction = inclusion_voxels / static_cast<double>(n * n * n);

@@ -57,8 +57,10 @@ ContinuumEstimate continuum_stiffness(const Cell& cell, const Inclusions& inclus
     const ContinuumSolution& coarse = out.solutions[out.solutions.size() - 2];
     const double n1 = coarse.resolution, n2 = fine.resolution;
     out.C = (n2 * fine.C - n1 * coarse.C) / (n2 - n1);
-    out.extrapolation_step =
-        (cubic_means(out.C) - cubic_means(fine.C)).cwiseQuotient(cubic_means(fine.C)).cwiseAbs().maxCoeff();
+    out.extrapolation_step = (cubic_means(out.C) - cubic_means(fine.C))
+                                 .cwiseQuotient(cubic_means(fine.C))
+                                 .cwiseAbs()
+                                 .maxCoeff();
   }
   return out;
 }

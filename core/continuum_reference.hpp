@@ -24,7 +24,7 @@ struct ContinuumSolution {
   Matrix6d C = Matrix6d::Zero();  ///< Voigt [Pa]
   double voxel_fraction = 0.0;    ///< inclusion fraction of the voxel image [-]
   std::size_t composite_voxels = 0;
-  int iterations = 0;             ///< CG iterations, summed over the columns
+  int iterations = 0;  ///< CG iterations, summed over the columns
   double seconds = 0.0;
 };
 

@@ -45,9 +45,9 @@ struct FftOptions {
 };
 
 struct FftHomogenisation {
-  Matrix6d C = Matrix6d::Zero();  ///< effective stiffness, Voigt (engineering shear) [Pa]
-  std::array<int, 6> iterations{};  ///< CG iterations per column (0 if not solved)
-  std::array<double, 6> residual{};  ///< final |r| / |b| per column
+  Matrix6d C = Matrix6d::Zero();           ///< effective stiffness, Voigt (engineering shear) [Pa]
+  std::array<int, 6> iterations{};         ///< CG iterations per column (0 if not solved)
+  std::array<double, 6> residual{};        ///< final |r| / |b| per column
   FftScheme scheme = FftScheme::spectral;  ///< the scheme used
 };
 
@@ -58,9 +58,9 @@ using FftProgress = std::function<void(int, int, double)>;
 /// E and returns the volume averages of the stress: C_eff E = <C : eps>. The strain field is
 /// sampled at the voxel centres and the compatibility projection is exact in Fourier space
 /// (continuous wave vectors; a Nyquist component of an even grid is dropped from the wave
-/// vector, which keeps the operator real and symmetric; the rotated scheme needs no such rule). Deterministic for any thread count:
-/// FFTs are single-threaded plans run one component per thread, sums in fixed chunks.
-/// Memory: about 300 bytes per voxel (128^3: 0.67 GB).
+/// vector, which keeps the operator real and symmetric; the rotated scheme needs no such rule).
+/// Deterministic for any thread count: FFTs are single-threaded plans run one component per thread,
+/// sums in fixed chunks. Memory: about 300 bytes per voxel (128^3: 0.67 GB).
 /// @throws InputError if the resolution is odd, a column is out of 0..5 or repeated, or the
 /// tolerance / iteration limit are not positive; NumericalError if CG does not reach the
 /// tolerance within max_iterations.

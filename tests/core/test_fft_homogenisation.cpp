@@ -46,10 +46,8 @@ Eigen::Vector3d cubic(const Matrix6d& C) { return {C(0, 0), C(0, 1), C(3, 3)}; }
 
 TEST_CASE("Laminate stiffness: the closed forms of layers normal to x", "[fft]") {
   const double f = 0.3;
-  const Matrix6d L =
-      dem::mandel_to_voigt(dem::laminate_stiffness(dem::voigt_to_mandel(kAlumina),
-                                                   dem::voigt_to_mandel(kGlass), f,
-                                                   Eigen::Vector3d::UnitX()));
+  const Matrix6d L = dem::mandel_to_voigt(dem::laminate_stiffness(
+      dem::voigt_to_mandel(kAlumina), dem::voigt_to_mandel(kGlass), f, Eigen::Vector3d::UnitX()));
   // Across the layers the traction is shared (Reuss), along them the strain (Voigt).
   CHECK_THAT(L(0, 0), WithinRel(1.0 / (f / p_wave(kAlumina) + (1 - f) / p_wave(kGlass)), 1e-12));
   CHECK_THAT(L(4, 4), WithinRel(1.0 / (f / lame_mu(kAlumina) + (1 - f) / lame_mu(kGlass)), 1e-12));
@@ -96,18 +94,20 @@ TEST_CASE("FFT homogenisation: homogeneous cell, scaling and translation invaria
   SECTION("scaling both phases scales C") {
     const Matrix6d C1 =
         dem::fft_homogenise(dem::voxelise_inclusions(cell, fcc(0.3), kGlass, kAlumina, 16), o).C;
-    const Matrix6d C2 = dem::fft_homogenise(
-        dem::voxelise_inclusions(cell, fcc(0.3), 1e-3 * kGlass, 1e-3 * kAlumina, 16), o).C;
+    const Matrix6d C2 =
+        dem::fft_homogenise(
+            dem::voxelise_inclusions(cell, fcc(0.3), 1e-3 * kGlass, 1e-3 * kAlumina, 16), o)
+            .C;
     CHECK((1e-3 * C1 - C2).cwiseAbs().maxCoeff() < 1e-8 * C2.maxCoeff());
   }
   SECTION("shifting the inclusions by whole voxels leaves C unchanged") {
     const Matrix6d C1 =
         dem::fft_homogenise(dem::voxelise_inclusions(cell, fcc(0.3), kGlass, kAlumina, 16), o).C;
-    const Matrix6d C2 =
-        dem::fft_homogenise(dem::voxelise_inclusions(cell, fcc(0.3, Eigen::Vector3d(0.25, 0.125, 0.5)),
-                                                     kGlass, kAlumina, 16),
-                            o)
-            .C;
+    const Matrix6d C2 = dem::fft_homogenise(dem::voxelise_inclusions(
+                                                cell, fcc(0.3, Eigen::Vector3d(0.25, 0.125, 0.5)),
+                                                kGlass, kAlumina, 16),
+                                            o)
+                            .C;
     CHECK((C1 - C2).cwiseAbs().maxCoeff() < 1e-8 * C1.maxCoeff());
   }
 }
@@ -136,8 +136,8 @@ TEST_CASE("Continuum of the 50 % alumina FCC cell: the issue's FFT tensor", "[ff
   dem::ContinuumOptions o;
   o.resolutions = {32, 64};
   o.cubic = true;
-  const dem::ContinuumEstimate e = dem::continuum_stiffness(dem::Cell::cube(1.0), fcc(0.5),
-                                                            kGlass, kAlumina, o);
+  const dem::ContinuumEstimate e =
+      dem::continuum_stiffness(dem::Cell::cube(1.0), fcc(0.5), kGlass, kAlumina, o);
   CHECK(e.scheme == dem::FftScheme::spectral);
   // Given as 168.8, 47.7, 63.2 GPa (to 0.1 GPa).
   const Eigen::Vector3d c = cubic(e.C) / 1e9;
@@ -147,8 +147,8 @@ TEST_CASE("Continuum of the 50 % alumina FCC cell: the issue's FFT tensor", "[ff
   // The rotated scheme converges from the other side on C12 and C44 and extrapolates to the
   // same tensor.
   o.fft.scheme = dem::FftScheme::rotated;
-  const dem::ContinuumEstimate r = dem::continuum_stiffness(dem::Cell::cube(1.0), fcc(0.5),
-                                                            kGlass, kAlumina, o);
+  const dem::ContinuumEstimate r =
+      dem::continuum_stiffness(dem::Cell::cube(1.0), fcc(0.5), kGlass, kAlumina, o);
   CHECK((cubic(r.C) - cubic(e.C)).cwiseQuotient(cubic(e.C)).cwiseAbs().maxCoeff() < 1e-3);
   CHECK(e.extrapolation_step < 1e-3);
 }
@@ -158,8 +158,8 @@ TEST_CASE("Continuum of the 30 % pore FCC cell: the issue's FFT tensor", "[fft]"
   o.resolutions = {32, 64};
   o.cubic = true;
   o.fft.tolerance = 1e-4;
-  const dem::ContinuumEstimate e = dem::continuum_stiffness(
-      dem::Cell::cube(1.0), fcc(0.3), kGlass, Matrix6d::Zero(), o);
+  const dem::ContinuumEstimate e =
+      dem::continuum_stiffness(dem::Cell::cube(1.0), fcc(0.3), kGlass, Matrix6d::Zero(), o);
   CHECK(e.scheme == dem::FftScheme::rotated);
   // Given as 45.6, 12.7, 17.6 GPa (to 0.1 GPa).
   const Eigen::Vector3d c = cubic(e.C) / 1e9;
@@ -183,12 +183,14 @@ TEST_CASE("FFT homogenisation is bitwise independent of the thread count", "[fft
 TEST_CASE("FFT homogenisation refuses bad input by name", "[fft]") {
   const dem::Cell cube = dem::Cell::cube(1.0);
   using Catch::Matchers::Contains;
-  CHECK_THROWS_WITH(dem::fft_homogenise(dem::voxelise_inclusions(cube, fcc(0.3), kGlass, kAlumina, 15)),
-                    Contains("resolution must be an even number"));
+  CHECK_THROWS_WITH(
+      dem::fft_homogenise(dem::voxelise_inclusions(cube, fcc(0.3), kGlass, kAlumina, 15)),
+      Contains("resolution must be an even number"));
   dem::FftOptions o;
   o.columns = {0, 6};
-  CHECK_THROWS_WITH(dem::fft_homogenise(dem::voxelise_inclusions(cube, fcc(0.3), kGlass, kAlumina, 8), o),
-                    Contains("columns"));
+  CHECK_THROWS_WITH(
+      dem::fft_homogenise(dem::voxelise_inclusions(cube, fcc(0.3), kGlass, kAlumina, 8), o),
+      Contains("columns"));
   CHECK_THROWS_WITH(dem::voxelise_inclusions(dem::Cell(Eigen::Vector3d(1, 1, 2).asDiagonal()),
                                              fcc(0.3), kGlass, kAlumina, 8),
                     Contains("cube"));
@@ -206,7 +208,8 @@ TEST_CASE("FFT homogenisation refuses bad input by name", "[fft]") {
   dem::FftOptions few;
   few.max_iterations = 2;
   few.tolerance = 1e-12;
-  CHECK_THROWS_AS(dem::fft_homogenise(dem::voxelise_inclusions(cube, fcc(0.5), kGlass, kAlumina, 8), few),
-                  dem::NumericalError);
+  CHECK_THROWS_AS(
+      dem::fft_homogenise(dem::voxelise_inclusions(cube, fcc(0.5), kGlass, kAlumina, 8), few),
+      dem::NumericalError);
   CHECK_THROWS_WITH(dem::fft_scheme_from_string("fast", "--scheme"), Contains("--scheme"));
 }

@@ -76,8 +76,8 @@ TEST_CASE("Realisations: the mean of the placements, its standard error, derived
   std::vector<double> c11;
   double bond_fraction = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const dem::RveResult rk = dem::analyse_rve(r.packing, r.bonds, dem::realisation(r.spec, k),
-                                               r.phases, r.options);
+    const dem::RveResult rk =
+        dem::analyse_rve(r.packing, r.bonds, dem::realisation(r.spec, k), r.phases, r.options);
     sum += rk.periodic.solution.C;
     c11.push_back(dem::cubic_means(rk.periodic.solution.C)[0]);
     bond_fraction += rk.fractions.bond_count / n;
