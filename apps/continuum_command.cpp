@@ -1,8 +1,11 @@
 // dempc continuum SCENE.json | --sweep SWEEP.json: the continuum (FFT) answer of an RVE's
 // geometry, the reference its DEM result is measured against.
 // SPDX-License-Identifier: MIT
+#include <unistd.h>
+
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "apps/commands.hpp"
 #include "apps/continuum_io.hpp"
@@ -52,8 +55,24 @@ ContinuumProblem problem_of(const std::string& path) {
   return p;
 }
 
+// About 300 bytes per voxel (fft_homogenise): refuse a grid this machine cannot hold before
+// allocating it.
+void check_memory(const std::vector<int>& resolutions) {
+  const double available = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
+  for (int n : resolutions) {
+    const double needed = 300.0 * n * n * static_cast<double>(n);
+    if (available > 0.0 && needed > 0.8 * available) {
+      std::ostringstream msg;
+      msg << "--resolution " << n << " needs about " << needed / 1e9 << " GB, more than 80 % of "
+          << "this machine's " << available / 1e9 << " GB";
+      throw InputError(msg.str());
+    }
+  }
+}
+
 ContinuumEstimate solve(const ContinuumProblem& p, const ContinuumCommandOptions& o,
                         const std::string& label) {
+  check_memory(o.resolutions);
   const Cell cell = Cell::cube(1.0);
   const Inclusions inclusions = place_inclusions(cell, p.spec);
   ContinuumOptions options;

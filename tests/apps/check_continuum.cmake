@@ -49,6 +49,8 @@ endif()
 # Refusals.
 run(2 ${DEMPC} continuum ${DATA}/small_ga.json --resolution 15)
 require_text("${last_error}" "resolutions must be ascending even numbers")
+run(2 ${DEMPC} continuum ${DATA}/small_ga.json --resolution 8 1024)
+require_text("${last_error}" "--resolution 1024 needs about")
 run(2 ${DEMPC} continuum ${DATA}/small_ga.json --scheme fast)
 require_text("${last_error}" "--scheme")
 run(2 ${DEMPC} continuum ${DATA}/small_gp.json)
