@@ -79,8 +79,10 @@ ContinuumEstimate solve(const ContinuumProblem& p, const ContinuumCommandOptions
   options.resolutions = o.resolutions;
   options.fft.scheme = fft_scheme_from_string(o.scheme, "--scheme");
   options.fft.tolerance = o.tolerance;
-  // A lattice at zero offset on an even grid has the cube's symmetry: two columns give all of C.
+  // A lattice at zero offset with its sites on voxel corners has the cube's symmetry: two
+  // columns give all of C.
   options.cubic = !o.full && p.spec.layout != InclusionLayout::random && p.spec.offset.isZero(0.0);
+  for (int n : o.resolutions) options.cubic = options.cubic && n % (2 * p.spec.cells) == 0;
   const Matrix6d inclusion = p.spec.kind == InclusionKind::pore
                                  ? Matrix6d::Zero().eval()
                                  : isotropic_tensor(p.inclusion.E, p.inclusion.nu);

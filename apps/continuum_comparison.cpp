@@ -52,6 +52,12 @@ std::string compare_with_continuum(const ContinuumSeries& continuum,
   char line[256];
   for (const RveResult& r : results) {
     const ContinuumPoint* p = continuum.at(r.spec.fraction);
+    if (r.periodic.solution.cases != 6) {
+      std::snprintf(line, sizeof line, "    %.3f  (normal load cases only: not compared)\n",
+                    r.spec.fraction);
+      os << line;
+      continue;
+    }
     if (!p) {
       std::snprintf(line, sizeof line, "    %.3f  (no continuum value at this fraction)\n",
                     r.spec.fraction);

@@ -14,8 +14,10 @@ namespace dem {
 struct ContinuumOptions {
   std::vector<int> resolutions = {64, 128};  ///< voxels per edge, ascending, even
   FftOptions fft;                            ///< scheme, CG tolerance (columns are set here)
-  /// Solve only the e11 and 2e23 columns and fill C by cubic symmetry: exact when the voxel image
-  /// has the cube's symmetry (lattice layouts at zero offset on an even grid).
+  /// Solve only the e11 and 2e23 columns and fill C by cubic symmetry. Valid when the voxel image
+  /// has the cube's symmetry: a lattice layout at zero offset with its sites on voxel corners
+  /// (every resolution a multiple of 2 x cells); the voxel fractions, exact along x and sampled
+  /// in y and z, break that symmetry only at the 1e-4 level.
   bool cubic = false;
 };
 

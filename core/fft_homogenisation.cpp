@@ -203,7 +203,9 @@ FftHomogenisation fft_homogenise(const VoxelMaterials& voxels, const FftOptions&
   check_options(voxels, options);
   GalerkinOperator op(voxels, resolved_scheme(voxels, options.scheme));
   const std::size_t P = op.points(), size = 6 * P;
-  std::vector<double> x(size), r(size), p(size), q(size);
+  // FFTW-aligned, like the arrays the plans were made on (the transforms write into q and r).
+  const FftwArray<double> x = fftw_array<double>(size), r = fftw_array<double>(size),
+                          p = fftw_array<double>(size), q = fftw_array<double>(size);
   FftHomogenisation out;
   Matrix6d C_mandel = Matrix6d::Zero();
   for (int column : options.columns) {
@@ -211,11 +213,13 @@ FftHomogenisation fft_homogenise(const VoxelMaterials& voxels, const FftOptions&
     Vector6d E = Vector6d::Zero();
     E(column) = column < 3 ? 1.0 : 1.0 / kSqrt2;
     // CG on G C G x = -G C E over compatible zero-mean fields, from x = 0.
-    op.apply(nullptr, r.data(), E);
-    for (double& v : r) v = -v;
-    std::fill(x.begin(), x.end(), 0.0);
-    p = r;
-    const double b_norm = std::sqrt(dot(r.data(), r.data(), size));
+    op.apply(nullptr, r.get(), E);
+    for (std::size_t i = 0; i < size; ++i) {
+      r[i] = -r[i];
+      x[i] = 0.0;
+      p[i] = r[i];
+    }
+    const double b_norm = std::sqrt(dot(r.get(), r.get(), size));
     double rr = b_norm * b_norm;
     int iteration = 0;
     double relative = 0.0;
@@ -227,20 +231,20 @@ FftHomogenisation fft_homogenise(const VoxelMaterials& voxels, const FftOptions&
             << ", tolerance " << options.tolerance << ")";
         throw NumericalError(msg.str());
       }
-      op.apply(p.data(), q.data());
-      const double alpha = rr / dot(p.data(), q.data(), size);
+      op.apply(p.get(), q.get());
+      const double alpha = rr / dot(p.get(), q.get(), size);
       for (std::size_t i = 0; i < size; ++i) {
         x[i] += alpha * p[i];
         r[i] -= alpha * q[i];
       }
-      const double rr_next = dot(r.data(), r.data(), size);
+      const double rr_next = dot(r.get(), r.get(), size);
       const double beta = rr_next / rr;
       rr = rr_next;
       for (std::size_t i = 0; i < size; ++i) p[i] = r[i] + beta * p[i];
       ++iteration;
       if (progress) progress(column, iteration, std::sqrt(rr) / b_norm);
     }
-    op.stress_of(x.data(), op.scratch(), E);
+    op.stress_of(x.get(), op.scratch(), E);
     const double* stress = op.scratch();
     const std::vector<double> mean = deterministic_sum(P, 6, [&](std::size_t v, double* acc) {
       for (int c = 0; c < 6; ++c) acc[c] += stress[c * P + v];

@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: MIT
 #include "core/rve_analysis.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <type_traits>
@@ -81,7 +82,7 @@ InclusionSpec realisation(const InclusionSpec& spec, std::size_t k) {
     s.seed = spec.seed + k;
     return s;
   }
-  // The R3 sequence: g is the real root of g^3 = g + 1.
+  // The R3 sequence: g is the positive root of g^4 = g + 1.
   const double g = 1.22074408460575947536;
   const Eigen::Vector3d alpha(1.0 / g, 1.0 / (g * g), 1.0 / (g * g * g));
   for (int d = 0; d < 3; ++d) {
@@ -134,14 +135,20 @@ RveResult analyse_rve_realisations(const Packing& packing, const std::vector<Bon
   mean.cubic_standard_error = standard_error(cubic_sum, cubic_sum_sq);
   derive_properties(mean.periodic);
   if (mean.free_boundary) {
-    LabTests& t = mean.free_boundary->tests;
-    t.E.setZero();
-    t.nu.setZero();
+    FreeBoundaryResult& fbc = *mean.free_boundary;
+    fbc.tests.E.setZero();
+    fbc.tests.nu.setZero();
     for (const RveResult& r : all) {
-      t.E += r.free_boundary->tests.E / n;
-      t.nu += r.free_boundary->tests.nu / n;
+      fbc.tests.E += r.free_boundary->tests.E / n;
+      fbc.tests.nu += r.free_boundary->tests.nu / n;
+      fbc.converged = fbc.converged && r.free_boundary->converged;
+      fbc.relative_residual = std::max(fbc.relative_residual, r.free_boundary->relative_residual);
     }
-    mean.free_boundary->isotropic = lab_average(t);
+    // As for one cell: E and nu only (the free cube measures no G).
+    const IsotropicModuli lab = lab_average(fbc.tests);
+    fbc.isotropic = IsotropicModuli{};
+    fbc.isotropic.E = lab.E;
+    fbc.isotropic.nu = lab.nu;
   }
   compare_with_bounds(phases, mean);
   return mean;

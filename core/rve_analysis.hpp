@@ -77,7 +77,7 @@ RveResult analyse_rve(const Packing& packing, const std::vector<Bond>& base_bond
                       RveNetwork* network = nullptr);
 
 /// The k-th realisation of an RVE in the same packing (k = 0: the spec itself). Lattice layouts
-/// shift the lattice to frac(offset + k alpha), alpha = (1/g, 1/g^2, 1/g^3) with g^3 = g + 1 (the
+/// shift the lattice to frac(offset + k alpha), alpha = (1/g, 1/g^2, 1/g^3) with g^4 = g + 1 (the
 /// R3 low-discrepancy sequence, Roberts 2018), so the shifts cover the cell evenly; random
 /// layouts take seed + k.
 InclusionSpec realisation(const InclusionSpec& spec, std::size_t k);
@@ -85,8 +85,10 @@ InclusionSpec realisation(const InclusionSpec& spec, std::size_t k);
 /// The RVE averaged over `count` realisations in one packing (ensemble averaging: the
 /// cell-to-cell scatter of a finite RVE falls as 1/sqrt(count)). C, the three fractions and the
 /// free-boundary tests are the means; everything derived from them (lab tests, projections, HS
-/// comparisons) is recomputed from the means; network counts (and `network`, if given) are
-/// those of realisation 0; `seconds` is the total. The standard errors are those of the mean.
+/// comparisons) is recomputed from the means; network counts (and `network`, if given, and the
+/// free cube's sphere, bond and iteration counts) are those of realisation 0; the free cube's
+/// `converged` holds only if every realisation converged, its residual is the worst; `seconds`
+/// is the total. The standard errors are those of the mean.
 /// @throws InputError if count is not in [1, 1000]; the errors of analyse_rve.
 RveResult analyse_rve_realisations(const Packing& packing, const std::vector<Bond>& base_bonds,
                                    const InclusionSpec& spec, const RvePhases& phases,
