@@ -3,13 +3,11 @@
 // SPDX-License-Identifier: MIT
 #include <unistd.h>
 
-#include <cmath>
-#include <iostream>
+#include <cstdio>
 #include <sstream>
 
 #include "apps/commands.hpp"
 #include "apps/continuum_io.hpp"
-#include "apps/reference_io.hpp"
 #include "apps/report.hpp"
 #include "apps/rve_report.hpp"
 #include "core/error.hpp"
