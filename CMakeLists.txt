@@ -1,4 +1,4 @@
-# dempc: DEM periodic-cell toolkit for elastic homogenisation and calibration of bonded-particle models.
+# dempc: DEM periodic-cell toolkit for elastic homogenization and calibration of bonded-particle models.
 cmake_minimum_required(VERSION 3.18)
 project(dempc VERSION 0.1.0 LANGUAGES CXX)
 

@@ -7,3 +7,5 @@ foreach(layer dem_calibrate dem_surrogate)
     target_link_libraries(dempc PRIVATE ${layer})
   endif()
 endforeach()
+# Where the bundled data (default error bench, scenes) is found when the working directory has none.
+target_compile_definitions(dempc PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

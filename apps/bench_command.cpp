@@ -11,9 +11,9 @@
 #include "apps/commands.hpp"
 #include "apps/error_study.hpp"
 #include "apps/report.hpp"
-#include "core/homogenisation.hpp"
-#include "core/json_fields.hpp"
-#include "core/packing_generator.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/io/json_fields.hpp"
+#include "core/packing/generator.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -66,9 +66,9 @@ nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
   StaticSolverOptions solver;
   solver.tolerance = options.tolerance;
   std::vector<double> bonding, setup, solve;
-  Homogenisation h;
+  Homogenization h;
   for (int r = 0; r < options.repeats; ++r) {
-    h = homogenise(sample, solver);
+    h = homogenize(sample, solver);
     bonding.push_back(h.seconds_bonding);
     setup.push_back(h.seconds_setup);
     solve.push_back(h.seconds_solve);
@@ -108,17 +108,17 @@ nlohmann::json tolerance_sweep(const BenchOptions& options) {
   sample.materials = {{1.0e11, options.K_star, 1.0}};
   sample.bonding.gap_ratio = options.gap_ratio;
   const std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-10};
-  std::vector<Homogenisation> runs;
+  std::vector<Homogenization> runs;
   for (double t : tolerances) {
     StaticSolverOptions solver;
     solver.tolerance = t;
-    runs.push_back(homogenise(sample, solver));
+    runs.push_back(homogenize(sample, solver));
   }
-  const Homogenisation& best = runs.back();
+  const Homogenization& best = runs.back();
   const double c_scale = best.solution.C.cwiseAbs().maxCoeff();
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const Homogenisation& h = runs[k];
+    const Homogenization& h = runs[k];
     const double c_error = (h.solution.C - best.solution.C).cwiseAbs().maxCoeff() / c_scale;
     rows.push_back({{"tolerance", tolerances[k]},
                     {"iterations", h.solution.iterations},

@@ -22,11 +22,11 @@
 #include "apps/reference_io.hpp"
 #include "apps/rve_report.hpp"
 #include "core/error.hpp"
-#include "core/explicit_lab_test.hpp"
-#include "core/json_fields.hpp"
-#include "core/packing_generator.hpp"
-#include "core/rve_analysis.hpp"
-#include "core/scene.hpp"
+#include "core/explicit/lab_test.hpp"
+#include "core/io/json_fields.hpp"
+#include "core/packing/generator.hpp"
+#include "core/rve/analysis.hpp"
+#include "core/io/scene.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -203,7 +203,7 @@ void measure_explicit(const Sample& sample, const std::string& cell, const std::
   StaticSolverOptions tight;
   tight.tolerance = 1e-10;
   tight.cases = LoadCases::normal;
-  const Homogenisation exact = homogenise(sample, tight);
+  const Homogenization exact = homogenize(sample, tight);
   memory.reset();
   const auto start = Clock::now();
   ExplicitOptions options;
@@ -388,10 +388,10 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
           solver.tolerance = tol;
           solver.cases = LoadCases::normal;
           memory.reset();
-          Homogenisation h;
+          Homogenization h;
           Run r;
           r.seconds = timed([&] {
-            h = homogenise(sample, solver);
+            h = homogenize(sample, solver);
             return h.seconds_bonding + h.seconds_setup + h.seconds_solve;
           });
           r.peak_rss = memory.bytes();

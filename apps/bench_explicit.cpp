@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <string>
 
-#include "core/explicit_lab_test.hpp"
-#include "core/homogenisation.hpp"
-#include "core/packing_generator.hpp"
+#include "core/explicit/lab_test.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/packing/generator.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -129,7 +129,7 @@ nlohmann::json bench_explicit(const ExplicitBenchOptions& options) {
     StaticSolverOptions so;
     so.tolerance =
         1e-10;  // the reference: converged far below the 0.1 % asked of the explicit path
-    const Homogenisation h = homogenise(sample, so);
+    const Homogenization h = homogenize(sample, so);
     const Matrix6d& C = h.solution.C;
     const Moduli strain_ref = from_uniaxial_strain(C(0, 0), 0.5 * (C(1, 0) + C(2, 0)));
     const Moduli tension_ref = {h.tests.E[0], 0.5 * (h.tests.nu(0, 1) + h.tests.nu(0, 2))};

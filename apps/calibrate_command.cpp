@@ -12,7 +12,7 @@
 #include "calibrate/calibration_run.hpp"
 #include "calibrate/calibration_table_io.hpp"
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 namespace dem::app {
 namespace {

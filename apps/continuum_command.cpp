@@ -11,9 +11,9 @@
 #include "apps/report.hpp"
 #include "apps/rve_report.hpp"
 #include "core/error.hpp"
-#include "core/hashin_shtrikman.hpp"
-#include "core/json_fields.hpp"
-#include "core/sweep_file.hpp"
+#include "core/elasticity/hashin_shtrikman.hpp"
+#include "core/io/json_fields.hpp"
+#include "core/io/sweep_file.hpp"
 
 namespace dem::app {
 namespace {
@@ -53,7 +53,7 @@ ContinuumProblem problem_of(const std::string& path) {
   return p;
 }
 
-// About 300 bytes per voxel (fft_homogenise): refuse a grid this machine cannot hold before
+// About 300 bytes per voxel (fft_homogenize): refuse a grid this machine cannot hold before
 // allocating it.
 void check_memory(const std::vector<int>& resolutions) {
   const double available = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/elastic_tensor.hpp"
-#include "core/hashin_shtrikman.hpp"
+#include "core/elasticity/elastic_tensor.hpp"
+#include "core/elasticity/hashin_shtrikman.hpp"
 
 namespace dem::app {
 namespace {

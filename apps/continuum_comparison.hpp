@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "apps/continuum_io.hpp"
-#include "core/rve_analysis.hpp"
+#include "core/rve/analysis.hpp"
 
 namespace dem::app {
 

@@ -6,7 +6,7 @@
 
 #include "apps/report.hpp"
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 namespace dem::app {
 namespace {

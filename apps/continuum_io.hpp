@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/continuum_reference.hpp"
-#include "core/elastic_tensor.hpp"
+#include "core/continuum/reference.hpp"
+#include "core/elasticity/elastic_tensor.hpp"
 
 namespace dem::app {
 

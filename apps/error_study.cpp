@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 namespace dem::app {
 
@@ -47,13 +47,12 @@ std::string percent(double relative_error) {
 std::string find_data_file(const std::string& relative) {
   namespace fs = std::filesystem;
   if (fs::exists(relative)) return relative;
-  // __FILE__ is this source file's path as the build gave it to the compiler (absolute with
-  // CMake): apps/error_study.cpp, two levels below the source tree's root.
-  const fs::path tree = fs::path(__FILE__).parent_path().parent_path();
-  const fs::path installed = tree / relative;
-  if (fs::exists(installed)) return installed.string();
-  throw InputError("cannot find " + relative + " in the working directory nor in the source tree " +
-                   tree.string() + "; give the file explicitly");
+  // DEM_SOURCE_DIR is the source tree the program was built from (set by apps/CMakeLists.txt), so
+  // a build run from another folder still finds the bundled data.
+  const fs::path bundled = fs::path(DEM_SOURCE_DIR) / relative;
+  if (fs::exists(bundled)) return bundled.string();
+  throw InputError("cannot find " + relative + " in the working directory nor in the bundled data (" +
+                   bundled.string() + "); give the file explicitly");
 }
 
 void add_error_bench_option(CLI::App* cmd, std::string& path) {

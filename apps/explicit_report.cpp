@@ -46,7 +46,7 @@ nlohmann::json run_json(const ExplicitTestResult& r) {
 
 }  // namespace
 
-nlohmann::json explicit_report(const ExplicitHomogenisation& h, const ExplicitOptions& options,
+nlohmann::json explicit_report(const ExplicitHomogenization& h, const ExplicitOptions& options,
                                const std::string& why) {
   nlohmann::json doc;
   doc["format"] = "dempc-result";
@@ -119,7 +119,7 @@ nlohmann::json explicit_report(const ExplicitHomogenisation& h, const ExplicitOp
   return doc;
 }
 
-void print_explicit_summary(const ExplicitHomogenisation& h, std::ostream& os) {
+void print_explicit_summary(const ExplicitHomogenization& h, std::ostream& os) {
   char line[320];
   os << "cubic C [GPa] (paper Eq. 3), Voigt order 11 22 33 23 13 12, engineering shear:\n";
   for (int i = 0; i < 6; ++i) {

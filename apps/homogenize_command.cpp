@@ -10,8 +10,8 @@
 #include "apps/report.hpp"
 #include "apps/rve_report.hpp"
 #include "core/error.hpp"
-#include "core/packing_io.hpp"
-#include "core/vtk_export.hpp"
+#include "core/io/packing_io.hpp"
+#include "core/io/vtk_export.hpp"
 
 namespace dem::app {
 namespace {

@@ -28,7 +28,7 @@ void prefer_polite_threads(char** argv) {
 
 int main(int argc, char** argv) {
   prefer_polite_threads(argv);
-  CLI::App app{"dempc: DEM periodic-cell homogenisation and calibration of bonded-particle models"};
+  CLI::App app{"dempc: DEM periodic-cell homogenization and calibration of bonded-particle models"};
   app.require_subcommand(1);
   app.set_version_flag("--version", DEM_VERSION);
   dem::app::add_run_command(app);

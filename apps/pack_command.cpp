@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "apps/commands.hpp"
-#include "core/packing_generator.hpp"
-#include "core/packing_io.hpp"
+#include "core/packing/generator.hpp"
+#include "core/io/packing_io.hpp"
 
 namespace dem::app {
 

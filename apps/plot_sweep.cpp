@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 namespace dem::app {
 

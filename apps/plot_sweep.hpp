@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/rve_analysis.hpp"
+#include "core/rve/analysis.hpp"
 
 namespace dem::app {
 

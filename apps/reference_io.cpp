@@ -3,7 +3,7 @@
 #include "apps/reference_io.hpp"
 
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 namespace dem::app {
 namespace {

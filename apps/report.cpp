@@ -1,4 +1,4 @@
-// JSON reports of homogenisation results.
+// JSON reports of homogenization results.
 // SPDX-License-Identifier: MIT
 #include "apps/report.hpp"
 
@@ -6,7 +6,7 @@
 
 #include <iostream>
 
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 namespace dem::app {
 namespace {
@@ -29,7 +29,7 @@ nlohmann::json matrix_json(const Matrix6d& C) {
   return rows;
 }
 
-nlohmann::json homogenisation_report(const Homogenisation& h) {
+nlohmann::json homogenization_report(const Homogenization& h) {
   const StaticSolution& s = h.solution;
   nlohmann::json doc;
   doc["format"] = "dempc-result";

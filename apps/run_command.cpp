@@ -9,7 +9,7 @@
 #include "apps/report.hpp"
 #include "apps/rve_report.hpp"
 #include "apps/sample_builder.hpp"
-#include "core/scene.hpp"
+#include "core/io/scene.hpp"
 
 namespace dem::app {
 namespace {
@@ -19,7 +19,7 @@ struct RunOptions {
   std::string out;
 };
 
-void print_summary(const Homogenisation& h, std::ostream& os) {
+void print_summary(const Homogenization& h, std::ostream& os) {
   char line[256];
   const StaticSolution& s = h.solution;
   os << "C [GPa], Voigt order 11 22 33 23 13 12, engineering shear:\n";
@@ -52,8 +52,8 @@ void run(const RunOptions& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const SolverPath path = choose_solver_path(scene.solver_type, scene.explicit_solver);
   if (path.is_explicit) {
-    const ExplicitHomogenisation e =
-        explicit_homogenise(scene_sample(scene, std::move(packing)), scene.explicit_solver);
+    const ExplicitHomogenization e =
+        explicit_homogenize(scene_sample(scene, std::move(packing)), scene.explicit_solver);
     nlohmann::json report = explicit_report(e, scene.explicit_solver, path.why);
     report["scene"] = options.scene;
     report["timings"]["packing"] = seconds_packing;
@@ -64,8 +64,8 @@ void run(const RunOptions& options) {
     print_explicit_summary(e, options.out.empty() || options.out == "-" ? std::cerr : std::cout);
     return;
   }
-  const Homogenisation h = homogenise(scene_sample(scene, std::move(packing)), scene.solver);
-  nlohmann::json report = homogenisation_report(h);
+  const Homogenization h = homogenize(scene_sample(scene, std::move(packing)), scene.solver);
+  nlohmann::json report = homogenization_report(h);
   if (scene.solver_type != "static") report["solver"]["why"] = path.why;
   report["scene"] = options.scene;
   report["timings"]["packing"] = seconds_packing;

@@ -10,7 +10,7 @@
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 // Calibration tables (issue 4) resolve scene materials given as "calibration": FILE.
 #if __has_include("calibrate/calibration_table_io.hpp")
@@ -93,8 +93,8 @@ RveSetup rve_setup(const Scene& scene) {
 }
 
 nlohmann::json rve_result_json(const RveResult& r, const RvePhases& phases) {
-  const Homogenisation& h = r.periodic;
-  nlohmann::json doc = homogenisation_report(h);
+  const Homogenization& h = r.periodic;
+  nlohmann::json doc = homogenization_report(h);
   doc["format"] = "dempc-rve-result";
   doc["version"] = 1;
   doc["rve"] = {
@@ -171,7 +171,7 @@ std::string rve_csv_header() {
 }
 
 std::string rve_csv_row(const std::string& series, const RveResult& r) {
-  const Homogenisation& h = r.periodic;
+  const Homogenization& h = r.periodic;
   const Eigen::Vector3d cm = cubic_means(h.solution.C);
   const FractionComparison& g = r.comparisons[0];
   char line[1024];
@@ -194,7 +194,7 @@ std::string rve_csv_row(const std::string& series, const RveResult& r) {
 
 void print_rve(const RveResult& r, const RvePhases& phases, std::ostream& os) {
   char line[256];
-  const Homogenisation& h = r.periodic;
+  const Homogenization& h = r.periodic;
   std::snprintf(line, sizeof line,
                 "RVE: %s %s %s in %s, target fraction %.4f, inclusion radius %.4g m, rule %s\n",
                 to_string(r.spec.layout).c_str(),

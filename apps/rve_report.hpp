@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/rve_analysis.hpp"
-#include "core/scene.hpp"
+#include "core/rve/analysis.hpp"
+#include "core/io/scene.hpp"
 
 namespace dem::app {
 

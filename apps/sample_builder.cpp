@@ -4,8 +4,8 @@
 
 #include <iostream>
 
-#include "core/packing_generator.hpp"
-#include "core/packing_io.hpp"
+#include "core/packing/generator.hpp"
+#include "core/io/packing_io.hpp"
 
 namespace dem::app {
 

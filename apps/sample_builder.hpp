@@ -1,8 +1,8 @@
 // Turns a scene into a sample: packing generated or loaded, materials per phase.
 // SPDX-License-Identifier: MIT
 #pragma once
-#include "core/homogenisation.hpp"
-#include "core/scene.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/io/scene.hpp"
 
 namespace dem::app {
 

@@ -13,8 +13,8 @@
 #include "apps/report.hpp"
 #include "apps/rve_report.hpp"
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
-#include "core/sweep_file.hpp"
+#include "core/io/json_fields.hpp"
+#include "core/io/sweep_file.hpp"
 
 namespace dem::app {
 namespace {

@@ -10,7 +10,7 @@
 #include "apps/phase_report.hpp"
 #include "calibrate/calibration_table_io.hpp"
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 namespace dem::app {
 namespace {

@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "calibrate/fnv_hash.hpp"
-#include "core/bond_network.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/error.hpp"
-#include "core/neighbour_search.hpp"
-#include "core/network_topology.hpp"
+#include "core/packing/neighbour_search.hpp"
+#include "core/network/topology.hpp"
 
 namespace dem::calibrate {
 namespace {

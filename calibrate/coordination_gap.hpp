@@ -2,7 +2,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include "calibrate/evaluator.hpp"
-#include "core/packing.hpp"
+#include "core/packing/packing.hpp"
 
 namespace dem::calibrate {
 
@@ -14,7 +14,7 @@ struct CoordinationGap {
 
 /// Coordination number Z = 2 (bonds of the spanning components) / (spheres of the spanning
 /// components) of the network build_bonds() installs at `gap_ratio`, the value
-/// Homogenisation::coordination reports, without a solve.
+/// Homogenization::coordination reports, without a solve.
 double coordination_at(const Packing& packing, double gap_ratio);
 
 /// The gap ratio in [gap_min, gap_max] whose Z is nearest `coordination`. Z(gap) is a step

@@ -4,9 +4,9 @@
 #include <cstddef>
 #include <string>
 
-#include "core/bond_material.hpp"
-#include "core/elastic_tensor.hpp"
-#include "core/static_solver.hpp"
+#include "core/network/bond_material.hpp"
+#include "core/elasticity/elastic_tensor.hpp"
+#include "core/statics/static_solver.hpp"
 
 namespace dem::calibrate {
 
@@ -19,7 +19,7 @@ struct EvaluationPoint {
   LoadCases cases = LoadCases::normal;                   ///< normal: E and nu only; all: + G
 };
 
-/// Result of one evaluation, as homogenise() reports it and the run cache stores it.
+/// Result of one evaluation, as homogenize() reports it and the run cache stores it.
 struct Evaluation {
   EvaluationPoint point;
   /// Stiffness in Voigt order 11 22 33 23 13 12, engineering shear [Pa]; only the normal 3x3

@@ -4,7 +4,7 @@
 
 #include "calibrate/evaluation.hpp"
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 namespace dem::calibrate {
 

@@ -1,4 +1,4 @@
-// Cached DEM evaluations: canonical keys, claim-compute-store, and the one call to homogenise().
+// Cached DEM evaluations: canonical keys, claim-compute-store, and the one call to homogenize().
 // SPDX-License-Identifier: MIT
 #include "calibrate/evaluator.hpp"
 
@@ -6,7 +6,7 @@
 
 #include "calibrate/fnv_hash.hpp"
 #include "core/error.hpp"
-#include "core/packing_generator.hpp"
+#include "core/packing/generator.hpp"
 
 namespace dem::calibrate {
 
@@ -20,7 +20,7 @@ const std::string& core_fingerprint() {
     sample.phase.assign(spec.particles, 0);
     sample.materials = {{1.0e9, 3.0, 1.0}};
     sample.bonding.gap_ratio = 0.6;
-    const Homogenisation h = homogenise(sample, StaticSolverOptions{});
+    const Homogenization h = homogenize(sample, StaticSolverOptions{});
     Fnv1a64 f;
     f.update(packing_content_hash(sample.packing));
     f.update(h.solution.C.data(), sizeof(double) * 36);
@@ -75,7 +75,7 @@ Evaluation Evaluator::compute(const EvaluationPoint& point) {
   solver.tolerance = options_.solver_tolerance;
   solver.max_iterations = options_.max_iterations;
   solver.cases = point.cases;
-  const Homogenisation h = homogenise(*sample_, solver);
+  const Homogenization h = homogenize(*sample_, solver);
   if (!h.solution.converged) {
     std::ostringstream msg;
     msg << "static solver did not converge in " << h.solution.iterations

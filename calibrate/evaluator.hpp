@@ -10,7 +10,7 @@
 #include "calibrate/evaluation.hpp"
 #include "calibrate/packing_source.hpp"
 #include "calibrate/run_cache.hpp"
-#include "core/homogenisation.hpp"
+#include "core/statics/homogenization.hpp"
 
 namespace dem::calibrate {
 
@@ -28,7 +28,7 @@ struct EvaluatorOptions {
 };
 
 /// Fingerprint of the core's numerics (16 hex digits): FNV-1a 64 of a 200-sphere packing
-/// generated with a fixed spec and of its stiffness from homogenise() with default solver
+/// generated with a fixed spec and of its stiffness from homogenize() with default solver
 /// options, computed once per process (about 10 ms). Cache keys carry it with DEM_VERSION, so
 /// a change to the generator, the bond law or the solver (its preconditioner, say) that moves
 /// results invalidates cached evaluations even when nobody bumps the version.
@@ -37,12 +37,12 @@ const std::string& core_fingerprint();
 /// Counts over the life of an Evaluator.
 struct EvaluatorStats {
   std::size_t evaluations = 0;     ///< evaluate() calls [-]
-  std::size_t computed = 0;        ///< of those, run through homogenise() here [-]
+  std::size_t computed = 0;        ///< of those, run through homogenize() here [-]
   std::size_t cache_hits = 0;      ///< of those, read from the run cache [-]
-  double seconds_computing = 0.0;  ///< wall time inside homogenise() [s]
+  double seconds_computing = 0.0;  ///< wall time inside homogenize() [s]
 };
 
-/// Runs DEM evaluations (dem::homogenise on a one-phase sample) of one packing, each at most
+/// Runs DEM evaluations (dem::homogenize on a one-phase sample) of one packing, each at most
 /// once: results are looked up in, and stored to, the run cache under a key of everything that
 /// changes them (packing identity, every EvaluationPoint field, solver tolerance and iteration
 /// limit, load cases, DEM_VERSION, core_fingerprint() and kEvaluationFormat). The packing is

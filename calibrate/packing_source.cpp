@@ -10,8 +10,8 @@
 #include "calibrate/fnv_hash.hpp"
 #include "calibrate/run_cache.hpp"
 #include "core/error.hpp"
-#include "core/packing_generator.hpp"
-#include "core/packing_io.hpp"
+#include "core/packing/generator.hpp"
+#include "core/io/packing_io.hpp"
 
 namespace dem::calibrate {
 namespace {

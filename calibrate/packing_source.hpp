@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "core/packing.hpp"
+#include "core/packing/packing.hpp"
 
 namespace dem::calibrate {
 

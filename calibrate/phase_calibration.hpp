@@ -3,9 +3,9 @@
 #pragma once
 #include <string>
 
-#include "core/bond_material.hpp"
-#include "core/elastic_tensor.hpp"
-#include "core/packing.hpp"
+#include "core/network/bond_material.hpp"
+#include "core/elasticity/elastic_tensor.hpp"
+#include "core/packing/packing.hpp"
 
 namespace dem::calibrate {
 
@@ -18,7 +18,7 @@ struct PackingRecord {
 };
 
 /// A row of a calibration table. Apparent values are the lab-test means of
-/// dem::homogenise() (Homogenisation::isotropic): E = mean of the three uniaxial E_i (tension
+/// dem::homogenize() (Homogenization::isotropic): E = mean of the three uniaxial E_i (tension
 /// along i, lateral stresses zero), nu = mean of the six uniaxial nu_ij = -eps_j / eps_i in
 /// those tests, G = mean of the three simple-shear G_ij.
 struct PhaseCalibration {

@@ -23,7 +23,7 @@ struct SurrogateDesign {
 
 /// Output names of the surrogate. E/E* and G/E* are fitted as logarithms so that the fit's
 /// absolute error is their relative error. All apparent values are lab-test means of
-/// dem::homogenise(): E = mean of the three uniaxial E_i, nu = mean of the six uniaxial
+/// dem::homogenize(): E = mean of the three uniaxial E_i, nu = mean of the six uniaxial
 /// nu_ij = -eps_j/eps_i, G = mean of C44, C55, C66; Z = 2 loaded bonds / loaded spheres.
 namespace surrogate_output {
 constexpr const char* kNu = "nu";

@@ -1,4 +1,4 @@
-file(GLOB DEM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB_RECURSE DEM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(dem_core ${DEM_CORE_SOURCES})
 add_library(dem::core ALIAS dem_core)
 target_include_directories(dem_core PUBLIC ${PROJECT_SOURCE_DIR})

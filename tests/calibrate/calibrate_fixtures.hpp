@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <string>
 
-#include "core/homogenisation.hpp"
-#include "core/packing_generator.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/packing/generator.hpp"
 
 namespace dem::calibrate::testing {
 
@@ -26,14 +26,14 @@ inline const Packing& test_packing() {
 }
 
 /// An independent check of calibrated parameters: the test packing with one bond material,
-/// straight through dem::homogenise with all six load cases.
-inline Homogenisation homogenise_test_packing(const BondMaterial& material, double gap_ratio) {
+/// straight through dem::homogenize with all six load cases.
+inline Homogenization homogenize_test_packing(const BondMaterial& material, double gap_ratio) {
   Sample sample;
   sample.packing = test_packing();
   sample.phase.assign(sample.packing.x.size(), 0);
   sample.materials = {material};
   sample.bonding.gap_ratio = gap_ratio;
-  return homogenise(sample, StaticSolverOptions{});
+  return homogenize(sample, StaticSolverOptions{});
 }
 
 /// A fresh, empty folder under the system temp dir, removed when the object goes.

@@ -7,11 +7,11 @@
 #include "calibrate/batch_design.hpp"
 #include "calibrate/calibration_table_io.hpp"
 #include "calibrate_fixtures.hpp"
-#include "core/homogenisation.hpp"
+#include "core/statics/homogenization.hpp"
 
 using namespace dem::calibrate;
 using dem::calibrate::testing::ScratchFolder;
-using dem::calibrate::testing::homogenise_test_packing;
+using dem::calibrate::testing::homogenize_test_packing;
 using dem::calibrate::testing::test_packing;
 
 namespace {
@@ -61,7 +61,7 @@ TEST_CASE("A batch designs every reachable phase and reports the unreachable one
     CHECK(c.is_converged);
     CHECK(p.dem_runs <= 4);
     // Independent DEM check of the recorded parameters.
-    const dem::Homogenisation h = homogenise_test_packing(c.material, c.gap_ratio);
+    const dem::Homogenization h = homogenize_test_packing(c.material, c.gap_ratio);
     CHECK(std::abs(h.isotropic.nu - phases[i].target.nu) <= 1e-4);
     CHECK(std::abs(h.isotropic.E - phases[i].target.E) <= 1e-4 * phases[i].target.E);
   }

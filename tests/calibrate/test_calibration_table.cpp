@@ -10,7 +10,7 @@
 #include "calibrate/calibration_table_io.hpp"
 #include "calibrate_fixtures.hpp"
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 using namespace dem::calibrate;
 using dem::calibrate::testing::ScratchFolder;

@@ -13,13 +13,13 @@
 #include "calibrate/evaluator.hpp"
 #include "calibrate_fixtures.hpp"
 #include "core/error.hpp"
-#include "core/homogenisation.hpp"
+#include "core/statics/homogenization.hpp"
 
 using namespace dem::calibrate;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 using dem::calibrate::testing::ScratchFolder;
-using dem::calibrate::testing::homogenise_test_packing;
+using dem::calibrate::testing::homogenize_test_packing;
 using dem::calibrate::testing::test_packing;
 
 namespace {
@@ -51,8 +51,8 @@ TEST_CASE("Calibration reaches glass's E and nu on a small cell, checked by an i
   CHECK(p.reachable_nu_min < 0.206);
   CHECK(p.reachable_nu_max > 0.206);
 
-  // Independent check straight through dem::homogenise, all six load cases.
-  const dem::Homogenisation h = homogenise_test_packing(p.material, p.gap_ratio);
+  // Independent check straight through dem::homogenize, all six load cases.
+  const dem::Homogenization h = homogenize_test_packing(p.material, p.gap_ratio);
   CHECK(std::abs(h.isotropic.nu - 0.206) <= 1e-4);
   CHECK(std::abs(h.isotropic.E - 78e9) <= 1e-4 * 78e9);
   CHECK_THAT(h.coordination, WithinRel(p.coordination, 1e-12));
@@ -180,7 +180,7 @@ TEST_CASE("A target coordination number fixes the gap before K* is fitted",
   CHECK(p.is_converged);
   CHECK(p.gap_mode == "coordination");
   CHECK(p.gap_ratio == g.gap_ratio);
-  CHECK_THAT(p.coordination, WithinAbs(g.coordination, 1e-12));  // homogenise agrees
+  CHECK_THAT(p.coordination, WithinAbs(g.coordination, 1e-12));  // homogenize agrees
 
   CHECK_THROWS_WITH(gap_for_coordination(test_packing(), 30.0, 0.1, 1.0),
                     Catch::Contains("coordination number 30 is out of reach"));

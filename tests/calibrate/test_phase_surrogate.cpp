@@ -10,7 +10,7 @@
 #include "calibrate/phase_surrogate.hpp"
 #include "calibrate_fixtures.hpp"
 #include "core/error.hpp"
-#include "core/packing_generator.hpp"
+#include "core/packing/generator.hpp"
 #include "surrogate/input_space.hpp"
 
 using namespace dem::calibrate;

@@ -3,7 +3,7 @@
 #include <random>
 #include <vector>
 
-#include "core/packing.hpp"
+#include "core/packing/packing.hpp"
 
 namespace dem::testing {
 

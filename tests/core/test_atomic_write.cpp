@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "core/error.hpp"
-#include "core/json_fields.hpp"
+#include "core/io/json_fields.hpp"
 
 namespace {
 

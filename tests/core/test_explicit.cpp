@@ -10,13 +10,14 @@
 #include <omp.h>
 #endif
 
-#include "core/bond_operator.hpp"
+#include "core/statics/bond_operator.hpp"
 #include "core/error.hpp"
-#include "core/explicit_lab_test.hpp"
-#include "core/homogenisation.hpp"
-#include "core/packing_generator.hpp"
-#include "core/scene.hpp"
+#include "core/explicit/lab_test.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/packing/generator.hpp"
+#include "core/io/scene.hpp"
 #include "lattices.hpp"
+#include "core/types.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
@@ -41,11 +42,11 @@ const dem::Sample& shared_sample() {
   return s;
 }
 
-const dem::Homogenisation& shared_static() {
-  static const dem::Homogenisation h = [] {
+const dem::Homogenization& shared_static() {
+  static const dem::Homogenization h = [] {
     dem::StaticSolverOptions o;
     o.tolerance = 1e-10;
-    return dem::homogenise(shared_sample(), o);
+    return dem::homogenize(shared_sample(), o);
   }();
   return h;
 }
@@ -65,9 +66,9 @@ TEST_CASE("Explicit tension and simple shear reproduce the static E, nu and G wi
   // against the exact lab tests of the static C on the same 1500-sphere random cell. The explicit
   // answer differs only by the unrelaxed remainder (settle tolerance 1e-5) and the geometric
   // nonlinearity of the strain 1e-5, both far below the stated 0.2 %.
-  const dem::Homogenisation& s = shared_static();
+  const dem::Homogenization& s = shared_static();
   dem::ExplicitOptions o;
-  const dem::ExplicitHomogenisation e = dem::explicit_homogenise(shared_sample(), o);
+  const dem::ExplicitHomogenization e = dem::explicit_homogenize(shared_sample(), o);
   REQUIRE(e.converged);
   REQUIRE(e.runs.size() == 6);
   for (int i = 0; i < 3; ++i) {
@@ -89,12 +90,12 @@ TEST_CASE("Explicit tension and simple shear reproduce the static E, nu and G wi
 
 TEST_CASE("Explicit pure strain paths reproduce the full static stiffness tensor",
           "[core][explicit][physics]") {
-  const dem::Homogenisation& s = shared_static();
+  const dem::Homogenization& s = shared_static();
   dem::ExplicitOptions o;
   o.tests = dem::ExplicitTests::strain_paths;
   o.damping.local = 0.0;
   o.damping.viscous = 0.3;
-  const dem::ExplicitHomogenisation e = dem::explicit_homogenise(shared_sample(), o);
+  const dem::ExplicitHomogenization e = dem::explicit_homogenize(shared_sample(), o);
   REQUIRE(e.converged);
   REQUIRE(e.has_full_stiffness);
   const double scale = s.solution.C.cwiseAbs().maxCoeff();
@@ -199,7 +200,7 @@ TEST_CASE("A rigidly rotating cell carries no stress and a pre-strained one rota
   const double dt = 0.9 * dem::critical_time_step(probe.stiffness_blocks(), in, d.local).critical;
   // A quarter turn about an oblique axis in 400 steps: far beyond small rotations.
   const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 2.0, 2.0).normalized();
-  const double angle = 0.5 * 3.14159265358979323846;
+  const double angle = 0.5 * dem::kPi;
   const int steps = 400;
   const Eigen::Vector3d omega = axis * angle / (steps * dt);
   Eigen::Matrix3d W = dem::cross_matrix(omega);
@@ -394,7 +395,7 @@ TEST_CASE("The paper's slow constant-rate loading gives the moduli of the affine
   const dem::Sample s = random_sample(800, 5);
   dem::StaticSolverOptions so;
   so.tolerance = 1e-10;
-  const dem::Homogenisation st = dem::homogenise(s, so);
+  const dem::Homogenization st = dem::homogenize(s, so);
   dem::ExplicitOptions paper;
   paper.ramp_steps = 300;
   paper.density_scaling = false;
@@ -448,7 +449,7 @@ TEST_CASE("Unbonded contacts repel overlapping spheres and conserve momentum",
   CHECK(v[1].x() > 0.0);
   CHECK_THAT(v[0].x() + v[1].x(), WithinAbs(0.0, 1e-12 * std::abs(v[1].x())));
   // All the stored energy went into motion: 1/2 k delta^2 = m v^2 (two spheres).
-  const double k_n = 1e11 * 3.14159265358979323846 * r * r / (2 * r);
+  const double k_n = 1e11 * dem::kPi * r * r / (2 * r);
   const double delta = 0.02 * r;
   CHECK_THAT(in.mass[0] * v[1].squaredNorm(), WithinRel(0.5 * k_n * delta * delta, 1e-2));
 }
@@ -745,7 +746,7 @@ TEST_CASE("A servo gain too high for the stiffness is stopped as a runaway, the 
   CHECK(r.converged);
   dem::StaticSolverOptions so;
   so.tolerance = 1e-10;
-  const dem::Homogenisation st = dem::homogenise(s, so);
+  const dem::Homogenization st = dem::homogenize(s, so);
   CHECK(rel(r.modulus, st.tests.E[0]) < 2e-3);
   // A stiffness estimate 50x too soft makes the effective gain 50: the lateral strains oscillate
   // with growing amplitude. The guard must stop it naming the servo gain.

@@ -2,10 +2,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "core/bond_network.hpp"
-#include "core/phase_fractions.hpp"
-#include "core/rve_builder.hpp"
+#include "core/network/bond_network.hpp"
+#include "core/rve/fractions.hpp"
+#include "core/rve/builder.hpp"
 #include "lattices.hpp"
+#include "core/types.hpp"
 
 using Catch::Matchers::WithinRel;
 
@@ -38,8 +39,7 @@ TEST_CASE("Fractions of a solid inclusion on a lattice, counted by hand", "[core
   const dem::RveNetwork rve = dem::build_rve_network(
       c.packing, c.bonds, c.inclusion, spec, {dem::BondMaterial{}, dem::BondMaterial{}}, {});
   const dem::PhaseFractions f = dem::phase_fractions(c.packing, rve);
-  const double pi = 3.14159265358979323846;
-  CHECK_THAT(f.geometric, WithinRel(4.0 / 3.0 * pi * std::pow(1.1, 3) / 64.0, 1e-12));
+  CHECK_THAT(f.geometric, WithinRel(4.0 / 3.0 * dem::kPi * std::pow(1.1, 3) / 64.0, 1e-12));
   CHECK_THAT(f.sphere_volume, WithinRel(7.0 / 64.0, 1e-12));
   CHECK_THAT(f.bond_count,
              WithinRel(6.0 / 192.0, 1e-12));  // the 24 interface bonds count as matrix

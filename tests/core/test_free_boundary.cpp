@@ -1,10 +1,10 @@
 // Free-boundary (FBC) tension tests: closed form on a lattice, and a random cube against PBC.
 #include <catch2/catch.hpp>
 
-#include "core/bond_network.hpp"
-#include "core/free_boundary.hpp"
-#include "core/homogenisation.hpp"
-#include "core/packing_generator.hpp"
+#include "core/network/bond_network.hpp"
+#include "core/rve/free_boundary.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/packing/generator.hpp"
 #include "lattices.hpp"
 
 using Catch::Matchers::WithinAbs;
@@ -54,7 +54,7 @@ TEST_CASE("Free random cube is a little softer than the periodic cell", "[core][
   sample.materials = {m};
   dem::StaticSolverOptions so;
   so.cases = dem::LoadCases::normal;
-  const dem::Homogenisation h = dem::homogenise(sample, bonds, so);
+  const dem::Homogenization h = dem::homogenize(sample, bonds, so);
   CHECK(r.converged);
   CHECK(r.isotropic.E < h.isotropic.E);
   CHECK(r.isotropic.E > 0.75 * h.isotropic.E);

@@ -1,8 +1,8 @@
 // Hashin-Shtrikman bounds (paper Table 4), the paper's 50 % numbers, and deviations (Eq. 5-6).
 #include <catch2/catch.hpp>
 
-#include "core/elastic_tensor.hpp"
-#include "core/hashin_shtrikman.hpp"
+#include "core/elasticity/elastic_tensor.hpp"
+#include "core/elasticity/hashin_shtrikman.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;

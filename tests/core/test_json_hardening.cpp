@@ -10,9 +10,9 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/packing_io.hpp"
-#include "core/scene.hpp"
-#include "core/sweep_file.hpp"
+#include "core/io/packing_io.hpp"
+#include "core/io/scene.hpp"
+#include "core/io/sweep_file.hpp"
 
 namespace {
 

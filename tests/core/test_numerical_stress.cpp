@@ -7,12 +7,12 @@
 #include <numeric>
 #include <random>
 
-#include "core/bond_operator.hpp"
+#include "core/statics/bond_operator.hpp"
 #include "core/error.hpp"
-#include "core/homogenisation.hpp"
-#include "core/network_topology.hpp"
-#include "core/packing_generator.hpp"
-#include "core/rve_builder.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/network/topology.hpp"
+#include "core/packing/generator.hpp"
+#include "core/rve/builder.hpp"
 
 namespace {
 
@@ -26,14 +26,14 @@ const dem::Packing& small_packing() {
   return p;
 }
 
-dem::Homogenisation run(const dem::Packing& p, const dem::BondMaterial& m, double tol = 1e-10) {
+dem::Homogenization run(const dem::Packing& p, const dem::BondMaterial& m, double tol = 1e-10) {
   dem::Sample s;
   s.packing = p;
   s.phase.assign(p.x.size(), 0);
   s.materials = {m};
   dem::StaticSolverOptions o;
   o.tolerance = tol;
-  return dem::homogenise(s, o);
+  return dem::homogenize(s, o);
 }
 
 double max_rel_diff(const dem::Matrix6d& a, const dem::Matrix6d& b) {
@@ -80,13 +80,13 @@ const std::vector<dem::Bond>& rve_base_bonds() {
 }
 
 // Solves an RVE network; `sample.phase` follows the network.
-dem::Homogenisation solve_network(const dem::RveNetwork& rve, double tol) {
+dem::Homogenization solve_network(const dem::RveNetwork& rve, double tol) {
   dem::Sample s;
   s.packing = rve_packing();
   s.phase = rve.phase;
   dem::StaticSolverOptions o;
   o.tolerance = tol;
-  return dem::homogenise(s, rve.bonds, o);
+  return dem::homogenize(s, rve.bonds, o);
 }
 
 // Affine (Voigt-type) stiffness of a network: the energy of the uniform strain field, an upper
@@ -110,13 +110,13 @@ void check_usable(const dem::StaticSolution& s) {
 
 TEST_CASE("Scaling every length by 1e-6 or 1e3 leaves C unchanged", "[core][stress][scaling]") {
   // k_n A scales with length and V with length cubed, so C = sum k_n A l (x) l / V is scale free.
-  const dem::Homogenisation ref = run(small_packing(), {1e11, 5.6, 1.0});
+  const dem::Homogenization ref = run(small_packing(), {1e11, 5.6, 1.0});
   for (double scale : {1e-6, 1e3}) {
     dem::Packing p = small_packing();
     p.cell = dem::Cell(p.cell.h() * scale);
     for (auto& x : p.x) x *= scale;
     for (auto& r : p.radius) r *= scale;
-    const dem::Homogenisation h = run(p, {1e11, 5.6, 1.0});
+    const dem::Homogenization h = run(p, {1e11, 5.6, 1.0});
     INFO("scale " << scale);
     CHECK(h.bonds == ref.bonds);
     CHECK(max_rel_diff(h.solution.C, ref.solution.C) < 1e-9);
@@ -124,19 +124,19 @@ TEST_CASE("Scaling every length by 1e-6 or 1e3 leaves C unchanged", "[core][stre
 }
 
 TEST_CASE("A rotated cell gives the rotated stiffness tensor", "[core][stress][invariance]") {
-  const dem::Homogenisation ref = run(small_packing(), {1e11, 5.6, 1.0});
+  const dem::Homogenization ref = run(small_packing(), {1e11, 5.6, 1.0});
   const Eigen::Matrix3d Q =
       Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, -0.5).normalized()).toRotationMatrix();
   dem::Packing p = small_packing();
   p.cell = dem::Cell(Q * p.cell.h());
   for (auto& x : p.x) x = Q * x;
-  const dem::Homogenisation h = run(p, {1e11, 5.6, 1.0});
+  const dem::Homogenization h = run(p, {1e11, 5.6, 1.0});
   CHECK(h.bonds == ref.bonds);
   CHECK(max_rel_diff(h.solution.C, rotate_voigt(ref.solution.C, Q)) < 1e-8);
 }
 
 TEST_CASE("Permuting the sphere order leaves C unchanged", "[core][stress][invariance]") {
-  const dem::Homogenisation ref = run(small_packing(), {1e11, 5.6, 1.0});
+  const dem::Homogenization ref = run(small_packing(), {1e11, 5.6, 1.0});
   dem::Packing p = small_packing();
   std::vector<std::size_t> order(p.x.size());
   std::iota(order.begin(), order.end(), 0);
@@ -146,7 +146,7 @@ TEST_CASE("Permuting the sphere order leaves C unchanged", "[core][stress][invar
     q.x[k] = p.x[order[k]];
     q.radius[k] = p.radius[order[k]];
   }
-  const dem::Homogenisation h = run(q, {1e11, 5.6, 1.0});
+  const dem::Homogenization h = run(q, {1e11, 5.6, 1.0});
   CHECK(h.bonds == ref.bonds);
   CHECK(max_rel_diff(h.solution.C, ref.solution.C) < 1e-9);
 }
@@ -155,7 +155,7 @@ TEST_CASE("K* from 1 to 1000 gives finite, converged, positive-definite stiffnes
           "[core][stress]") {
   double previous_nu = -1.0;
   for (double K : {1.0, 3.0, 10.0, 100.0, 1000.0}) {
-    const dem::Homogenisation h = run(small_packing(), {1e11, K, 1.0}, 1e-6);
+    const dem::Homogenization h = run(small_packing(), {1e11, K, 1.0}, 1e-6);
     INFO("K* = " << K << ", nu = " << h.isotropic.nu);
     CHECK(h.solution.converged);
     CHECK(h.solution.C.allFinite());
@@ -171,12 +171,12 @@ TEST_CASE("Tiny and wide-radius cells are solved or refused clearly", "[core][st
   dem::PackingSpec spec;
   spec.particles = 50;
   spec.seed = 9;
-  const dem::Homogenisation tiny = run(dem::generate_packing(spec), {1e11, 5.6, 1.0}, 1e-8);
+  const dem::Homogenization tiny = run(dem::generate_packing(spec), {1e11, 5.6, 1.0}, 1e-8);
   CHECK(tiny.solution.converged);
   CHECK(tiny.solution.C.allFinite());
   spec.particles = 1000;
   spec.radius_ratio = 5.0;
-  const dem::Homogenisation wide = run(dem::generate_packing(spec), {1e11, 5.6, 1.0}, 1e-8);
+  const dem::Homogenization wide = run(dem::generate_packing(spec), {1e11, 5.6, 1.0}, 1e-8);
   CHECK(wide.solution.converged);
   CHECK(wide.isotropic.nu > 0.0);
   // A gap too small to connect anything is refused with the key named, not solved to zeros.
@@ -186,14 +186,14 @@ TEST_CASE("Tiny and wide-radius cells are solved or refused clearly", "[core][st
   s.phase.assign(s.packing.x.size(), 0);
   s.materials = {{1e11, 5.6, 1.0}};
   s.bonding.gap_ratio = 0.01;
-  CHECK_THROWS_WITH(dem::homogenise(s, {}), Catch::Contains("gap_ratio"));
+  CHECK_THROWS_WITH(dem::homogenize(s, {}), Catch::Contains("gap_ratio"));
 }
 
 TEST_CASE("Rattlers are excluded and counted without harming the solve", "[core][stress]") {
   dem::Packing p = small_packing();
   // Shrink three spheres so they touch nothing: they become rattlers.
   for (std::size_t k : {10, 200, 600}) p.radius[k] *= 0.2;
-  const dem::Homogenisation h = run(p, {1e11, 5.6, 1.0}, 1e-8);
+  const dem::Homogenization h = run(p, {1e11, 5.6, 1.0}, 1e-8);
   CHECK(h.topology.rattlers >= 3);
   CHECK(h.topology.loaded_spheres + h.topology.rattlers + h.topology.floating_spheres ==
         p.x.size());
@@ -215,11 +215,11 @@ TEST_CASE("Inclusions 1e6 times stiffer: finite, SPD C between the network bound
     return dem::build_rve_network(p, rve_base_bonds(), inc, spec,
                                   {glass, {ratio * glass.E_star, glass.K_star, 1.0}}, {});
   };
-  const dem::Homogenisation matrix = solve_network(network(1.0), 1e-10);
+  const dem::Homogenization matrix = solve_network(network(1.0), 1e-10);
   const dem::RveNetwork stiff = network(1e6);
-  const dem::Homogenisation h = solve_network(stiff, 1e-5);
-  const dem::Homogenisation tight = solve_network(stiff, 1e-12);
-  const dem::Homogenisation h4 = solve_network(network(1e4), 1e-12);
+  const dem::Homogenization h = solve_network(stiff, 1e-5);
+  const dem::Homogenization tight = solve_network(stiff, 1e-12);
+  const dem::Homogenization h4 = solve_network(network(1e4), 1e-12);
   INFO("iterations " << h.solution.iterations << " (1e-5), " << tight.solution.iterations
                      << " (1e-12); estimated error " << h.solution.estimated_error);
   check_usable(h.solution);
@@ -255,10 +255,10 @@ TEST_CASE("Inclusions 1e6 times softer: finite, SPD C between the pore and matri
   holes.bonds.clear();
   for (std::size_t b = 0; b < soft.bonds.size(); ++b)
     if (soft.bond_class[b] == dem::BondClass::matrix) holes.bonds.push_back(soft.bonds[b]);
-  const dem::Homogenisation matrix = solve_network(same, 1e-10);
-  const dem::Homogenisation pores = solve_network(holes, 1e-12);
-  const dem::Homogenisation h = solve_network(soft, 1e-5);
-  const dem::Homogenisation tight = solve_network(soft, 1e-12);
+  const dem::Homogenization matrix = solve_network(same, 1e-10);
+  const dem::Homogenization pores = solve_network(holes, 1e-12);
+  const dem::Homogenization h = solve_network(soft, 1e-5);
+  const dem::Homogenization tight = solve_network(soft, 1e-12);
   INFO("iterations " << h.solution.iterations << " (1e-5), " << tight.solution.iterations
                      << " (1e-12); estimated error " << h.solution.estimated_error);
   check_usable(h.solution);
@@ -310,8 +310,8 @@ TEST_CASE("Porosity up to 74 %: a correct, monotone answer with fragments counte
       try {
         const dem::RveNetwork rve =
             dem::build_rve_network(p, rve_base_bonds(), inc, spec, {glass}, rules);
-        const dem::Homogenisation h = solve_network(rve, 1e-5);
-        const dem::Homogenisation tight = solve_network(rve, 1e-10);
+        const dem::Homogenization h = solve_network(rve, 1e-5);
+        const dem::Homogenization tight = solve_network(rve, 1e-10);
         CHECK_FALSE(refused);  // percolation, once lost, does not come back
         check_usable(h.solution);
         check_usable(tight.solution);

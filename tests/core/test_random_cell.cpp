@@ -1,8 +1,8 @@
 // A random bonded packing: near isotropy and the expected Poisson ratio range.
 #include <catch2/catch.hpp>
 
-#include "core/homogenisation.hpp"
-#include "core/packing_generator.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/packing/generator.hpp"
 
 TEST_CASE("A random 2k-sphere cell is nearly isotropic with nu close to the 20k value",
           "[core][static][physics]") {
@@ -17,7 +17,7 @@ TEST_CASE("A random 2k-sphere cell is nearly isotropic with nu close to the 20k 
   sample.packing = dem::generate_packing(spec);
   sample.phase.assign(spec.particles, 0);
   sample.materials = {{1.0e11, 5.6, 1.0}};
-  const dem::Homogenisation h = dem::homogenise(sample, {});
+  const dem::Homogenization h = dem::homogenize(sample, {});
   CHECK(h.solution.converged);
   CHECK(h.isotropic.nu > 0.195);
   CHECK(h.isotropic.nu < 0.215);

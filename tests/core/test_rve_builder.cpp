@@ -2,19 +2,19 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "core/bond_network.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/error.hpp"
-#include "core/network_topology.hpp"
-#include "core/packing_generator.hpp"
-#include "core/rve_builder.hpp"
+#include "core/network/topology.hpp"
+#include "core/packing/generator.hpp"
+#include "core/rve/builder.hpp"
 #include "lattices.hpp"
+#include "core/types.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::vector<dem::Bond> one_phase_bonds(const dem::Packing& p, double gap_ratio) {
   dem::BondingOptions options;
@@ -64,7 +64,7 @@ TEST_CASE("Inclusion radius follows from the target fraction", "[core][rve]") {
   // Four spheres of radius R in a cube of edge a fill f = 16 pi R^3 / (3 a^3).
   const double a = 1.5e-3, f = 0.5;
   const double R = dem::radius_from_fraction(f, 4, a * a * a);
-  CHECK_THAT(16.0 * kPi * R * R * R / (3.0 * a * a * a), WithinRel(f, 1e-14));
+  CHECK_THAT(16.0 * dem::kPi * R * R * R / (3.0 * a * a * a), WithinRel(f, 1e-14));
   dem::InclusionSpec spec;
   spec.fraction = f;
   const dem::Cell cell = dem::Cell::cube(a);
@@ -300,7 +300,7 @@ TEST_CASE("A pore RVE removes the fragments it cuts loose and counts them", "[co
   CHECK(topo.spanning_components == 1);
   CHECK(topo.floating_clusters == 0);
   CHECK(rve.removed_sphere_volume ==
-        Approx(12 * 4.0 / 3.0 * kPi * std::pow(0.5 * a, 3)).epsilon(1e-12));
+        Approx(12 * 4.0 / 3.0 * dem::kPi * std::pow(0.5 * a, 3)).epsilon(1e-12));
 }
 
 TEST_CASE("Pore rules: centre removes most, segment and fibre keep partial bonds",

@@ -1,10 +1,10 @@
 // Ensemble averaging of an RVE over placements of its inclusions in one packing.
 #include <catch2/catch.hpp>
 
-#include "core/bond_network.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/error.hpp"
-#include "core/packing_generator.hpp"
-#include "core/rve_analysis.hpp"
+#include "core/packing/generator.hpp"
+#include "core/rve/analysis.hpp"
 
 using Catch::Matchers::WithinRel;
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/scene.hpp"
+#include "core/io/scene.hpp"
 
 namespace {
 

@@ -5,11 +5,11 @@
 #include <regex>
 #include <sstream>
 
-#include "core/bond_network.hpp"
-#include "core/homogenisation.hpp"
-#include "core/packing_generator.hpp"
-#include "core/rve_builder.hpp"
-#include "core/vtk_export.hpp"
+#include "core/network/bond_network.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/packing/generator.hpp"
+#include "core/rve/builder.hpp"
+#include "core/io/vtk_export.hpp"
 
 namespace {
 
@@ -79,7 +79,7 @@ TEST_CASE("VTK files of a porous RVE parse and hold every sphere and bond", "[co
   sample.packing = p;
   sample.phase.assign(p.x.size(), 0);
   sample.materials = {glass};
-  const dem::Homogenisation h = dem::homogenise(sample, rve.bonds, dem::StaticSolverOptions{});
+  const dem::Homogenization h = dem::homogenize(sample, rve.bonds, dem::StaticSolverOptions{});
   const std::string dir = (std::filesystem::temp_directory_path() / "dempc_test_vtk").string();
   std::filesystem::create_directories(dir);
   std::vector<int> classes;

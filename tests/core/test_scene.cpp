@@ -3,7 +3,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/scene.hpp"
+#include "core/io/scene.hpp"
 
 namespace {
 

@@ -7,11 +7,11 @@
 #include <omp.h>
 #endif
 
-#include "core/bond_network.hpp"
-#include "core/bond_operator.hpp"
-#include "core/network_topology.hpp"
-#include "core/solver_kernels.hpp"
-#include "core/static_solver.hpp"
+#include "core/network/bond_network.hpp"
+#include "core/statics/bond_operator.hpp"
+#include "core/network/topology.hpp"
+#include "core/statics/solver_kernels.hpp"
+#include "core/statics/static_solver.hpp"
 #include "lattices.hpp"
 
 using Catch::Matchers::WithinAbs;
@@ -56,7 +56,7 @@ TEST_CASE("Tiles of one colour never share a bond and the numbering is a permuta
   const Network n = network(6, 21);
   const dem::BondOperator op = make_operator(n);
   const dem::detail::OperatorLayout& L = op.layout();
-  REQUIRE(op.color_count() == 8);
+  REQUIRE(op.colour_count() == 8);
   REQUIRE(L.tile_count() >= 16);
   std::vector<std::uint32_t> tile_of(op.sphere_count()), colour_of_tile(L.tile_count());
   for (int c = 0; c < 8; ++c)

@@ -5,19 +5,19 @@
 #include <omp.h>
 #endif
 
-#include "core/bond_network.hpp"
-#include "core/bond_operator.hpp"
-#include "core/elastic_tensor.hpp"
-#include "core/network_topology.hpp"
-#include "core/static_solver.hpp"
+#include "core/network/bond_network.hpp"
+#include "core/statics/bond_operator.hpp"
+#include "core/elasticity/elastic_tensor.hpp"
+#include "core/network/topology.hpp"
+#include "core/statics/static_solver.hpp"
 #include "lattices.hpp"
+#include "core/elasticity/voigt.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct Solved {
   std::vector<dem::Bond> bonds;
@@ -58,7 +58,7 @@ TEST_CASE("Simple cubic lattice has the closed-form stiffness", "[core][static][
   const dem::Packing p = dem::testing::simple_cubic(a, 2);
   const Solved s = solve(p, {E, K, 1.0}, 0.1);
   REQUIRE(s.bonds.size() == 3 * p.x.size());
-  const double R = 0.5 * a, normal = E * kPi * R * R / (2.0 * R), shear = normal / K;
+  const double R = 0.5 * a, normal = E * dem::kPi * R * R / (2.0 * R), shear = normal / K;
   dem::Matrix6d expected = dem::Matrix6d::Zero();
   for (int i = 0; i < 3; ++i) {
     expected(i, i) = normal / a;
@@ -90,7 +90,7 @@ TEST_CASE("FCC lattice with nearest-neighbour bonds has the closed-form stiffnes
   const Solved s = solve(p, {E, K, 1.0}, 0.1);
   REQUIRE(s.bonds.size() == 6 * p.x.size());
   const double R = a / (2.0 * std::sqrt(2.0));
-  const double normal = E * kPi * R * R / (2.0 * R), shear = normal / K;
+  const double normal = E * dem::kPi * R * R / (2.0 * R), shear = normal / K;
   dem::Matrix6d expected = dem::Matrix6d::Zero();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) expected(i, j) = (normal - shear) / a;

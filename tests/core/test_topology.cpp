@@ -1,10 +1,10 @@
 // Rattlers, floating clusters and the spanning check of a bond network.
 #include <catch2/catch.hpp>
 
-#include "core/bond_network.hpp"
-#include "core/bond_operator.hpp"
+#include "core/network/bond_network.hpp"
+#include "core/statics/bond_operator.hpp"
 #include "core/error.hpp"
-#include "core/network_topology.hpp"
+#include "core/network/topology.hpp"
 #include "lattices.hpp"
 
 namespace {

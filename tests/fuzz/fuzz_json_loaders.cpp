@@ -12,9 +12,9 @@
 #include "calibrate/evaluation.hpp"
 #include "calibrate/phase_targets_io.hpp"
 #include "core/error.hpp"
-#include "core/packing_io.hpp"
-#include "core/scene.hpp"
-#include "core/sweep_file.hpp"
+#include "core/io/packing_io.hpp"
+#include "core/io/scene.hpp"
+#include "core/io/sweep_file.hpp"
 #include "surrogate/model_io.hpp"
 
 namespace {

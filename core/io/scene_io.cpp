@@ -1,0 +1,234 @@
+// Scene files: parsing and validation.
+// SPDX-License-Identifier: MIT
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "core/io/json_fields.hpp"
+#include "core/packing/generator.hpp"
+#include "core/io/scene.hpp"
+
+namespace dem {
+namespace {
+
+PackingSpec read_packing_spec(JsonFields& f) {
+  PackingSpec spec;
+  spec.particles = static_cast<std::size_t>(f.integer("particles", 1, 100000000));
+  spec.mean_radius = f.number_or("mean_radius", spec.mean_radius, 1e-300, 1e300);
+  spec.radius_ratio = f.number_or("radius_ratio", spec.radius_ratio, 1.0, 10.0);
+  spec.packing_fraction =
+      f.number_or("packing_fraction", spec.packing_fraction, 1e-6, kMaxPackingFraction);
+  spec.seed = static_cast<std::uint64_t>(f.integer_or("seed", 1, 0, INT64_MAX));
+  return spec;
+}
+
+BondMaterial read_material(JsonFields& f) {
+  BondMaterial m;
+  m.E_star = f.number("E_star", 1e-300, 1e300);
+  m.K_star = f.number("K_star", 1e-300, 1e300);
+  m.radius_factor = f.number_or("radius_factor", 1.0, 1e-6, 1.0);
+  return m;
+}
+
+// The explicit path's keys of "solver" (types "explicit" and "auto").
+ExplicitOptions read_explicit_solver(JsonFields& f) {
+  ExplicitOptions o;
+  o.tests = explicit_tests_from_string(f.text_or("tests", to_string(o.tests)), f.path("tests"));
+  o.strain = f.number_or("strain", o.strain, 1e-12, 0.1);
+  o.ramp_steps = static_cast<int>(f.integer_or("ramp_steps", o.ramp_steps, 1, 100000000));
+  o.damping.local = f.number_or("local_damping", o.damping.local, 0.0, 0.999);
+  o.damping.viscous = f.number_or("viscous_damping", o.damping.viscous, 0.0, 1.0);
+  o.density_scaling = f.flag_or("density_scaling", o.density_scaling);
+  o.density = f.number_or("density", o.density, 1e-300, 1e300);
+  o.time_step = f.number_or("time_step", o.time_step, 0.0, 1e300);
+  o.time_step_safety = f.number_or("time_step_safety", o.time_step_safety, 1e-6, 1.0);
+  const std::string policy = f.text_or("time_step_policy", "reduce");
+  if (policy != "reduce" && policy != "refuse") {
+    throw InputError(f.path("time_step_policy") + " must be \"reduce\" or \"refuse\", got \"" +
+                     policy + "\"");
+  }
+  o.refuse_unstable_time_step = policy == "refuse";
+  o.servo_gain = f.number_or("servo_gain", o.servo_gain, 1e-9, 1.0);
+  o.lateral_stress = f.number_or("lateral_stress", o.lateral_stress, -1e300, 1e300);
+  o.stress_tolerance = f.number_or("stress_tolerance", o.stress_tolerance, 1e-14, 1.0);
+  o.settle_tolerance = f.number_or("settle_tolerance", o.settle_tolerance, 1e-14, 1.0);
+  o.settle_window = static_cast<int>(f.integer_or("settle_window", o.settle_window, 2, 1000000));
+  o.force_ratio_tolerance =
+      f.number_or("force_ratio_tolerance", o.force_ratio_tolerance, 0.0, 1.0);
+  o.measure_interval =
+      static_cast<int>(f.integer_or("measure_interval", o.measure_interval, 1, 1000000));
+  o.max_steps = static_cast<long>(f.integer_or("max_steps", o.max_steps, 1, 1000000000));
+  if (f.has("contacts")) {
+    JsonFields c(f.member("contacts"), f.path("contacts"));
+    o.contacts.enabled = c.flag_or("enabled", true);
+    o.contacts.modulus = c.number_or("modulus", o.contacts.modulus, 0.0, 1e300);
+    o.contacts.stiffness_ratio =
+        c.number_or("stiffness_ratio", o.contacts.stiffness_ratio, 0.0, 1e300);
+    o.contacts.friction = c.number_or("friction", o.contacts.friction, 0.0, 1e6);
+    o.contacts.skin = c.number_or("skin", o.contacts.skin, 1e-6, 10.0);
+    c.finish();
+  }
+  std::string where = f.path("");
+  where.pop_back();  // "<scene>: solver." -> "<scene>: solver"
+  validate(o, where);
+  return o;
+}
+
+StaticSolverOptions read_solver(JsonFields& f, std::string& type,
+                                ExplicitOptions& explicit_solver) {
+  StaticSolverOptions s;
+  type = f.text_or("type", "static");
+  if (type != "static" && type != "explicit" && type != "auto") {
+    throw InputError(f.path("type") + " must be \"static\", \"explicit\" or \"auto\", got \"" +
+                     type + "\"");
+  }
+  if (type != "static") explicit_solver = read_explicit_solver(f);
+  if (type == "explicit") return s;  // the static keys are then unknown keys
+  s.tolerance = f.number_or("tolerance", s.tolerance, 1e-14, 0.1);
+  s.max_iterations = static_cast<int>(f.integer_or("max_iterations", s.max_iterations, 1, 10000000));
+  const std::string cases = f.text_or("load_cases", "all");
+  if (cases == "all") {
+    s.cases = LoadCases::all;
+  } else if (cases == "normal") {
+    s.cases = LoadCases::normal;
+  } else {
+    throw InputError(f.path("load_cases") + " must be \"all\" or \"normal\", got \"" + cases + "\"");
+  }
+  return s;
+}
+
+RveScene read_inclusions(JsonFields& f) {
+  RveScene rve;
+  InclusionSpec& spec = rve.spec;
+  spec.layout = inclusion_layout_from_string(f.text_or("layout", "fcc"), f.path("layout"));
+  spec.kind = inclusion_kind_from_string(f.text_or("kind", "solid"), f.path("kind"));
+  spec.fraction = f.number("fraction", 0.0, close_packing_fraction(spec.layout));
+  spec.cells = static_cast<int>(f.integer_or("cells", 1, 1, 64));
+  spec.count = static_cast<std::size_t>(f.integer_or("count", 8, 1, 100000));
+  spec.seed = static_cast<std::uint64_t>(f.integer_or("seed", 1, 0, INT64_MAX));
+  spec.min_gap = f.number_or("min_gap", spec.min_gap, 0.0, 1.0);
+  if (f.has("offset")) {
+    const nlohmann::json& o = f.member("offset");
+    const auto in_range = [](const nlohmann::json& v) {
+      return v.is_number() && v.get<double>() >= -1.0 && v.get<double>() <= 1.0;
+    };
+    if (!o.is_array() || o.size() != 3 || !in_range(o[0]) || !in_range(o[1]) || !in_range(o[2])) {
+      throw InputError(f.path("offset") +
+                       " must be three numbers in [-1, 1] (fractions of the cell edges), got " +
+                       (o.is_array() && o.size() == 3
+                            ? shown(o[0]) + ", " + shown(o[1]) + ", " + shown(o[2])
+                            : shown(o)));
+    }
+    spec.offset = Eigen::Vector3d(o[0].get<double>(), o[1].get<double>(), o[2].get<double>());
+  }
+  if (spec.kind == InclusionKind::solid) rve.material = f.text("material");
+  return rve;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source, const std::string& base_dir) {
+  const nlohmann::json doc = parse_json_text(text, source);
+  Scene scene;
+  scene.source = source;
+  JsonFields top(doc, source);
+  top.expect("format", "dempc-scene");
+  const std::int64_t version = top.integer("version", 1, 1);
+  (void)version;
+  top.expect("units", "SI");
+
+  JsonFields packing(top.member("packing"), top.path("packing"));
+  if (packing.has("file")) {
+    const std::filesystem::path file = packing.text("file");
+    scene.packing_file = file.is_absolute() ? file.string() : (base_dir / file).string();
+  } else {
+    scene.generate = read_packing_spec(packing);
+  }
+  packing.finish();
+
+  std::string interface_rule, pore_rule;
+  if (top.has("bonding")) {
+    JsonFields bonding(top.member("bonding"), top.path("bonding"));
+    scene.bonding.gap_ratio = bonding.number_or("gap_ratio", 0.4, 0.0, 10.0);
+    interface_rule = bonding.text_or("interface_rule", "");
+    scene.bonding.interface_rule = interface_rule_from_string(
+        interface_rule.empty() ? "matrix" : interface_rule, bonding.path("interface_rule"));
+    pore_rule = bonding.text_or("pore_rule", "");
+    if (!pore_rule.empty()) pore_rule_from_string(pore_rule, bonding.path("pore_rule"));
+    bonding.finish();
+  }
+  if (top.has("inclusions")) {
+    JsonFields inclusions(top.member("inclusions"), top.path("inclusions"));
+    scene.rve = read_inclusions(inclusions);
+    inclusions.finish();
+    if (!interface_rule.empty()) scene.rve->rules.interface = scene.bonding.interface_rule;
+    if (!pore_rule.empty()) {
+      scene.rve->rules.pore = pore_rule_from_string(pore_rule, top.path("bonding.pore_rule"));
+    }
+  }
+  if (top.has("reference")) {
+    JsonFields reference(top.member("reference"), top.path("reference"));
+    const std::filesystem::path file = reference.text("file");
+    scene.reference = SceneReference{
+        file.is_absolute() ? file.string() : (base_dir / file).string(), reference.text("case")};
+    reference.finish();
+  }
+
+  JsonFields materials(top.member("materials"), top.path("materials"));
+  for (const auto& item : top.member("materials").items()) {
+    JsonFields m(materials.member(item.key()), materials.path(item.key()));
+    if (m.has("calibration")) {
+      // Local parameters and target moduli come from a calibration table, resolved by the apps;
+      // until then the material is unusable (NaN E*), never silently a default.
+      const std::filesystem::path file = m.text("calibration");
+      scene.calibrations[item.key()] =
+          CalibrationReference{file.is_absolute() ? file.string() : (base_dir / file).string(),
+                               m.text_or("phase", item.key())};
+      BondMaterial unresolved;
+      unresolved.E_star = std::nan("");
+      scene.materials[item.key()] = unresolved;
+      m.finish();
+      continue;
+    }
+    scene.materials[item.key()] = read_material(m);
+    if (m.has("E") || m.has("nu")) {
+      const double E = m.number("E", 1e-300, 1e300);
+      const double nu = m.number("nu", -0.999, 0.499);
+      scene.moduli[item.key()] =
+          from_bulk_shear(E / (3.0 * (1.0 - 2.0 * nu)), E / (2.0 * (1.0 + nu)));
+    }
+    m.finish();
+    validate(scene.materials[item.key()], materials.path(item.key()));
+  }
+  materials.finish();
+  if (scene.materials.empty()) throw InputError(top.path("materials") + " names no material");
+
+  scene.matrix = top.text("matrix");
+  if (!scene.materials.count(scene.matrix)) {
+    throw InputError(top.path("matrix") + " = \"" + scene.matrix +
+                     "\" is not one of the materials of the scene");
+  }
+  if (scene.rve && scene.rve->spec.kind == InclusionKind::solid) {
+    if (!scene.materials.count(scene.rve->material)) {
+      throw InputError(top.path("inclusions.material") + " = \"" + scene.rve->material +
+                       "\" is not one of the materials of the scene");
+    }
+    if (scene.rve->material == scene.matrix) {
+      throw InputError(top.path("inclusions.material") + " must differ from the matrix");
+    }
+  }
+  if (top.has("solver")) {
+    JsonFields solver(top.member("solver"), top.path("solver"));
+    scene.solver = read_solver(solver, scene.solver_type, scene.explicit_solver);
+    solver.finish();
+  }
+  top.finish();
+  return scene;
+}
+
+Scene load_scene(const std::string& path) {
+  return parse_scene(read_text_file(path), path,
+                     std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace dem

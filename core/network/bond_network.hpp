@@ -1,0 +1,58 @@
+// The bonded-particle network: which spheres are bonded and the flat-joint stiffness of each bond.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "core/network/bond_material.hpp"
+#include "core/packing/packing.hpp"
+
+namespace dem {
+
+/// Elastic flat-joint bond between sphere i and image `image` of sphere j. With R_b the interface
+/// radius, A = pi R_b^2, I = pi R_b^4 / 4, J = 2 I and k_n, k_s the stiffnesses per area [Pa/m]:
+/// normal force k_n A du_n, shear force k_s A du_s, bending moment k_n I dtheta_b,
+/// twisting moment k_s J dtheta_t.
+struct Bond {
+  std::uint32_t i = 0, j = 0;
+  Eigen::Vector3i image = Eigen::Vector3i::Zero();  ///< image shift of j [-]
+  double normal = 0.0;    ///< k_n A [N/m]
+  double shear = 0.0;     ///< k_s A [N/m]
+  double bending = 0.0;   ///< k_n I [N m]
+  double twisting = 0.0;  ///< k_s J [N m]
+};
+
+/// How bonds are installed and given their stiffness.
+struct BondingOptions {
+  /// A bond joins two spheres whose surface gap is <= gap_ratio * (mean sphere radius) [-].
+  /// The paper's Table 3 uses the mean radius (0.4 of it); this is not the diameter.
+  double gap_ratio = 0.4;
+  InterfaceRule interface_rule = InterfaceRule::matrix;
+};
+
+/// Flat-joint stiffness of a bond between radii r1 (material m1) and r2 (material m2) [m].
+/// Each half-bond of length r_k has k_n,k = E*_k / r_k and k_s,k = k_n,k / K*_k per area, and the
+/// halves act in series: 1/k_n = r1/E*_1 + r2/E*_2. For one material this is the flat-joint law
+/// k_n = E*/(r1 + r2), k_s = k_n/K*. R_b = min(lambda_1, lambda_2) * min(r1, r2).
+Bond flat_joint_bond(double r1, const BondMaterial& m1, double r2, const BondMaterial& m2);
+
+/// Flat-joint stiffnesses from per-area moduli k_n, k_s [Pa/m] and the interface radius R_b [m]:
+/// A = pi R_b^2, I = pi R_b^4 / 4, J = 2 I. Sphere indices and image are left zero.
+Bond bond_from_moduli(double normal_per_area, double shear_per_area, double interface_radius);
+
+/// Bonds of a packing: one for each neighbour pair with surface gap <= gap_ratio * mean radius.
+/// Sphere p belongs to phase `phase[p]` (0 = matrix) and phase k uses `materials[k]`; an
+/// interface bond takes its stiffness per `options.interface_rule` (for `matrix`, the material of
+/// the lower phase index).
+/// @throws InputError for a negative or non-finite gap ratio, a phase without material, a
+/// network with no bond at all ("gap_ratio ... bonds nothing"), or the `split` rule on more than
+/// one phase (it needs inclusion geometry: see build_rve_bonds in core/rve_builder.hpp).
+std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
+                              const std::vector<BondMaterial>& materials,
+                              const BondingOptions& options);
+
+/// Mean radius of the packing's spheres [m].
+double mean_radius(const Packing& packing);
+
+}  // namespace dem

@@ -1,0 +1,624 @@
+// Packing generation: random centres at full density, FIRE overlap relaxation on a Verlet list.
+// SPDX-License-Identifier: MIT
+#include "core/packing/generator.hpp"
+
+#include <Eigen/LU>  // Cell::volume() uses determinant()
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/packing/neighbour_search.hpp"
+#include "core/types.hpp"
+
+namespace dem {
+namespace {
+
+
+// Uniform double in [0, 1) from the top 53 bits of one draw. std::uniform_real_distribution is
+// implementation-defined; this mapping gives the same packing with every standard library.
+double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
+}
+
+// Shortest text that reads back as `value`, for messages ("0.661", not "0.66100000000000003").
+std::string format_number(double value) {
+  char buffer[32];
+  return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
+}
+
+void validate(const PackingSpec& spec) {
+  if (spec.particles < 1 || spec.particles > std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError("packing spec: particles must be in [1, 4294967295], got " +
+                     std::to_string(spec.particles));
+  }
+  if (!(spec.mean_radius > 0.0) || !std::isfinite(spec.mean_radius)) {
+    throw InputError("packing spec: mean_radius must be a finite length > 0 m, got " +
+                     format_number(spec.mean_radius));
+  }
+  if (!(spec.radius_ratio >= 1.0 && spec.radius_ratio <= 10.0)) {
+    throw InputError("packing spec: radius_ratio must be in [1, 10], got " +
+                     format_number(spec.radius_ratio));
+  }
+  if (!(spec.packing_fraction > 0.0 && spec.packing_fraction <= kMaxPackingFraction)) {
+    throw InputError("packing spec: packing_fraction must be in (0, 0.66], got " +
+                     format_number(spec.packing_fraction));
+  }
+}
+
+// x - a floor(x / a), forced into [0, a): rounding can otherwise give exactly a.
+double wrap_coordinate(double x, double edge) {
+  double w = x - edge * std::floor(x / edge);
+  if (w >= edge) w -= edge;
+  if (w < 0.0) w = 0.0;
+  return w;
+}
+
+// Spreads the low 21 bits of v so that bit k lands at bit 3k.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffffULL;
+  v = (v | (v << 32)) & 0x1f00000000ffffULL;
+  v = (v | (v << 16)) & 0x1f0000ff0000ffULL;
+  v = (v | (v << 8)) & 0x100f00f00f00f00fULL;
+  v = (v | (v << 4)) & 0x10c30c30c30c30c3ULL;
+  v = (v | (v << 2)) & 0x1249249249249249ULL;
+  return v;
+}
+
+// Reorders spheres by the Morton code of the bin (about one mean diameter wide) holding them, ties
+// by previous index, so that spheres near in space are near in memory.
+void sort_spatially(double edge, double bin_width, std::vector<Eigen::Vector3d>& x,
+                    std::vector<double>& radius) {
+  const std::size_t n = x.size();
+  const int bins =
+      static_cast<int>(std::clamp(std::floor(edge / bin_width), 1.0, static_cast<double>(1 << 21)));
+  std::vector<std::uint64_t> code(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    std::uint64_t c = 0;
+    for (int d = 0; d < 3; ++d) {
+      const int b = std::clamp(static_cast<int>(x[p][d] / edge * bins), 0, bins - 1);
+      c |= spread_bits(static_cast<std::uint64_t>(b)) << (2 - d);
+    }
+    code[p] = c;
+  }
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return code[a] != code[b] ? code[a] < code[b] : a < b;
+  });
+  std::vector<Eigen::Vector3d> x_sorted(n);
+  std::vector<double> r_sorted(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    x_sorted[p] = x[order[p]];
+    r_sorted[p] = radius[order[p]];
+  }
+  x.swap(x_sorted);
+  radius.swap(r_sorted);
+}
+
+// Partial sums of one block of spheres; blocks have a fixed size and are combined in block order,
+// so the totals do not depend on the thread count.
+struct BlockStats {
+  double v_dot_f = 0.0, v_dot_v = 0.0, f_dot_f = 0.0;
+  double v_max2 = 0.0, f_max2 = 0.0;  // largest |v_i|^2, |f_i|^2
+  double max_overlap = 0.0;           // largest overlap of the relaxed radii [m]
+  double energy = 0.0;                // 1/2 sum over the block's pairs of overlap^2, halved [m^2]
+  double max_displacement2 = 0.0;     // largest |x_i - x_ref_i|^2 [m^2] (update pass)
+};
+
+constexpr std::size_t kBlock = 512;
+constexpr long kJamWindow = 1000;  // iterations between two jamming tests
+
+// Centre and radius of one sphere, packed so that a neighbour costs one cache line [m].
+struct alignas(32) Ball {
+  double x, y, z, r;
+};
+
+// One Verlet list entry: neighbour j at the image whose shift is offsets_[code].
+struct Entry {
+  std::uint32_t j;
+  std::uint32_t code;
+};
+
+// FIRE minimiser (Bitzek et al. 2006, with the FIRE 2.0 half step back of Guenole et al. 2020) of
+// the harmonic overlap energy E = 1/2 sum_pairs max(0, r_i + r_j - |l|)^2, unit stiffness and
+// unit masses. Lengths are metres; "time" and "force" belong to this fictitious dynamics (force =
+// overlap [m]), so the time step needs no scaling with the sphere size.
+class OverlapRelaxer {
+ public:
+  OverlapRelaxer(double edge, const std::vector<Eigen::Vector3d>& x,
+                 const std::vector<double>& radius, double mean_radius)
+      : edge_(edge), cell_(Cell::cube(edge)), mean_radius_(mean_radius) {
+    const std::size_t n = x.size();
+    ball_.resize(n);
+    for (std::size_t p = 0; p < n; ++p) ball_[p] = {x[p][0], x[p][1], x[p][2], radius[p]};
+    v_.assign(n, Eigen::Vector3d::Zero());
+    f_.assign(n, Eigen::Vector3d::Zero());
+    blocks_ = (n + kBlock - 1) / kBlock;
+    stats_.resize(blocks_);
+    block_entries_.resize(blocks_);
+    block_count_.resize(blocks_);
+    // Few rebuilds with little list overhead; a rebuild costs about three force passes.
+    skin_ = 0.3 * mean_radius;
+  }
+
+  // Runs FIRE until the largest overlap is below `tolerance` [m] and returns true, or returns false
+  // with a description in failure() if the relaxation jams or does not converge.
+  bool run(double tolerance, const ProgressFn& progress) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    auto last_report = start;
+    const std::size_t n = ball_.size();
+
+    // FIRE parameters tuned on 5k and 20k packings (fewest iterations, about 380 at the defaults).
+    // dt_max sits below the stability limit 2 / sqrt(lambda_max) of k = m = 1 with a dozen
+    // contacts: 0.6 and more falls into cycles of overshoot and restart that cost 4x the
+    // iterations; a larger alpha_start damps the early, violent phase.
+    const double dt_start = 0.1, dt_max = 0.5, dt_min = 0.002;
+    const double dt_grow = 1.1, dt_shrink = 0.5, alpha_start = 0.2, alpha_shrink = 0.99;
+    const long delay = 5;
+    // Largest step of any sphere [m]: tames the first steps, when centres may nearly coincide.
+    const double max_move = 0.2 * mean_radius_;
+    const long max_iterations = 200000;
+
+    rebuild();
+    double dt = dt_start, dt_used = 0.0, alpha = alpha_start;
+    long last_negative = 0;
+    double window_energy = 0.0;  // energy at the start of the current jamming-test window [m^2]
+    for (long iteration = 0;; ++iteration) {
+      const BlockStats s = force_pass();
+      if (!std::isfinite(s.f_dot_f) || !std::isfinite(s.v_dot_v)) {
+        throw NumericalError("generate_packing: overlap relaxation produced a non-finite force");
+      }
+      iterations_ = iteration;
+      max_overlap_ = s.max_overlap;
+      if (s.max_overlap < tolerance) return true;
+      const double f_rms = std::sqrt(s.f_dot_f / static_cast<double>(n));
+      // Jammed: forces balance while overlaps remain, or the energy has almost stopped falling
+      // (< 5 % per 1000 iterations; converging runs, even near jamming, lose > 15 %).
+      bool is_jammed = f_rms < 1e-6 * tolerance;
+      if (iteration % kJamWindow == 0) {
+        is_jammed = is_jammed || (iteration >= 2 * kJamWindow && s.energy > 0.95 * window_energy);
+        window_energy = s.energy;
+      }
+      if (is_jammed || iteration >= max_iterations) {
+        std::ostringstream msg;
+        msg << (is_jammed ? "jammed" : "did not converge") << " after " << iteration
+            << " iterations with max overlap " << s.max_overlap / mean_radius_ << " mean radii";
+        failure_ = msg.str();
+        return false;
+      }
+
+      // FIRE: while going downhill, turn v towards f and speed up; otherwise stop and restart.
+      double mix_v = 1.0, mix_f = 0.0, back = 0.0;
+      if (s.v_dot_f > 0.0) {
+        mix_v = 1.0 - alpha;
+        mix_f = s.f_dot_f > 0.0 ? alpha * std::sqrt(s.v_dot_v / s.f_dot_f) : 0.0;
+        if (iteration - last_negative > delay) {
+          dt = std::min(dt * dt_grow, dt_max);
+          alpha *= alpha_shrink;
+        }
+      } else {
+        last_negative = iteration;
+        dt = std::max(dt * dt_shrink, dt_min);
+        alpha = alpha_start;
+        back = 0.5 * dt_used;  // undo half of the step that went uphill
+        mix_v = 0.0;
+      }
+      // The new speed of any sphere is at most mix_v v_max + (mix_f + dt) f_max.
+      const double speed_bound = mix_v * std::sqrt(s.v_max2) + (mix_f + dt) * std::sqrt(s.f_max2);
+      dt_used = dt;
+      if (dt * speed_bound > max_move) dt_used = max_move / speed_bound;
+      const double moved2 = update_pass(mix_v, mix_f, back, dt_used);
+      if (moved2 > 0.25 * skin_ * skin_) rebuild();
+
+      const auto now = Clock::now();
+      if (progress && now - last_report > std::chrono::seconds(1)) {
+        last_report = now;
+        std::ostringstream line;
+        line << n << " spheres, iteration " << iteration << ", max overlap "
+             << s.max_overlap / mean_radius_ << " mean radii, " << rebuilds_ << " list rebuilds, "
+             << std::chrono::duration<double>(now - start).count() << " s";
+        progress(line.str());
+      }
+    }
+  }
+
+  // Centres after run(), wrapped as of the last list build [m].
+  std::vector<Eigen::Vector3d> positions() const {
+    std::vector<Eigen::Vector3d> x(ball_.size());
+    for (std::size_t p = 0; p < ball_.size(); ++p) x[p] = {ball_[p].x, ball_[p].y, ball_[p].z};
+    return x;
+  }
+  long iterations() const { return iterations_; }
+  const std::string& failure() const { return failure_; }
+  long rebuilds() const { return rebuilds_; }
+  double max_overlap() const { return max_overlap_; }
+
+ private:
+  // Verlet list of all pairs within skin_, both directions, in CSR form, from wrapped positions.
+  // Cells at least three bins wide use a dedicated binned search, about six times faster than
+  // find_neighbour_pairs, whose rebuilds would otherwise cost more than all force passes together.
+  void rebuild() {
+    double r_max = 0.0;
+    for (Ball& b : ball_) {
+      b.x = wrap_coordinate(b.x, edge_);
+      b.y = wrap_coordinate(b.y, edge_);
+      b.z = wrap_coordinate(b.z, edge_);
+      r_max = std::max(r_max, b.r);
+    }
+    x_ref_ = ball_;
+    const double bins = std::floor(edge_ / (2.0 * r_max + skin_));
+    if (bins >= 3.0) {
+      // At most about 2 N bins: a dilute packing must not allocate a huge, empty grid.
+      const double most = std::max(3.0, std::floor(std::cbrt(2.0 * ball_.size())));
+      rebuild_binned(static_cast<int>(std::min({bins, most, 1024.0})));
+    } else {
+      rebuild_from_pairs();
+    }
+    ++rebuilds_;
+  }
+
+  // offsets_[code] = edge * (a, b, c) for the images a, b, c in [-reach, reach] [m].
+  void set_offsets(int reach) {
+    const int side = 2 * reach + 1;
+    offsets_.resize(static_cast<std::size_t>(side) * side * side);
+    for (int a = 0; a < side; ++a)
+      for (int b = 0; b < side; ++b)
+        for (int c = 0; c < side; ++c) {
+          offsets_[(a * side + b) * side + c] = {edge_ * (a - reach), edge_ * (b - reach),
+                                                 edge_ * (c - reach), 0.0};
+        }
+  }
+
+  // Small cells, where a sphere may meet several images of another: via find_neighbour_pairs.
+  void rebuild_from_pairs() {
+    const std::size_t n = ball_.size();
+    std::vector<Eigen::Vector3d> x(n);
+    std::vector<double> radius(n);
+    for (std::size_t p = 0; p < n; ++p) {
+      x[p] = {ball_[p].x, ball_[p].y, ball_[p].z};
+      radius[p] = ball_[p].r;
+    }
+    const std::vector<NeighbourPair> pairs = find_neighbour_pairs(cell_, x, radius, skin_);
+    int reach = 0;
+    for (const auto& p : pairs) reach = std::max(reach, p.image.cwiseAbs().maxCoeff());
+    set_offsets(reach);
+    const int side = 2 * reach + 1;
+    auto code = [&](const Eigen::Vector3i& m) {
+      return static_cast<std::uint32_t>(((m[0] + reach) * side + (m[1] + reach)) * side +
+                                        (m[2] + reach));
+    };
+    start_.assign(n + 1, 0);
+    for (const auto& p : pairs) {
+      ++start_[p.i + 1];
+      ++start_[p.j + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
+    entries_.resize(start_[n]);
+    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+    for (const auto& p : pairs) {
+      entries_[fill[p.i]++] = {p.j, code(p.image)};
+      entries_[fill[p.j]++] = {p.i, code(-p.image)};
+    }
+  }
+
+  // Cells of >= 3 bins per axis, each bin at least the search range wide: only the nearest image
+  // of a sphere can be in range, and it lies in one of the 27 bins around. Each sphere's list is
+  // filled in a fixed bin and member order and blocks are joined in block order, so the list does
+  // not depend on the thread count.
+  void rebuild_binned(int bins) {
+    const std::size_t n = ball_.size();
+    set_offsets(1);
+    const double per_length = bins / edge_;
+    const std::size_t total_bins = static_cast<std::size_t>(bins) * bins * bins;
+    auto bin_index = [&](int a, int b, int c) {
+      return (static_cast<std::size_t>(a) * bins + b) * bins + c;
+    };
+    bin_of_.resize(n);
+    bin_start_.assign(total_bins + 1, 0);
+    for (std::size_t p = 0; p < n; ++p) {
+      const Ball& b = ball_[p];
+      const std::array<int, 3> at{std::min(static_cast<int>(b.x * per_length), bins - 1),
+                                  std::min(static_cast<int>(b.y * per_length), bins - 1),
+                                  std::min(static_cast<int>(b.z * per_length), bins - 1)};
+      bin_of_[p] = at;
+      ++bin_start_[bin_index(at[0], at[1], at[2]) + 1];
+    }
+    std::uint32_t fullest = 0;
+    for (std::size_t b = 0; b < total_bins; ++b) {
+      fullest = std::max(fullest, bin_start_[b + 1]);
+      bin_start_[b + 1] += bin_start_[b];
+    }
+    members_.resize(n);
+    binned_.resize(n);
+    {
+      std::vector<std::uint32_t> fill(bin_start_.begin(), bin_start_.end() - 1);
+      for (std::size_t p = 0; p < n; ++p) {
+        const auto& at = bin_of_[p];
+        const std::uint32_t m = fill[bin_index(at[0], at[1], at[2])]++;
+        members_[m] = static_cast<std::uint32_t>(p);
+        binned_[m] = ball_[p];
+      }
+    }
+
+    start_.assign(n + 1, 0);
+    const std::size_t most_per_sphere = 27 * static_cast<std::size_t>(fullest);
+    const double skin = skin_;
+#pragma omp parallel for schedule(dynamic, 1) if (blocks_ > 1)
+    for (std::size_t blk = 0; blk < blocks_; ++blk) {
+      std::vector<Entry>& out = block_entries_[blk];
+      std::size_t count = 0;
+      const std::size_t end = std::min(n, (blk + 1) * kBlock);
+      for (std::size_t i = blk * kBlock; i < end; ++i) {
+        if (out.size() < count + most_per_sphere) out.resize(2 * (count + most_per_sphere));
+        const std::size_t before = count;
+        const Ball bi = ball_[i];
+        const double reach_i = bi.r + skin;
+        const std::uint32_t self = static_cast<std::uint32_t>(i);
+        // Members m in [from, to) against sphere i shifted by -offset; branch-free append.
+        auto scan = [&](std::uint32_t from, std::uint32_t to, const Ball& shift,
+                        std::uint32_t code) {
+          const double sx = shift.x - bi.x, sy = shift.y - bi.y, sz = shift.z - bi.z;
+          for (std::uint32_t m = from; m < to; ++m) {
+            const Ball& c = binned_[m];
+            const double dx = c.x + sx, dy = c.y + sy, dz = c.z + sz, cut = reach_i + c.r;
+            const std::uint32_t j = members_[m];
+            out[count] = {j, code};
+            count += static_cast<std::size_t>((dx * dx + dy * dy + dz * dz <= cut * cut) &
+                                              (j != self || code != 13));
+          }
+        };
+        const auto& at = bin_of_[i];
+        for (int ox = -1; ox <= 1; ++ox) {
+          int bx = at[0] + ox, ix = 0;
+          if (bx < 0) bx += bins, ix = -1;
+          if (bx >= bins) bx -= bins, ix = 1;
+          for (int oy = -1; oy <= 1; ++oy) {
+            int by = at[1] + oy, iy = 0;
+            if (by < 0) by += bins, iy = -1;
+            if (by >= bins) by -= bins, iy = 1;
+            const std::uint32_t row = static_cast<std::uint32_t>((ix + 1) * 9 + (iy + 1) * 3 + 1);
+            if (at[2] >= 1 && at[2] <= bins - 2) {  // three adjacent bins, one run in memory
+              scan(bin_start_[bin_index(bx, by, at[2] - 1)],
+                   bin_start_[bin_index(bx, by, at[2] + 2)], offsets_[row], row);
+            } else {
+              for (int oz = -1; oz <= 1; ++oz) {
+                int bz = at[2] + oz, iz = 0;
+                if (bz < 0) bz += bins, iz = -1;
+                if (bz >= bins) bz -= bins, iz = 1;
+                const std::size_t bin = bin_index(bx, by, bz);
+                scan(bin_start_[bin], bin_start_[bin + 1], offsets_[row + iz], row + iz);
+              }
+            }
+          }
+        }
+        start_[i + 1] = count - before;
+      }
+      block_count_[blk] = count;
+    }
+    for (std::size_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
+    entries_.resize(start_[n]);
+#pragma omp parallel for schedule(dynamic, 1) if (blocks_ > 1)
+    for (std::size_t blk = 0; blk < blocks_; ++blk) {
+      std::copy(block_entries_[blk].begin(), block_entries_[blk].begin() + block_count_[blk],
+                entries_.begin() + start_[blk * kBlock]);
+    }
+  }
+
+  // f_i = sum_j max(0, r_i + r_j - |l_ij|) (-l_ij / |l_ij|), l_ij = x_j + h n - x_i, gathered per
+  // sphere in list order; plus the block sums FIRE needs.
+  BlockStats force_pass() {
+    const std::size_t n = ball_.size();
+#pragma omp parallel for schedule(dynamic, 1) if (blocks_ > 1)
+    for (std::size_t b = 0; b < blocks_; ++b) {
+      BlockStats s;
+      const std::size_t end = std::min(n, (b + 1) * kBlock);
+      for (std::size_t i = b * kBlock; i < end; ++i) {
+        const Ball bi = ball_[i];
+        double fx = 0.0, fy = 0.0, fz = 0.0, worst = 0.0, energy = 0.0;
+        for (std::size_t k = start_[i]; k < start_[i + 1]; ++k) {
+          const Entry e = entries_[k];
+          const Ball& bj = ball_[e.j];
+          const Ball& o = offsets_[e.code];
+          const double lx = bj.x + o.x - bi.x, ly = bj.y + o.y - bi.y, lz = bj.z + o.z - bi.z;
+          const double contact = bi.r + bj.r;
+          const double l2 = lx * lx + ly * ly + lz * lz;
+          if (l2 == 0.0) {  // coincident centres (never in practice): push apart along x
+            fx += (i < e.j) ? -contact : contact;
+            worst = std::max(worst, contact);
+            continue;
+          }
+          if (l2 >= contact * contact) continue;
+          const double length = std::sqrt(l2);
+          const double overlap = contact - length;
+          const double w = overlap / length;
+          fx -= w * lx;
+          fy -= w * ly;
+          fz -= w * lz;
+          worst = std::max(worst, overlap);
+          energy += overlap * overlap;
+        }
+        f_[i] = {fx, fy, fz};
+        const Eigen::Vector3d& vi = v_[i];
+        const double f2 = fx * fx + fy * fy + fz * fz, v2 = vi.squaredNorm();
+        s.v_dot_f += vi[0] * fx + vi[1] * fy + vi[2] * fz;
+        s.v_dot_v += v2;
+        s.f_dot_f += f2;
+        s.v_max2 = std::max(s.v_max2, v2);
+        s.f_max2 = std::max(s.f_max2, f2);
+        s.max_overlap = std::max(s.max_overlap, worst);
+        s.energy += 0.25 * energy;  // each pair appears twice in the full list
+      }
+      stats_[b] = s;
+    }
+    BlockStats total;
+    for (const BlockStats& s : stats_) {
+      total.v_dot_f += s.v_dot_f;
+      total.v_dot_v += s.v_dot_v;
+      total.f_dot_f += s.f_dot_f;
+      total.v_max2 = std::max(total.v_max2, s.v_max2);
+      total.f_max2 = std::max(total.f_max2, s.f_max2);
+      total.max_overlap = std::max(total.max_overlap, s.max_overlap);
+      total.energy += s.energy;
+    }
+    return total;
+  }
+
+  // x -= back v; v <- mix_v v + mix_f f; v += dt f; x += dt v (semi-implicit Euler). Returns the
+  // largest squared displacement since the last list build [m^2].
+  double update_pass(double mix_v, double mix_f, double back, double dt) {
+    const std::size_t n = ball_.size();
+#pragma omp parallel for schedule(dynamic, 1) if (blocks_ > 1)
+    for (std::size_t b = 0; b < blocks_; ++b) {
+      double moved2 = 0.0;
+      const std::size_t end = std::min(n, (b + 1) * kBlock);
+      for (std::size_t i = b * kBlock; i < end; ++i) {
+        Eigen::Vector3d& vi = v_[i];
+        const Eigen::Vector3d& fi = f_[i];
+        Ball& xi = ball_[i];
+        const Eigen::Vector3d v_new = mix_v * vi + mix_f * fi + dt * fi;
+        xi.x += dt * v_new[0] - back * vi[0];
+        xi.y += dt * v_new[1] - back * vi[1];
+        xi.z += dt * v_new[2] - back * vi[2];
+        vi = v_new;
+        const Ball& r = x_ref_[i];
+        const double dx = xi.x - r.x, dy = xi.y - r.y, dz = xi.z - r.z;
+        moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
+      }
+      stats_[b].max_displacement2 = moved2;
+    }
+    double moved2 = 0.0;
+    for (const BlockStats& s : stats_) moved2 = std::max(moved2, s.max_displacement2);
+    return moved2;
+  }
+
+  double edge_;
+  Cell cell_;
+  double mean_radius_;
+  double skin_ = 0.0;        // Verlet skin [m]
+  std::vector<Ball> ball_;   // centres and relaxed radii [m]
+  std::vector<Ball> x_ref_;  // centres at the last list build [m]
+  std::vector<Eigen::Vector3d> v_, f_;
+  std::size_t blocks_ = 0;
+  std::vector<BlockStats> stats_;
+  // Verlet list: entries_[start_[i] .. start_[i+1]) are the neighbours of sphere i.
+  std::vector<std::size_t> start_;
+  std::vector<Entry> entries_;
+  std::vector<Ball> offsets_;  // image shifts h n [m], indexed by Entry::code
+  // Binned search scratch, kept between rebuilds to avoid reallocation.
+  std::vector<std::array<int, 3>> bin_of_;
+  std::vector<std::uint32_t> bin_start_, members_;
+  std::vector<Ball> binned_;  // ball_ in bin order
+  std::vector<std::vector<Entry>> block_entries_;
+  std::vector<std::size_t> block_count_;
+  long iterations_ = 0, rebuilds_ = 0;
+  double max_overlap_ = 0.0;
+  std::string failure_;
+};
+
+}  // namespace
+
+Packing generate_packing(const PackingSpec& spec, const ProgressFn& progress) {
+  validate(spec);
+  const std::size_t n = spec.particles;
+  const double r_min = 2.0 * spec.mean_radius / (1.0 + spec.radius_ratio);
+  const double r_max = spec.radius_ratio * r_min;
+
+  std::vector<double> radius(n);
+  double solid = 0.0;  // [m^3]
+  for (std::size_t k = 0; k < n; ++k) {
+    const double q = (static_cast<double>(k) + 0.5) / static_cast<double>(n);
+    radius[k] = r_min + q * (r_max - r_min);
+    solid += 4.0 / 3.0 * kPi * radius[k] * radius[k] * radius[k];
+  }
+  const double edge = std::cbrt(solid / spec.packing_fraction);  // [m]
+
+  // Relax radii inflated by the tolerance t until they overlap by less than 2 t: the true spheres
+  // then do not overlap at all (up to rounding), well inside the stated bound t. Stopping at 2 t
+  // rather than at t saves about a tenth of the iterations.
+  const double tolerance = kPackingOverlapTolerance * spec.mean_radius;  // [m]
+  const double bin_width = 2.0 * spec.mean_radius;
+  // A small system may jam below the fraction at which a large one stays loose (its jamming point
+  // scatters like N^-1/2; 20 spheres at 0.62 do): then it starts again from fresh random centres,
+  // drawn further along the same random stream. From 1000 spheres on the scatter is a few 1e-3 and
+  // a jam means the fraction is above the jamming point, where retrying is futile.
+  const int attempts = n < 1000 ? 10 : 1;
+  std::mt19937_64 rng(spec.seed);
+  std::vector<Eigen::Vector3d> x(n);
+  for (int attempt = 1;; ++attempt) {
+    for (auto& p : x) {
+      for (int d = 0; d < 3; ++d) p[d] = wrap_coordinate(edge * uniform01(rng), edge);
+    }
+    sort_spatially(edge, bin_width, x, radius);
+    std::vector<double> inflated(radius);
+    for (double& r : inflated) r += tolerance;
+    OverlapRelaxer relaxer(edge, x, inflated, spec.mean_radius);
+    if (relaxer.run(2 * tolerance, progress)) {
+      x = relaxer.positions();
+      if (progress) {
+        std::ostringstream line;
+        line << n << " spheres relaxed in " << relaxer.iterations() << " iterations and "
+             << relaxer.rebuilds() << " list rebuilds, largest overlap "
+             << (relaxer.max_overlap() - 2 * tolerance) / spec.mean_radius << " mean radii";
+        progress(line.str());
+      }
+      break;
+    }
+    if (attempt >= attempts) {
+      std::ostringstream msg;
+      msg << "generate_packing: the overlap relaxation " << relaxer.failure()
+          << (attempts > 1 ? " (in each of " + std::to_string(attempts) + " attempts)" : "")
+          << "; packing_fraction " << spec.packing_fraction
+          << " is above the jamming point of a random quench for these " << n
+          << " spheres (about 0.64 for radius_ratio 1.66 and large N): lower it";
+      throw NumericalError(msg.str());
+    }
+    if (progress) progress(relaxer.failure() + "; retrying from new random centres");
+  }
+
+  Packing packing;
+  packing.cell = Cell::cube(edge);
+  packing.spec = spec;
+  packing.x = std::move(x);
+  for (auto& p : packing.x) {
+    for (int d = 0; d < 3; ++d) p[d] = wrap_coordinate(p[d], edge);
+  }
+  packing.radius = std::move(radius);
+  sort_spatially(edge, bin_width, packing.x, packing.radius);
+  return packing;
+}
+
+PackingStats packing_stats(const Packing& packing) {
+  PackingStats stats;
+  if (packing.radius.empty()) return stats;
+  double solid = 0.0;
+  for (double r : packing.radius) solid += 4.0 / 3.0 * kPi * r * r * r;
+  stats.packing_fraction = solid / packing.cell.volume();
+  stats.r_min = *std::min_element(packing.radius.begin(), packing.radius.end());
+  stats.r_max = *std::max_element(packing.radius.begin(), packing.radius.end());
+  const std::vector<NeighbourPair> pairs =
+      find_neighbour_pairs(packing.cell, packing.x, packing.radius, 0.0);
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (const auto& p : pairs) {
+    const double overlap = -p.surface_gap;
+    if (overlap > 0.0) {
+      stats.max_overlap = std::max(stats.max_overlap, overlap);
+      sum += overlap;
+      ++count;
+    }
+  }
+  stats.mean_overlap = count > 0 ? sum / static_cast<double>(count) : 0.0;
+  return stats;
+}
+
+}  // namespace dem

@@ -1,0 +1,196 @@
+// Inclusion sites, phase assignment, interface and pore rules, fragment removal.
+// SPDX-License-Identifier: MIT
+#include "core/rve/builder.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "core/network/topology.hpp"
+#include "core/types.hpp"
+
+namespace dem {
+
+std::string to_string(PoreRule rule) {
+  switch (rule) {
+    case PoreRule::centre:
+      return "centre";
+    case PoreRule::contact:
+      return "contact";
+    case PoreRule::segment:
+      return "segment";
+    case PoreRule::fibre:
+      return "fibre";
+  }
+  return "unknown";
+}
+
+PoreRule pore_rule_from_string(const std::string& name, const std::string& field) {
+  if (name == "centre") return PoreRule::centre;
+  if (name == "contact") return PoreRule::contact;
+  if (name == "segment") return PoreRule::segment;
+  if (name == "fibre") return PoreRule::fibre;
+  throw InputError(field + ": unknown pore rule \"" + name +
+                   "\" (allowed: \"centre\", \"contact\", \"segment\", \"fibre\")");
+}
+
+RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& base_bonds,
+                             const Inclusions& inclusions, const InclusionSpec& spec,
+                             const std::vector<BondMaterial>& materials, const RveRules& rules) {
+  const bool pores = spec.kind == InclusionKind::pore;
+  if (materials.empty() || (!pores && materials.size() < 2)) {
+    throw InputError(pores ? "a porous RVE needs the matrix material"
+                           : "a two-phase RVE needs a matrix and an inclusion material");
+  }
+  const std::size_t n = packing.x.size();
+  RveNetwork rve;
+  rve.inclusions = inclusions;
+  rve.spec = spec;
+  rve.base_bonds = base_bonds.size();
+  rve.phase.assign(n, 0);
+  rve.removed.assign(n, 0);
+  for (std::size_t p = 0; p < n; ++p) {
+    if (inside_inclusion(packing.cell, inclusions, packing.x[p])) rve.phase[p] = 1;
+  }
+  std::vector<char> had_bond(n, 0);
+  for (const Bond& b : base_bonds) had_bond[b.i] = had_bond[b.j] = 1;
+  if (!pores && rules.interface == InterfaceRule::majority) {
+    for (std::size_t p = 0; p < n; ++p) {
+      const double inside =
+          sphere_fraction_inside(packing.cell, inclusions, packing.x[p], packing.radius[p]);
+      rve.phase[p] = inside > 0.5 ? 1 : 0;
+    }
+  }
+
+  const BondMaterial& matrix = materials[0];
+  std::vector<Bond> bonds;
+  bonds.reserve(base_bonds.size());
+  for (const Bond& base : base_bonds) {
+    const double ri = packing.radius[base.i], rj = packing.radius[base.j];
+    const Eigen::Vector3d& xi = packing.x[base.i];
+    const Eigen::Vector3d l = packing.cell.branch(xi, packing.x[base.j], base.image);
+    const int pi = rve.phase[base.i], pj = rve.phase[base.j];
+    Bond b;
+    if (pores) {
+      // Kept fractions: `area` scales k_n A and k_s A, `inertia` k_n I and k_s J.
+      double area = 1.0, inertia = 1.0;
+      switch (rules.pore) {
+        case PoreRule::centre:
+          area = (pi == 0 && pj == 0) ? 1.0 : 0.0;
+          inertia = area;
+          break;
+        case PoreRule::contact: {
+          const double length = l.norm();
+          const double gap = length - ri - rj;
+          const Eigen::Vector3d contact = xi + (ri + 0.5 * gap) / length * l;
+          area = inside_inclusion(packing.cell, inclusions, contact) ? 0.0 : 1.0;
+          inertia = area;
+          break;
+        }
+        case PoreRule::segment:
+          area = 1.0 - segment_fraction_inside(packing.cell, inclusions, xi, l);
+          inertia = area;
+          break;
+        case PoreRule::fibre: {
+          const double r_b = matrix.radius_factor * std::min(ri, rj);
+          const std::vector<double> s =
+              fibre_fractions_inside(packing.cell, inclusions, xi, l, r_b);
+          const std::vector<DiskPoint>& q = bond_disk_quadrature();
+          if (std::all_of(s.begin(), s.end(), [](double v) { return v == 0.0; })) break;
+          area = inertia = 0.0;
+          for (std::size_t k = 0; k < q.size(); ++k) {
+            const double kept = 1.0 - s[k];
+            area += q[k].w * kept;
+            // sum w rho^2 = 1/2 for the whole disk
+            inertia += 2.0 * q[k].w * kept * (q[k].u * q[k].u + q[k].v * q[k].v);
+          }
+          break;
+        }
+      }
+      if (area < 1e-9) continue;
+      b = flat_joint_bond(ri, matrix, rj, matrix);
+      if (area < 1.0 || inertia < 1.0) {
+        b.normal *= area;
+        b.shear *= area;
+        b.bending *= inertia;
+        b.twisting *= inertia;
+      }
+    } else {
+      const BondMaterial& inclusion = materials[1];
+      if (pi == pj && rules.interface != InterfaceRule::split) {
+        const BondMaterial& m = materials[pi];
+        b = flat_joint_bond(ri, m, rj, m);
+      } else {
+        switch (rules.interface) {
+          case InterfaceRule::matrix:
+            b = flat_joint_bond(ri, matrix, rj, matrix);
+            break;
+          case InterfaceRule::majority:
+          case InterfaceRule::series:
+            b = flat_joint_bond(ri, materials[pi], rj, materials[pj]);
+            break;
+          case InterfaceRule::split: {
+            const double s = segment_fraction_inside(packing.cell, inclusions, xi, l);
+            const double length = ri + rj;
+            const double k_n = 1.0 / (length * ((1.0 - s) / matrix.E_star + s / inclusion.E_star));
+            const double k_s = 1.0 / (length * ((1.0 - s) * matrix.K_star / matrix.E_star +
+                                                s * inclusion.K_star / inclusion.E_star));
+            const double lambda = std::min(matrix.radius_factor, inclusion.radius_factor);
+            b = bond_from_moduli(k_n, k_s, lambda * std::min(ri, rj));
+            break;
+          }
+        }
+      }
+    }
+    b.i = base.i;
+    b.j = base.j;
+    b.image = base.image;
+    bonds.push_back(b);
+  }
+
+  if (pores) {
+    // Clusters cut loose by the pores go, counted; base rattlers are left alone.
+    const NetworkTopology topo = analyse_topology(n, bonds);
+    if (topo.spanning_components == 0) {
+      std::ostringstream msg;
+      msg << "pores of fraction " << spec.fraction
+          << " leave no bonded network spanning the cell (the pores percolate)";
+      throw InputError(msg.str());
+    }
+    std::vector<char> bonded(n, 0);
+    for (const Bond& b : bonds) bonded[b.i] = bonded[b.j] = 1;
+    std::size_t isolated_outside = 0;
+    for (std::size_t p = 0; p < n; ++p) {
+      if (!had_bond[p] || topo.component[p] >= 0) continue;
+      rve.removed[p] = 1;
+      const double r = packing.radius[p];
+      rve.removed_sphere_volume += 4.0 / 3.0 * kPi * r * r * r;
+      if (rve.phase[p] == 1 && !bonded[p]) {
+        ++rve.pore_spheres;
+      } else {
+        ++rve.fragment_spheres;
+        if (!bonded[p]) ++isolated_outside;
+      }
+    }
+    // Floating clusters with bonds, plus matrix spheres left with no bond at all.
+    rve.fragment_clusters = topo.floating_clusters + isolated_outside;
+    bonds.erase(std::remove_if(bonds.begin(), bonds.end(),
+                               [&](const Bond& b) { return rve.removed[b.i] != 0; }),
+                bonds.end());
+  }
+  rve.removed_bonds = base_bonds.size() - bonds.size();
+  rve.bond_class.reserve(bonds.size());
+  for (const Bond& b : bonds) {
+    const int pi = rve.phase[b.i], pj = rve.phase[b.j];
+    rve.bond_class.push_back(
+        pi != pj ? BondClass::interface : (pi == 0 ? BondClass::matrix : BondClass::inclusion));
+  }
+  rve.bonds = std::move(bonds);
+  return rve;
+}
+
+}  // namespace dem

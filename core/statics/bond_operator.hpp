@@ -1,0 +1,110 @@
+// Matrix-free stiffness operator of a linear elastic bond network in a periodic cell.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/network/bond_network.hpp"
+#include "core/cell.hpp"
+#include "core/network/topology.hpp"
+#include "core/statics/operator_layout.hpp"
+#include "core/types.hpp"
+
+namespace dem {
+
+
+
+/// Linearised bond network about its unstressed reference state. Each loaded sphere has six
+/// degrees of freedom: fluctuation displacement w [m] and rotation theta [rad]; the displacement
+/// of a sphere is u = G x + w for a macro displacement gradient G, and image n of sphere j moves by
+/// G (x_j + h n) + w_j. A bond's contact point sits mid-gap: lever arms a_i = r_i + g/2 and
+/// a_j = r_j + g/2 along the unit normal n (g the surface gap), so
+///   du = G l + w_j - w_i + n x (a_i theta_i + a_j theta_j),   dtheta = theta_j - theta_i,
+/// and rigid motion (G skew, theta = axial vector of G) moves no bond.
+///
+/// Vectors hold R right-hand sides side by side: entry (s, d, r) at [(6 s + d) R + r], with
+/// s the loaded-sphere index, d = 0..2 for w and 3..5 for theta. Loaded spheres are numbered in the
+/// operator's sweep order (spatial tiles), not by original index: map them with sphere_of().
+/// Products are formed per sphere (each sphere gathers its own bonds), so they are race-free and
+/// bitwise identical for any thread count.
+class BondOperator {
+ public:
+  BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+               const std::vector<double>& radius, const std::vector<Bond>& bonds,
+               const NetworkTopology& topology);
+
+  std::size_t sphere_count() const { return sphere_of_dof_.size(); }  ///< loaded spheres
+  /// Bonds between loaded spheres.
+  std::size_t bond_count() const { return bond_half_.size() + self_bonds_.size(); }
+  /// Colour phases of a Gauss-Seidel sweep: 8 with a tile grid, 1 for cells too small to tile.
+  std::size_t colour_count() const {
+    std::size_t phases = 0;
+    for (int c = 0; c < 8; ++c) phases += layout_.colour_first[c + 1] > layout_.colour_first[c];
+    return phases;
+  }
+  double volume() const { return volume_; }  ///< cell volume [m^3]
+  /// Original sphere index of loaded sphere s.
+  std::uint32_t sphere_of(std::size_t s) const { return sphere_of_dof_[s]; }
+  /// Spanning component of loaded sphere s.
+  int component_of(std::size_t s) const { return component_[s]; }
+  int component_count() const { return component_count_; }
+
+  /// out = K in (the gradient of the bond energy), for R right-hand sides.
+  template <int R>
+  void apply(const double* in, double* out) const;
+
+  /// out = gradient of the bond energy at zero fluctuation under the macro displacement gradients
+  /// G_r, r < R: the right-hand sides of K q = -out.
+  template <int R>
+  void apply_macro(const Eigen::Matrix3d* G, double* out) const;
+
+  /// (1/V) sum over bonds of (G_a l) . D (G_b l): the affine (no relaxation) stiffness [Pa].
+  Matrix6d affine_stiffness() const;
+
+  /// The 6x6 diagonal block of K for each loaded sphere.
+  std::vector<Matrix6d> diagonal_blocks() const;
+
+  /// Bond forces for a state: per bond, the force on sphere i by the bond (f, pointing to j when
+  /// stretched) [N] and the moment on i about the contact point (m) [N m]. `w`/`theta` are indexed
+  /// by loaded sphere; this path is for checks and output, not the solver's hot loop.
+  void bond_forces(const Eigen::Matrix3d& G, const std::vector<Eigen::Vector3d>& w,
+                   const std::vector<Eigen::Vector3d>& theta, std::vector<Eigen::Vector3d>& f,
+                   std::vector<Eigen::Vector3d>& m) const;
+
+  /// Love-Weber stress, tension positive: sigma = (1/V) sum_b f_b (x) l_b [Pa], where f_b is the
+  /// force the bond exerts on sphere i and l_b the branch vector from i to j's image (paper Eq. 1
+  /// with F the force on j, -f_b). Not symmetrised: at equilibrium it is symmetric.
+  Eigen::Matrix3d love_weber_stress(const std::vector<Eigen::Vector3d>& f) const;
+
+  /// Branch vector l of bond b in operator order [m]. Operator order: by lower-numbered loaded
+  /// sphere and then far end, bonds to a sphere's own image last.
+  Eigen::Vector3d branch(std::size_t b) const { return bond(b).l; }
+
+  /// Internal arrangement for the solver kernels.
+  const detail::OperatorLayout& layout() const { return layout_; }
+
+ private:
+  struct BondData {
+    std::uint32_t i = 0, j = 0;                                       // loaded-sphere indices
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();                      // unit normal from i to j
+    Eigen::Vector3d l = Eigen::Vector3d::Zero();                      // branch vector [m]
+    double lever_i = 0.0, lever_j = 0.0;                              // [m]
+    double normal = 0.0, shear = 0.0, bending = 0.0, twisting = 0.0;  // [N/m], [N/m], [N m]
+  };
+  BondData bond(std::size_t b) const;  // bond b rebuilt from its half-bond
+  // Calls fn(d) for the bonds between spheres [begin, end) and a later sphere, in operator order.
+  template <typename Fn>
+  void for_each_pair_bond(std::size_t begin, std::size_t end, Fn fn) const;
+
+  Buffer<std::uint32_t> bond_half_;   // bond b < bond_half_.size(): half-bond of its lower end
+  std::vector<BondData> self_bonds_;  // bonds from a sphere to its own image (tiny cells only)
+  detail::OperatorLayout layout_;
+  std::vector<std::uint32_t> sphere_of_dof_;
+  std::vector<int> component_;
+  int component_count_ = 0;
+  double volume_ = 0.0;
+};
+
+}  // namespace dem

@@ -1,0 +1,619 @@
+// Lockstep preconditioned conjugate gradients over the load cases of a periodic bond network.
+// SPDX-License-Identifier: MIT
+#include "core/statics/static_solver.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/statics/block_inverse.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/statics/solver_buffer.hpp"
+#include "core/statics/solver_kernels.hpp"
+#include "core/elasticity/voigt.hpp"
+
+namespace dem {
+namespace {
+
+using RowBlock = Eigen::Matrix<double, 6, 6, Eigen::RowMajor>;
+
+Matrix6d unpack(const double* packed) {
+  Matrix6d M;
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) M(r, c) = packed[detail::packed_index(r, c)];
+  return M;
+}
+
+
+// Inverse of a symmetric positive definite 6x6 block (packed, detail::packed_index) by Cholesky
+// factorisation, scaled by `scale`, written packed. Returns false if a pivot is not positive
+// relative to its diagonal entry (the rotational and translational entries differ by the squared
+// radius, so no common threshold).
+bool invert_definite_block(const double* packed, double scale, double* out) {
+  double L[6][6] = {}, W[6][6] = {}, inv_diag[6];
+#pragma GCC unroll 6
+  for (int j = 0; j < 6; ++j) {
+    const double diagonal = packed[detail::packed_index(j, j)];
+    double d = diagonal;
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    if (!(d > 1e-12 * diagonal)) return false;
+    L[j][j] = std::sqrt(d);
+    inv_diag[j] = 1.0 / L[j][j];
+#pragma GCC unroll 6
+    for (int i = j + 1; i < 6; ++i) {
+      double v = packed[detail::packed_index(i, j)];
+      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+      L[i][j] = v * inv_diag[j];
+    }
+  }
+  // W = L^-1 (lower triangular), then M^-1 = W^T W.
+#pragma GCC unroll 6
+  for (int i = 0; i < 6; ++i) {
+    W[i][i] = inv_diag[i];
+#pragma GCC unroll 6
+    for (int j = 0; j < i; ++j) {
+      double v = 0.0;
+      for (int k = j; k < i; ++k) v += L[i][k] * W[k][j];
+      W[i][j] = -v * inv_diag[i];
+    }
+  }
+  for (int k = 21; k < detail::kBlockStride; ++k) out[k] = 0.0;
+  for (int i = 0; i < 6; ++i)
+    for (int j = i; j < 6; ++j) {
+      double v = 0.0;
+      for (int k = j; k < 6; ++k) v += W[k][i] * W[k][j];
+      out[detail::packed_index(i, j)] = scale * v;
+    }
+  return true;
+}
+
+// Per-case dot products a_r . b_r of two R-wide vectors, in a fixed summation order.
+template <int R>
+std::array<double, R> dots(const double* a, const double* b, std::size_t spheres) {
+  const std::vector<double> s = deterministic_sum(spheres, R, [&](std::size_t p, double* acc) {
+    const double* x = a + p * 6 * R;
+    const double* y = b + p * 6 * R;
+    for (int d = 0; d < 6; ++d)
+      for (int r = 0; r < R; ++r) acc[r] += x[d * R + r] * y[d * R + r];
+  });
+  std::array<double, R> out;
+  std::copy(s.begin(), s.end(), out.begin());
+  return out;
+}
+
+// Per-tile partial sums added in tile order: the same rounding for any thread count.
+template <int R>
+std::array<double, R> sum_partials(const Buffer<double>& partial, std::size_t tiles) {
+  std::array<double, R> total{};
+  for (std::size_t t = 0; t < tiles; ++t)
+    for (int r = 0; r < R; ++r) total[r] += partial[t * R + r];
+  return total;
+}
+
+// Per-case remaining-error estimate from the history of energy decreases of CG: the last decrease
+// times rho/(1 - rho), a geometric tail with ratio rho. The ratio of successive decreases grows
+// during the first iterations (from ~0.05 to ~0.5-0.8 on random packings), so rho is the larger
+// of the last two ratios plus their recent rise: without that rise the estimate stopped 1-2
+// iterations early at loose tolerances (true error 2-4x the tolerance at 1e-4), while at 1e-5 and
+// below it stops at the same iteration (measured on 5k-68k packings, K* = 1-12, gap 0.2-0.4).
+struct ErrorEstimate {
+  std::vector<double> decreases;
+  double remaining() const {
+    const std::size_t n = decreases.size();
+    if (n < 3) return INFINITY;
+    auto ratio = [&](std::size_t k) {
+      return decreases[k - 1] > 0.0 ? decreases[k] / decreases[k - 1] : 0.99;
+    };
+    const double last = ratio(n - 1), before = ratio(n - 2);
+    const double rho = std::min(std::max(last, before) + std::max(0.0, last - before), 0.99);
+    return decreases.back() * rho / (1.0 - rho);
+  }
+};
+
+// Iterations the error estimate must stay below the tolerance before CG stops, from the stiffness
+// contrast c = max / median over spheres of the trace of the translational diagonal block. Stiff
+// clusters in a soft network (inclusions 1e2-1e6 times stiffer) make CG converge in bursts: the
+// energy decreases fall geometrically for several iterations, then rise by orders of magnitude
+// when CG resolves the near-rigid motions of a cluster. Inside such a trough the geometric tail
+// reads converged while the true error is 1e2-1e3 times the tolerance (measured on 1500-sphere FCC
+// RVEs at 30 %: troughs stay below the tolerance for up to ~2 log10(c) iterations). Requiring the
+// estimate to hold that long waits out the trough; below c = 10 (one-phase packings, the paper's
+// glass/alumina) a single iteration suffices, as before.
+int persistence_for_contrast(double contrast) {
+  if (!(contrast > 10.0)) return 1;
+  return 2 + static_cast<int>(std::ceil(2.0 * std::log10(std::min(contrast, 1e12))));
+}
+
+// Convergence bookkeeping shared by the preconditioned CG variants. Each CG step lowers the
+// energy by alpha gamma / 2, i.e. the diagonal C_rr by alpha gamma / V.
+template <int R>
+struct Monitor {
+  std::array<double, R> start{};  // diagonal of C at the initial guess [Pa]
+  std::array<ErrorEstimate, R> estimate;
+  std::array<bool, R> done{};
+  double worst = INFINITY;
+  int persistence = 1;  // iterations the estimate must stay below the tolerance
+  int below = 0;        // consecutive iterations it has so far
+
+  bool met() const { return below >= persistence; }
+
+  // Errors are relative to the largest diagonal entry of the current C estimate.
+  bool converged(const std::array<double, R>& gamma, double tolerance) {
+    double scale = 0.0;
+    for (int r = 0; r < R; ++r) {
+      double relaxed = start[r];
+      for (double decrease : estimate[r].decreases) relaxed -= decrease;
+      scale = std::max(scale, relaxed);
+    }
+    worst = 0.0;
+    for (int r = 0; r < R; ++r) {
+      // A load that vanishes (a lattice whose symmetry admits no relaxation) needs no iteration.
+      if (!(gamma[r] > 1e-300)) done[r] = true;
+      if (!done[r]) worst = std::max(worst, estimate[r].remaining() / scale);
+    }
+    below = worst <= tolerance ? below + 1 : 0;
+    // A problem that needs no iteration at all (every load vanishes) is converged at once.
+    if (worst == 0.0) below = persistence;
+    return met();
+  }
+
+  // Step lengths for the active cases (0 for the others), recording the energy decreases.
+  std::array<double, R> step(const std::array<double, R>& gamma,
+                             const std::array<double, R>& curvature, double volume) {
+    std::array<double, R> alpha{};
+    for (int r = 0; r < R; ++r) {
+      if (done[r] || !(curvature[r] > 0.0)) continue;
+      alpha[r] = gamma[r] / curvature[r];
+      estimate[r].decreases.push_back(alpha[r] * gamma[r] / volume);
+    }
+    return alpha;
+  }
+
+  std::array<double, R> direction_weights(const std::array<double, R>& gamma_new,
+                                          const std::array<double, R>& gamma) const {
+    std::array<double, R> beta{};
+    for (int r = 0; r < R; ++r)
+      beta[r] = (!done[r] && gamma[r] > 0.0) ? gamma_new[r] / gamma[r] : 0.0;
+    return beta;
+  }
+};
+
+struct IterationResult {
+  int iterations = 0;
+  bool converged = false;
+  double estimated_error = 0.0;
+};
+
+// Block-Jacobi PCG on K q = b (b = -load), q holding the initial guess on entry and kq = K q then.
+template <int R>
+IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& options,
+                             const Buffer<double>& load, Buffer<double>& q,
+                             const Buffer<double>& kq, bool has_guess, Monitor<R>& monitor) {
+  const std::size_t spheres = op.sphere_count();
+  const std::size_t entries = spheres * 6 * R;
+  const double volume = op.volume();
+  const detail::OperatorLayout& layout = op.layout();
+  Buffer<double> res(entries), z(entries), p(entries), s(entries), inverse(36 * spheres);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < spheres; ++b) {
+    Eigen::Map<RowBlock> target(&inverse[36 * b]);
+    target = invert_semidefinite(unpack(&layout.block[detail::kBlockStride * b]));
+  }
+  if (has_guess) {  // kq holds K q0
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < entries; ++k) res[k] = -load[k] - kq[k];
+  } else {
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < entries; ++k) res[k] = -load[k];
+  }
+  auto precondition_block = [&](std::size_t b) {
+    Eigen::Map<const Eigen::Matrix<double, 6, R, Eigen::RowMajor>> rb(&res[b * 6 * R]);
+    Eigen::Map<Eigen::Matrix<double, 6, R, Eigen::RowMajor>> zb(&z[b * 6 * R]);
+    zb.noalias() = Eigen::Map<const RowBlock>(&inverse[36 * b]) * rb;
+  };
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < spheres; ++b) precondition_block(b);
+  std::copy(z.begin(), z.end(), p.begin());
+  std::array<double, R> rz = dots<R>(res.data(), z.data(), spheres);
+
+  IterationResult out;
+  int it = 0;
+  for (; it < options.max_iterations; ++it) {
+    if (monitor.converged(rz, options.tolerance)) break;
+    op.apply<R>(p.data(), s.data());
+    const std::array<double, R> alpha =
+        monitor.step(rz, dots<R>(p.data(), s.data(), spheres), volume);
+    // One fused pass: update q and the residual, precondition, and form r.z per case.
+    const std::vector<double> rz_sum =
+        deterministic_sum(spheres, R, [&](std::size_t b, double* acc) {
+          const std::size_t row = b * 6 * R;
+          for (int d = 0; d < 6; ++d)
+            for (int r = 0; r < R; ++r) {
+              q[row + d * R + r] += alpha[r] * p[row + d * R + r];
+              res[row + d * R + r] -= alpha[r] * s[row + d * R + r];
+            }
+          precondition_block(b);
+          for (int d = 0; d < 6; ++d)
+            for (int r = 0; r < R; ++r) acc[r] += res[row + d * R + r] * z[row + d * R + r];
+        });
+    std::array<double, R> rz_new;
+    std::copy(rz_sum.begin(), rz_sum.end(), rz_new.begin());
+    const std::array<double, R> beta = monitor.direction_weights(rz_new, rz);
+    rz = rz_new;
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < spheres * 6; ++b)
+      for (int r = 0; r < R; ++r) p[b * R + r] = z[b * R + r] + beta[r] * p[b * R + r];
+  }
+  out.iterations = it;
+  out.converged = monitor.met();
+  out.estimated_error = monitor.worst;
+  return out;
+}
+
+// SSOR-preconditioned CG with Eisenstat's trick. With D the block diagonal of K, L its strictly
+// lower block triangle in sweep order, Dw = D / omega, Lw = Dw + L and U = Dw + L^T = Lw^T,
+// CG runs on  Ah xh = bh,  Ah = Lw^-1 K U^-1 (symmetric: U^-T = Lw^-1),  bh = Lw^-1 b,
+// q = U^-1 xh, with the block preconditioner D: this is PCG on K with the SSOR preconditioner
+// M = Lw Dw^-1 U omega/(2 - omega) up to a constant, and has the same energy. Since
+// K = Lw + U - c D with c = (2 - omega)/omega,
+//   Ah v = t + Lw^-1 (v - c D t),  t = U^-1 v,
+// one backward and one forward Gauss-Seidel sweep: each bond is visited twice, as in a product.
+// The sweeps run colour by colour over the tiles (OperatorLayout); the CG update of xh and rh
+// and the direction update p = D r + beta p are folded into the backward sweep.
+// `q` holds the initial guess on entry and the solution on exit; `s` holds K q on entry if there
+// is a guess, and is scratch. `load` is
+// released once the residual is formed (the caller forms it again): fresh memory is expensive
+// (first touch of a page costs more than a pass over it on virtual machines).
+template <int R>
+IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
+                     Buffer<double>& load, Buffer<double>& q, Buffer<double>& s, bool has_guess,
+                     Monitor<R>& monitor, const Buffer<double>& inverse) {
+  const std::size_t spheres = op.sphere_count();
+  const std::size_t entries = spheres * 6 * R;
+  const double volume = op.volume();
+  const double omega = options.relaxation, c = (2.0 - omega) / omega;
+  const detail::OperatorLayout& layout = op.layout();
+  const detail::SweepKernels<R>& kernel = detail::sweep_kernels<R>();
+  const std::size_t tiles = layout.tile_count();
+  const std::uint32_t* tile_first = layout.tile_first.data();
+  const std::array<std::uint32_t, 9> colour_first = layout.colour_first;
+
+  // rh = Lw^-1 (b - K q0), xh = U q0 (xh = 0 without a guess); s holds K q0 (the caller's).
+  if (has_guess) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < entries; ++k) s[k] = -load[k] - s[k];
+  } else {
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < entries; ++k) s[k] = -load[k];
+  }
+  Buffer<double>().swap(load);
+  Buffer<double> rh(entries), xh(entries), ph(entries);
+  Buffer<double>& t = q;  // q is free once rh and xh are formed
+#pragma omp parallel
+  {
+    detail::ForwardArgs args;
+    args.inverse = inverse.data();
+    args.c = c;
+    args.v = s.data();
+    args.y = rh.data();
+    for (int colour = 0; colour < 8; ++colour) {
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile)
+        kernel.forward(layout, tile_first[tile], tile_first[tile + 1], args);
+    }
+#pragma omp for schedule(static)
+    for (std::size_t tile = 0; tile < tiles; ++tile) {
+      if (has_guess) {
+        kernel.apply(layout, tile_first[tile], tile_first[tile + 1], 1.0 / omega, true, q.data(),
+                     xh.data());
+      } else {
+        std::fill(xh.begin() + std::size_t{tile_first[tile]} * 6 * R,
+                  xh.begin() + std::size_t{tile_first[tile + 1]} * 6 * R, 0.0);
+      }
+    }
+  }
+  // gamma = rh . D rh (the preconditioned residual is D rh).
+  std::array<double, R> gamma{};
+  {
+    const std::vector<double> sum = deterministic_sum(spheres, R, [&](std::size_t b, double* acc) {
+      Eigen::Map<const Eigen::Matrix<double, 6, R, Eigen::RowMajor>> rb(&rh[b * 6 * R]);
+      const Eigen::Matrix<double, 6, R, Eigen::RowMajor> zb =
+          unpack(&layout.block[detail::kBlockStride * b]) * rb;
+      for (int r = 0; r < R; ++r) acc[r] += rb.col(r).dot(zb.col(r));
+    });
+    std::copy(sum.begin(), sum.end(), gamma.begin());
+  }
+
+  // Iteration k: the backward sweep first completes step k-1 (xh += alpha ph, rh -= alpha s, both
+  // per sphere) and forms the exact gamma_k = rh . D rh per tile; beta_k must be known before that
+  // sweep, so it comes from gamma_k = gamma_{k-1} - 2 alpha (s . D rh) + alpha^2 (s . D s), whose
+  // two sums the forward sweep of step k-1 forms. This saves a pass over six arrays per iteration.
+  Buffer<double> gamma_partial(tiles * R), forward_partial(tiles * 3 * R);
+  std::array<double, R> beta{};  // 0: the first direction is D rh
+  std::array<double, R> alpha{};
+  bool pending = false;  // step `alpha` not yet applied to xh and rh
+  bool stop = false;
+  int it = 0;
+#pragma omp parallel
+  for (;;) {
+#pragma omp single
+    stop = it >= options.max_iterations || monitor.converged(gamma, options.tolerance);
+    if (stop) break;
+    // [xh += alpha ph, rh -= alpha s], ph = D rh + beta ph, t = U^-1 ph.
+    detail::BackwardArgs back;
+    back.inverse = inverse.data();
+    if (pending) {
+      back.alpha = alpha.data();
+      back.p = s.data();
+      back.x = xh.data();
+    }
+    back.r = rh.data();
+    back.beta = beta.data();
+    back.v = ph.data();
+    back.t = t.data();
+    for (int colour = 7; colour >= 0; --colour) {
+      if (colour == 0) {
+        // Static mapping here and in the first forward colour: each thread then only reads the
+        // tiles it just wrote (colour 0 has no earlier neighbours), so no barrier is needed.
+#pragma omp for schedule(static) nowait
+        for (std::size_t tile = colour_first[0]; tile < colour_first[1]; ++tile) {
+          back.dot = &gamma_partial[tile * R];
+          std::fill(back.dot, back.dot + R, 0.0);
+          kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
+        }
+      } else {
+#pragma omp for schedule(dynamic, 1)
+        for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile) {
+          back.dot = &gamma_partial[tile * R];
+          std::fill(back.dot, back.dot + R, 0.0);
+          kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
+        }
+      }
+    }
+    // s = t + Lw^-1 (ph - c D t) = Ah ph; per tile ph . s, rh . D s and s . D s.
+    detail::ForwardArgs fwd;
+    fwd.inverse = inverse.data();
+    fwd.c = c;
+    fwd.v = ph.data();
+    fwd.t = t.data();
+    fwd.y = t.data();
+    fwd.s = s.data();
+    fwd.r = rh.data();
+    for (int colour = 0; colour < 8; ++colour) {
+      if (colour == 0) {
+#pragma omp for schedule(static)
+        for (std::size_t tile = colour_first[0]; tile < colour_first[1]; ++tile) {
+          fwd.dot = &forward_partial[tile * 3 * R];
+          std::fill(fwd.dot, fwd.dot + 3 * R, 0.0);
+          kernel.forward(layout, tile_first[tile], tile_first[tile + 1], fwd);
+        }
+      } else {
+#pragma omp for schedule(dynamic, 1)
+        for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile) {
+          fwd.dot = &forward_partial[tile * 3 * R];
+          std::fill(fwd.dot, fwd.dot + 3 * R, 0.0);
+          kernel.forward(layout, tile_first[tile], tile_first[tile + 1], fwd);
+        }
+      }
+    }
+#pragma omp single
+    {
+      if (pending) gamma = sum_partials<R>(gamma_partial, tiles);
+      std::array<double, 3 * R> sums{};
+      for (std::size_t tile = 0; tile < tiles; ++tile)
+        for (int k = 0; k < 3 * R; ++k) sums[k] += forward_partial[tile * 3 * R + k];
+      std::array<double, R> curvature, gamma_next;
+      for (int r = 0; r < R; ++r) curvature[r] = sums[r];
+      alpha = monitor.step(gamma, curvature, volume);
+      for (int r = 0; r < R; ++r) {
+        gamma_next[r] =
+            gamma[r] - 2.0 * alpha[r] * sums[R + r] + alpha[r] * alpha[r] * sums[2 * R + r];
+        // Cancellation can only matter at the rounding level; never let it flip the sign.
+        if (!(gamma_next[r] > 0.0)) gamma_next[r] = 0.0;
+      }
+      beta = monitor.direction_weights(gamma_next, gamma);
+      gamma = gamma_next;
+      pending = true;
+      ++it;
+    }
+  }
+
+  // The last step, then q = U^-1 xh.
+#pragma omp parallel
+  {
+    if (pending) {
+#pragma omp for schedule(static)
+      for (std::size_t tile = 0; tile < tiles; ++tile) {
+        double dot[R] = {};
+        kernel.update(layout, tile_first[tile], tile_first[tile + 1], alpha.data(), ph.data(),
+                      s.data(), xh.data(), rh.data(), dot);
+      }
+    }
+    detail::BackwardArgs back;
+    back.inverse = inverse.data();
+    back.v = xh.data();
+    back.t = q.data();
+    for (int colour = 7; colour >= 0; --colour) {
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile)
+        kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
+    }
+  }
+  IterationResult out;
+  out.iterations = it;
+  out.converged = monitor.met();
+  out.estimated_error = monitor.worst;
+  return out;
+}
+
+template <int R>
+StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& options) {
+  const std::size_t spheres = op.sphere_count();
+  const std::size_t entries = spheres * 6 * R;
+  const double volume = op.volume();
+  const detail::OperatorLayout& layout = op.layout();
+
+  Eigen::Matrix3d strains[R];
+  for (int r = 0; r < R; ++r) strains[r] = voigt_unit_strain(r);
+  Buffer<double> load(entries), q(entries), s(entries);
+  op.apply_macro<R>(strains, load.data());
+  const Matrix6d affine = op.affine_stiffness();
+
+  const StaticSolution* guess = options.initial_guess;
+  if (guess) {
+    if (guess->cases != R || guess->w.size() != std::size_t(R) ||
+        guess->theta.size() != std::size_t(R)) {
+      throw std::invalid_argument(
+          "solve_static: the initial guess has a different number of cases");
+    }
+    for (int r = 0; r < R; ++r)
+      if (guess->w[r].size() != spheres || guess->theta[r].size() != spheres) {
+        throw std::invalid_argument(
+            "solve_static: the initial guess has a different number of loaded spheres");
+      }
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < spheres; ++b)
+      for (int r = 0; r < R; ++r)
+        for (int a = 0; a < 3; ++a) {
+          q[(b * 6 + a) * R + r] = guess->w[r][b][a];
+          q[(b * 6 + 3 + a) * R + r] = guess->theta[r][b][a];
+        }
+  } else {
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < entries; ++k) q[k] = 0.0;
+  }
+
+  Monitor<R> monitor;
+  for (int r = 0; r < R; ++r) monitor.start[r] = affine(r, r);
+  {
+    std::vector<double> trace(spheres);
+    for (std::size_t b = 0; b < spheres; ++b) {
+      const Matrix6d block = unpack(&layout.block[detail::kBlockStride * b]);
+      trace[b] = block(0, 0) + block(1, 1) + block(2, 2);
+    }
+    if (!trace.empty()) {
+      const double largest = *std::max_element(trace.begin(), trace.end());
+      std::nth_element(trace.begin(), trace.begin() + trace.size() / 2, trace.end());
+      const double median = trace[trace.size() / 2];
+      monitor.persistence = persistence_for_contrast(median > 0.0 ? largest / median : INFINITY);
+    }
+  }
+  if (guess) {
+    // C_rr at the guess: affine + (2 f.q + q.K q) / V.
+    op.apply<R>(q.data(), s.data());
+    const std::array<double, R> fq = dots<R>(load.data(), q.data(), spheres);
+    const std::array<double, R> qkq = dots<R>(q.data(), s.data(), spheres);
+    for (int r = 0; r < R; ++r) monitor.start[r] += (2.0 * fq[r] + qkq[r]) / volume;
+  }
+
+  // SSOR needs every diagonal block to be definite.
+  bool use_ssor = options.preconditioner != Preconditioner::block_jacobi;
+  Buffer<double> inverse;
+  if (use_ssor) {
+    inverse.resize(detail::kBlockStride * spheres);
+    int singular = 0;
+#pragma omp parallel for schedule(static) reduction(+ : singular)
+    for (std::size_t b = 0; b < spheres; ++b)
+      if (!invert_definite_block(&layout.block[detail::kBlockStride * b], options.relaxation,
+                                 &inverse[detail::kBlockStride * b]))
+        ++singular;
+    if (singular > 0) {
+      if (options.preconditioner == Preconditioner::ssor) {
+        throw std::invalid_argument(
+            "solve_static: SSOR needs definite diagonal blocks; a sphere is bonded only to its "
+            "own images (use Preconditioner::block_jacobi or automatic)");
+      }
+      use_ssor = false;
+    }
+  }
+  const IterationResult run =
+      use_ssor ? ssor<R>(op, options, load, q, s, guess != nullptr, monitor, inverse)
+               : block_jacobi<R>(op, options, load, q, s, guess != nullptr, monitor);
+
+  if (load.empty()) {  // released by the solver
+    load.resize(entries);
+    op.apply_macro<R>(strains, load.data());
+  }
+
+  StaticSolution sol;
+  sol.cases = R;
+  sol.iterations = run.iterations;
+  sol.converged = run.converged;
+  sol.estimated_error = run.estimated_error;
+
+  // C from the energy of the final state; K q is the residual-consistent product.
+  op.apply<R>(q.data(), s.data());
+  using Rows = Eigen::Map<const Eigen::Matrix<double, 6, R, Eigen::RowMajor>>;
+  const std::vector<double> cross =
+      deterministic_sum(spheres, 2 * R * R + 2 * R, [&](std::size_t b, double* acc) {
+        const Rows f(&load[b * 6 * R]), qb(&q[b * 6 * R]), kq(&s[b * 6 * R]);
+        Eigen::Map<Eigen::Matrix<double, R, R>> fq(acc), qkq(acc + R * R);
+        fq.noalias() += f.transpose() * qb;
+        qkq.noalias() += qb.transpose() * kq;
+        Eigen::Map<Eigen::Matrix<double, R, 1>>(acc + 2 * R * R) +=
+            (kq + f).colwise().squaredNorm().transpose();
+        Eigen::Map<Eigen::Matrix<double, R, 1>>(acc + 2 * R * R + R) +=
+            f.colwise().squaredNorm().transpose();
+      });
+  // fq(k, l) = f_k . q_l, qkq(k, l) = q_k . K q_l.
+  const Eigen::Map<const Eigen::Matrix<double, R, R>> fq(&cross[0]), qkq(&cross[R * R]);
+  const Eigen::Matrix<double, R, R> C =
+      affine.topLeftCorner<R, R>() + (fq + fq.transpose() + qkq) / volume;
+  if (!C.allFinite()) throw NumericalError("static solver produced a non-finite stiffness");
+  sol.asymmetry = (C - C.transpose()).cwiseAbs().maxCoeff() / C.cwiseAbs().maxCoeff();
+  sol.C.topLeftCorner<R, R>() = 0.5 * (C + C.transpose());
+  for (int r = 0; r < R; ++r) {
+    const double load_norm2 = cross[2 * R * R + R + r];
+    if (load_norm2 > 0.0) {
+      sol.relative_residual =
+          std::max(sol.relative_residual, std::sqrt(cross[2 * R * R + r] / load_norm2));
+    }
+  }
+
+  // Fields, with each spanning component's mean translation removed.
+  const int components = op.component_count();
+  std::vector<std::array<double, 3 * R>> mean(components);
+  std::vector<double> members(components, 0.0);
+  for (auto& m : mean) m.fill(0.0);
+  for (std::size_t b = 0; b < spheres; ++b) {
+    const int comp = op.component_of(b);
+    members[comp] += 1.0;
+    for (int a = 0; a < 3; ++a)
+      for (int r = 0; r < R; ++r) mean[comp][a * R + r] += q[(b * 6 + a) * R + r];
+  }
+  for (int comp = 0; comp < components; ++comp)
+    for (double& m : mean[comp]) m /= members[comp];
+  sol.w.resize(R);
+  sol.theta.resize(R);
+  for (int r = 0; r < R; ++r) {
+    sol.w[r].resize(spheres);
+    sol.theta[r].resize(spheres);
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < spheres; ++b) {
+    const int comp = op.component_of(b);
+    for (int r = 0; r < R; ++r)
+      for (int a = 0; a < 3; ++a) {
+        sol.w[r][b][a] = q[(b * 6 + a) * R + r] - mean[comp][a * R + r];
+        sol.theta[r][b][a] = q[(b * 6 + 3 + a) * R + r];
+      }
+  }
+  return sol;
+}
+
+}  // namespace
+
+StaticSolution solve_static(const BondOperator& op, const StaticSolverOptions& options) {
+  if (!(options.tolerance > 0.0) || options.max_iterations < 1) {
+    throw std::invalid_argument("solve_static: tolerance must be > 0 and max_iterations >= 1");
+  }
+  if (!(options.relaxation > 0.0 && options.relaxation < 2.0)) {
+    throw std::invalid_argument("solve_static: relaxation must be in (0, 2)");
+  }
+  return options.cases == LoadCases::all ? solve_cases<6>(op, options)
+                                         : solve_cases<3>(op, options);
+}
+
+}  // namespace dem
