@@ -20,6 +20,11 @@ if(TARGET dempc)
   add_subdirectory(apps)  # end-to-end checks of the program's outputs
 endif()
 
-# The folders are the architecture: core may not include the layers above it.
+# The folders are the architecture: each layer and each folder of core includes only what
+# cmake/check_layering.cmake allows it; the second test shows the check refuses each violation.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                                -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+add_test(NAME layering_rules
+         COMMAND ${CMAKE_COMMAND} -DCHECK=${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/layering_rules
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering_rules.cmake)
