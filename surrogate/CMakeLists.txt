@@ -1,7 +1,4 @@
 file(GLOB DEM_SURROGATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT DEM_SURROGATE_SOURCES)
-  return()
-endif()
 add_library(dem_surrogate ${DEM_SURROGATE_SOURCES})
 add_library(dem::surrogate ALIAS dem_surrogate)
 target_include_directories(dem_surrogate PUBLIC ${PROJECT_SOURCE_DIR})

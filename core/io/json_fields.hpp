@@ -1,11 +1,14 @@
 // Checked reading of JSON objects: every key named, typed and range-checked, unknown keys refused.
-// Included only by *_io.cpp files; nlohmann-json stays out of the public headers.
+// The one JSON reader of every loader (core/io, calibrate, apps); nlohmann-json stays out of the
+// engines' headers (cmake/check_layering.cmake).
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+
+#include "core/io/text_file.hpp"
 
 namespace dem {
 
@@ -49,9 +52,6 @@ class JsonFields {
 /// 1e400, which nlohmann reports as out_of_range) becomes an InputError naming `source`.
 nlohmann::json parse_json_text(const std::string& text, const std::string& source);
 
-/// The whole content of a file. @throws InputError naming the path if it cannot be read.
-std::string read_text_file(const std::string& path);
-
 /// Parses a JSON document from a file. @throws InputError naming the path on I/O or syntax errors.
 nlohmann::json read_json_file(const std::string& path);
 
@@ -60,10 +60,5 @@ nlohmann::json read_json_file(const std::string& path);
 /// size ("an array of 3 values"), so a deeply nested input cannot exhaust the stack while an
 /// error is reported.
 std::string shown(const nlohmann::json& value);
-
-/// Writes text to `path` atomically: a temporary file in the same folder, flushed, then renamed
-/// over the target, so a reader sees the old or the new file, never a partial one.
-/// @throws InputError naming the path if the folder is not writable or the disk is full.
-void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace dem
