@@ -11,9 +11,10 @@
 #include "apps/commands.hpp"
 #include "apps/error_study.hpp"
 #include "apps/report.hpp"
-#include "core/statics/homogenization.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/packing/generator.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/timing.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -36,22 +37,12 @@ struct BenchOptions {
   std::string out = "bench.json";
   std::string csv = "bench.csv";
   // Run time against error (bench_error.hpp) and recommendations (error_study.hpp).
-  bool error = false;           ///< run the error bench instead of the timing rows
+  bool error = false;  ///< run the error bench instead of the timing rows
   ErrorBenchOptions error_options;
-  std::string plot;             ///< SVG of the error bench
-  std::string target_error;     ///< e.g. "0.5%": print the cheapest setting reaching it
-  std::string error_bench;      ///< saved error bench to recommend from (without --error)
+  std::string plot;          ///< SVG of the error bench
+  std::string target_error;  ///< e.g. "0.5%": print the cheapest setting reaching it
+  std::string error_bench;   ///< saved error bench to recommend from (without --error)
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
   PackingSpec spec;
@@ -92,9 +83,8 @@ nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
   std::fprintf(stderr,
                "bench: N=%zu pack %.2fs bond %.3fs setup %.3fs solve %.3fs (%d it) total %.2fs "
                "peak %.0f MB  nu=%.5f E/E*=%.5f\n",
-               n, packing, median(bonding), median(setup), median(solve),
-               h.solution.iterations, total, peak_memory_bytes() / 1e6, h.isotropic.nu,
-               h.isotropic.E / 1e11);
+               n, packing, median(bonding), median(setup), median(solve), h.solution.iterations,
+               total, peak_memory_bytes() / 1e6, h.isotropic.nu, h.isotropic.E / 1e11);
   return row;
 }
 
@@ -144,14 +134,14 @@ void write_csv(const nlohmann::json& rows, const std::string& path) {
       "iterations,estimated_error,nu,E_over_Estar,peak_memory_bytes\n";
   char line[512];
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3e,%.6f,%.6f,%.0f\n",
-                  r["particles"].get<std::size_t>(), r["bonds"].get<std::size_t>(),
-                  r["coordination_number"].get<double>(), r["packing_s"].get<double>(),
-                  r["bonding_s"].get<double>(), r["setup_s"].get<double>(),
-                  r["solve_s"].get<double>(), r["total_s"].get<double>(),
-                  r["iterations"].get<int>(), r["estimated_error"].get<double>(),
-                  r["nu"].get<double>(), r["E_over_Estar"].get<double>(),
-                  r["peak_memory_bytes"].get<double>());
+    std::snprintf(
+        line, sizeof line, "%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3e,%.6f,%.6f,%.0f\n",
+        r["particles"].get<std::size_t>(), r["bonds"].get<std::size_t>(),
+        r["coordination_number"].get<double>(), r["packing_s"].get<double>(),
+        r["bonding_s"].get<double>(), r["setup_s"].get<double>(), r["solve_s"].get<double>(),
+        r["total_s"].get<double>(), r["iterations"].get<int>(), r["estimated_error"].get<double>(),
+        r["nu"].get<double>(), r["E_over_Estar"].get<double>(),
+        r["peak_memory_bytes"].get<double>());
     text += line;
   }
   write_file_atomically(path, text);
@@ -225,9 +215,10 @@ void bench(BenchOptions options) {
       {"tolerance", options.tolerance},
       {"K_star", options.K_star},
       {"gap_ratio", options.gap_ratio},
-      {"note", "times are medians of the repeats (packing once); solve = all 6 load cases to the "
-               "tolerance on C; peak memory is the process peak after this size (sizes run in "
-               "increasing order)"},
+      {"note",
+       "times are medians of the repeats (packing once); solve = all 6 load cases to the "
+       "tolerance on C; peak memory is the process peak after this size (sizes run in "
+       "increasing order)"},
       {"rows", rows}};
   if (options.sweep_particles > 0) doc["tolerance_sweep"] = tolerance_sweep(options);
   if (options.explicit_rows || options.explicit_only) {
@@ -256,7 +247,8 @@ void add_bench_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bench", "Time packing, bonding and the static solve");
   cmd->add_option("--sizes", options->sizes, "Particle counts")->delimiter(',');
   cmd->add_flag("--large", options->large, "Also run N = 200000");
-  cmd->add_option("--repeats", options->repeats, "Repeats per size (median)")->check(CLI::Range(1, 100));
+  cmd->add_option("--repeats", options->repeats, "Repeats per size (median)")
+      ->check(CLI::Range(1, 100));
   cmd->add_option("--tolerance", options->tolerance, "Relative error target on C")
       ->check(CLI::Range(1e-14, 0.1));
   cmd->add_option("--tolerance-sweep", options->sweep_particles,
@@ -299,8 +291,8 @@ void add_bench_command(CLI::App& app) {
   cmd->callback([options, cmd]() {
     if (!options->error && options->target_error.empty() && !options->plot.empty()) {
       // Redraw the plot of a saved error bench.
-      const std::string path = options->error_bench.empty() ? find_data_file(kDefaultErrorBench)
-                                                            : options->error_bench;
+      const std::string path =
+          options->error_bench.empty() ? find_data_file(kDefaultErrorBench) : options->error_bench;
       const std::string svg = write_error_bench_plot(read_json_file(path), options->plot);
       std::cout << (svg.empty() ? "plot not drawn (no gnuplot; the .gp script is written)"
                                 : "plot of " + path + ": " + svg)

@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -18,15 +17,16 @@
 
 #include "apps/error_study.hpp"
 #include "apps/plot_sweep.hpp"
-#include "apps/report.hpp"
 #include "apps/reference_io.hpp"
+#include "apps/report.hpp"
 #include "apps/rve_report.hpp"
 #include "core/error.hpp"
 #include "core/explicit/lab_test.hpp"
 #include "core/io/json_fields.hpp"
+#include "core/io/scene.hpp"
 #include "core/packing/generator.hpp"
 #include "core/rve/analysis.hpp"
-#include "core/io/scene.hpp"
+#include "core/timing.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -39,16 +39,6 @@ namespace dem::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // Peak resident memory of one setting: VmHWM of /proc/self/status, reset before the setting by
 // writing 5 to /proc/self/clear_refs (Linux >= 4.0) after freed heap memory has been returned to
@@ -289,13 +279,6 @@ nlohmann::json fit_scaling(const std::vector<std::pair<double, double>>& points)
           {"seconds_at_20000", std::exp(a + b * std::log(20000.0))},
           {"rms_log_residual", std::sqrt(ss / n)},
           {"sizes", sizes}};
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return text;
 }
 
 std::string first_line_of(const std::string& path, const std::string& key) {

@@ -9,8 +9,9 @@
 #include <string>
 
 #include "core/explicit/lab_test.hpp"
-#include "core/statics/homogenization.hpp"
 #include "core/packing/generator.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/timing.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -18,16 +19,6 @@
 
 namespace dem::app {
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 struct Profile {
   const char* name;

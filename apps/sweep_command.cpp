@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/io/sweep_file.hpp"
+#include "core/timing.hpp"
 
 namespace dem::app {
 namespace {
@@ -29,10 +30,6 @@ struct SweepOptions {
 };
 
 const char* kDefinitions[3] = {"geometric", "sphere_volume", "bond_count"};
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 void sweep(const SweepOptions& o) {
   const auto start = std::chrono::steady_clock::now();

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <exception>
 #include <functional>
 #include <limits>
@@ -23,23 +22,10 @@
 #include "calibrate/stiffness_ratio_search.hpp"
 #include "calibrate/text_format.hpp"
 #include "core/error.hpp"
+#include "core/timing.hpp"
 
 namespace dem::calibrate {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
-
 
 // The evaluation budget of a phase ran out.
 struct BudgetExhausted {};
@@ -463,8 +449,8 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
     } else {
       double gap = options.gap_ratio;
       if (options.gap_mode == GapMode::coordination) {
-        const CoordinationGap g = cached_gap_for_coordination(
-            evaluator, options.coordination, options.gap_min, options.gap_max);
+        const CoordinationGap g = cached_gap_for_coordination(evaluator, options.coordination,
+                                                              options.gap_min, options.gap_max);
         c.note(fmt("coordination number %.4f at gap ratio %.6g (target %.4f)", g.coordination,
                    g.gap_ratio, options.coordination));
         gap = g.gap_ratio;

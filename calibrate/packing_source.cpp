@@ -10,18 +10,15 @@
 #include "calibrate/fnv_hash.hpp"
 #include "calibrate/run_cache.hpp"
 #include "core/error.hpp"
-#include "core/packing/generator.hpp"
 #include "core/io/packing_io.hpp"
+#include "core/packing/generator.hpp"
+#include "core/timing.hpp"
 
 namespace dem::calibrate {
 namespace {
 
 // Bump when the packing-cache entry's text changes.
 constexpr int kPackingEntryVersion = 1;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Everything generate_packing() depends on: the spec, the generator's tolerance and the code.
 std::string spec_identity(const PackingSpec& spec) {

@@ -12,16 +12,9 @@
 
 #include "core/error.hpp"
 #include "core/elasticity/voigt.hpp"
+#include "core/timing.hpp"
 
 namespace dem {
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
-
 ExplicitModel build_explicit_model(const Sample& sample, const ExplicitOptions& options) {
   validate(options, "solver");
   for (std::size_t k = 0; k < sample.materials.size(); ++k) {

@@ -5,16 +5,9 @@
 #include <chrono>
 
 #include "core/statics/bond_operator.hpp"
+#include "core/timing.hpp"
 
 namespace dem {
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
-
 Homogenization homogenize(const Sample& sample, const StaticSolverOptions& solver) {
   for (std::size_t k = 0; k < sample.materials.size(); ++k) {
     const std::string name = k < sample.phase_names.size() ? sample.phase_names[k]
