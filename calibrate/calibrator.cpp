@@ -484,14 +484,11 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
   const double gap = found->point.gap_ratio;
   double E_star = target.E * found->point.material.E_star / found->E;
   Evaluation v;
-  bool is_verified = false;
-  for (int attempt = 0; attempt < 3; ++attempt) {
+  for (int attempt = 0; attempt < 3; ++attempt) {  // at least one verification run
     v = c.probe(K_star, gap, LoadCases::all, E_star);
-    is_verified = true;
     if (std::abs(v.E - target.E) <= c.tol_E * target.E) break;
     E_star *= target.E / v.E;  // the normal block of the search and the full solve differ slightly
   }
-  if (!is_verified) throw NumericalError("phase " + target.name + ": no verification run");
 
   record_verification(r, v, evaluator);
   const EvaluatorStats& after = evaluator.stats();
