@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <utility>
 
 #include "apps/bench_error.hpp"
 #include "apps/bench_explicit.hpp"
@@ -27,9 +28,9 @@ struct BenchOptions {
   std::vector<std::size_t> sizes{5000, 20000, 68000};
   bool large = false;
   int repeats = 3;
-  double tolerance = 1e-5;
+  double tolerance = StaticSolverOptions{}.tolerance;
   double K_star = 5.6;
-  double gap_ratio = 0.4;
+  double gap_ratio = BondingOptions{}.gap_ratio;
   std::size_t sweep_particles = 0;  ///< > 0: also sweep the solver tolerance at this N
   bool explicit_rows = false;       ///< also time the explicit path (bench_explicit.hpp)
   bool explicit_only = false;       ///< only the explicit rows
@@ -47,13 +48,10 @@ struct BenchOptions {
 nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
   PackingSpec spec;
   spec.particles = n;
-  auto start = std::chrono::steady_clock::now();
-  Sample sample;
-  sample.packing = generate_packing(spec);
+  const auto start = std::chrono::steady_clock::now();
+  Packing generated = generate_packing(spec);
   const double packing = seconds_since(start);
-  sample.phase.assign(n, 0);
-  sample.materials = {{1.0e11, options.K_star, 1.0}};
-  sample.bonding.gap_ratio = options.gap_ratio;
+  const Sample sample = bench_cell(std::move(generated), options.K_star, options.gap_ratio);
   StaticSolverOptions solver;
   solver.tolerance = options.tolerance;
   std::vector<double> bonding, setup, solve;
@@ -76,15 +74,15 @@ nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
                         {"iterations", h.solution.iterations},
                         {"estimated_error", h.solution.estimated_error},
                         {"relative_residual", h.solution.relative_residual},
-                        {"E_over_Estar", h.isotropic.E / 1.0e11},
+                        {"E_over_Estar", h.isotropic.E / kBenchEStar},
                         {"nu", h.isotropic.nu},
-                        {"G_over_Estar", h.isotropic.G / 1.0e11},
+                        {"G_over_Estar", h.isotropic.G / kBenchEStar},
                         {"peak_memory_bytes", peak_memory_bytes()}};
   std::fprintf(stderr,
                "bench: N=%zu pack %.2fs bond %.3fs setup %.3fs solve %.3fs (%d it) total %.2fs "
                "peak %.0f MB  nu=%.5f E/E*=%.5f\n",
                n, packing, median(bonding), median(setup), median(solve), h.solution.iterations,
-               total, peak_memory_bytes() / 1e6, h.isotropic.nu, h.isotropic.E / 1e11);
+               total, peak_memory_bytes() / 1e6, h.isotropic.nu, h.isotropic.E / kBenchEStar);
   return row;
 }
 
@@ -92,11 +90,7 @@ nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
 nlohmann::json tolerance_sweep(const BenchOptions& options) {
   PackingSpec spec;
   spec.particles = options.sweep_particles;
-  Sample sample;
-  sample.packing = generate_packing(spec);
-  sample.phase.assign(spec.particles, 0);
-  sample.materials = {{1.0e11, options.K_star, 1.0}};
-  sample.bonding.gap_ratio = options.gap_ratio;
+  const Sample sample = bench_cell(generate_packing(spec), options.K_star, options.gap_ratio);
   const std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-10};
   std::vector<Homogenization> runs;
   for (double t : tolerances) {
@@ -122,8 +116,8 @@ nlohmann::json tolerance_sweep(const BenchOptions& options) {
                  "sweep: N=%zu tol %.0e: %3d it %.3fs  est %.1e  max|dC|/max|C| %.1e  "
                  "E/E* %.7f nu %.7f G/E* %.7f\n",
                  spec.particles, tolerances[k], h.solution.iterations, h.seconds_solve,
-                 h.solution.estimated_error, c_error, h.isotropic.E / 1e11, h.isotropic.nu,
-                 h.isotropic.G / 1e11);
+                 h.solution.estimated_error, c_error, h.isotropic.E / kBenchEStar, h.isotropic.nu,
+                 h.isotropic.G / kBenchEStar);
   }
   return rows;
 }

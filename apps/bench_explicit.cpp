@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "core/explicit/lab_test.hpp"
 #include "core/packing/generator.hpp"
@@ -26,8 +27,13 @@ struct Profile {
   bool density_scaling;
 };
 
-constexpr Profile kProfiles[] = {
-    {"paper", 0.7, 0.0, true}, {"fast", 0.0, 0.3, true}, {"physical", 0.7, 0.0, false}};
+// "paper" is the explicit path's default (PFC local damping 0.7, density scaling); "physical" the
+// same damping with solid-sphere masses.
+const DampingOptions kPaperDamping;
+const Profile kProfiles[] = {
+    {"paper", kPaperDamping.local, kPaperDamping.viscous, ExplicitOptions{}.density_scaling},
+    {"fast", 0.0, 0.3, true},
+    {"physical", kPaperDamping.local, kPaperDamping.viscous, false}};
 
 // E and nu a test gives at one measurement, and the static answer for the same test.
 // Uniaxial strain along x: M = s11/e11, l = (s22 + s33)/(2 e11), the isotropic relations
@@ -103,6 +109,15 @@ nlohmann::json test_row(ExplicitModel& model, ExplicitTestKind kind, const Expli
 
 }  // namespace
 
+Sample bench_cell(Packing packing, double K_star, double gap_ratio) {
+  Sample sample;
+  sample.phase.assign(packing.x.size(), 0);
+  sample.packing = std::move(packing);
+  sample.materials = {{kBenchEStar, K_star, BondMaterial{}.radius_factor}};
+  sample.bonding.gap_ratio = gap_ratio;
+  return sample;
+}
+
 nlohmann::json bench_explicit(const ExplicitBenchOptions& options) {
   int threads = 1;
 #ifdef _OPENMP
@@ -112,11 +127,7 @@ nlohmann::json bench_explicit(const ExplicitBenchOptions& options) {
   for (std::size_t n : options.sizes) {
     PackingSpec spec;
     spec.particles = n;
-    Sample sample;
-    sample.packing = generate_packing(spec);
-    sample.phase.assign(n, 0);
-    sample.materials = {{1.0e11, options.K_star, 1.0}};
-    sample.bonding.gap_ratio = options.gap_ratio;
+    const Sample sample = bench_cell(generate_packing(spec), options.K_star, options.gap_ratio);
     StaticSolverOptions so;
     so.tolerance =
         1e-10;  // the reference: converged far below the 0.1 % asked of the explicit path

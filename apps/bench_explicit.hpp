@@ -5,13 +5,23 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "core/network/bond_network.hpp"
+#include "core/network/sample.hpp"
+
 namespace dem::app {
+
+/// E* of the timing benches' one-phase bond material [Pa]; their moduli are reported over it.
+constexpr double kBenchEStar = 1.0e11;
+
+/// The one-phase cell the timing benches (`bench`, `bench --explicit`) run on: `packing` with
+/// bond material E* = kBenchEStar and `K_star`, bonded at `gap_ratio` of the mean radius.
+Sample bench_cell(Packing packing, double K_star, double gap_ratio);
 
 struct ExplicitBenchOptions {
   std::vector<std::size_t> sizes{5000, 20000};
   int repeats = 3;      ///< wall times are medians of this many runs
-  double K_star = 5.6;  ///< bond material: E* = 1e11 Pa and this K*
-  double gap_ratio = 0.4;
+  double K_star = 5.6;  ///< bond material: E* = kBenchEStar and this K*
+  double gap_ratio = BondingOptions{}.gap_ratio;
   int stepping_steps = 100;  ///< steps of the plain stepping measurement
 };
 
