@@ -1,7 +1,5 @@
 // Run time against error: the measurements, the rows, the fits, the CSV and the plot.
 // SPDX-License-Identifier: MIT
-#include "apps/bench_error.hpp"
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -14,7 +12,9 @@
 #include <sstream>
 #include <thread>
 #include <tuple>
+#include <utility>
 
+#include "apps/bench_error.hpp"
 #include "apps/error_study.hpp"
 #include "apps/plot_sweep.hpp"
 #include "apps/reference_io.hpp"
@@ -302,254 +302,312 @@ std::string load_average() {
   return text;
 }
 
-}  // namespace
+// The bench's grid, normalised: sizes ascending and unique, tolerances loosest first, the rules.
+struct BenchGrid {
+  std::vector<std::size_t> sizes;           // static path
+  std::vector<std::size_t> explicit_sizes;  // explicit path
+  std::vector<std::size_t> all_sizes;       // the packings: sizes and explicit_sizes
+  std::vector<double> tolerances;
+  std::vector<InterfaceRule> rules;
+  int seeds = 0;          // the most seeds of any path
+  int largest_seeds = 0;  // static seeds at the largest N
+  int static_seeds_below = 0;
+  int explicit_seeds = 0;
 
-nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
-  if (options.sizes.empty()) throw InputError("--sizes: give at least one particle count");
-  if (options.tolerances.empty()) throw InputError("--tolerances: give at least one tolerance");
-  if (options.seeds < 1) throw InputError("--seeds must be at least 1");
-  std::vector<std::size_t> sizes = options.sizes;
-  std::sort(sizes.begin(), sizes.end());
-  sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
-  std::vector<double> tolerances = options.tolerances;
-  std::sort(tolerances.rbegin(), tolerances.rend());  // loosest first, tightest last
-  const double tightest = tolerances.back();
-  std::vector<std::size_t> explicit_sizes = options.explicit_sizes;
-  std::sort(explicit_sizes.begin(), explicit_sizes.end());
-  // The paper's rule, the two half-bond rules and the default of RveRules (what homogenize uses
-  // when a scene names none), so that --target-error always finds the default.
+  double tightest() const { return tolerances.back(); }
+  std::size_t largest() const { return sizes.back(); }
+  int static_seeds(std::size_t n) const {
+    return n == largest() ? std::min(largest_seeds, static_seeds_below) : static_seeds_below;
+  }
+  bool is_static(std::size_t n, int seed) const {
+    return seed <= static_seeds(n) && std::find(sizes.begin(), sizes.end(), n) != sizes.end();
+  }
+  bool is_explicit(std::size_t n, int seed) const {
+    return seed <= explicit_seeds &&
+           std::find(explicit_sizes.begin(), explicit_sizes.end(), n) != explicit_sizes.end();
+  }
+};
+
+std::vector<std::size_t> sorted_unique(std::vector<std::size_t> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+// The paper's rule, the two half-bond rules and the default of RveRules (what homogenize uses
+// when a scene names none), so that --target-error always finds the default.
+std::vector<InterfaceRule> bench_rules() {
   std::vector<InterfaceRule> rules;
   for (const std::string& r : {std::string("matrix"), std::string("series"), std::string("split")})
     rules.push_back(interface_rule_from_string(r, "rules"));
   if (std::find(rules.begin(), rules.end(), RveRules{}.interface) == rules.end())
     rules.push_back(RveRules{}.interface);
+  return rules;
+}
 
-  const auto bench_start = Clock::now();
-  const std::string load_start = load_average();
-  const RveCase rve = load_rve_case(options.scene);
-  const BondMaterial& glass = rve.setup.phases.matrix;
-  Measurements m;
-  PeakMemory memory;
-
-  std::vector<std::size_t> all_sizes = sizes;
-  for (std::size_t n : explicit_sizes) all_sizes.push_back(n);
-  std::sort(all_sizes.begin(), all_sizes.end());
-  all_sizes.erase(std::unique(all_sizes.begin(), all_sizes.end()), all_sizes.end());
+BenchGrid bench_grid(const ErrorBenchOptions& options) {
+  if (options.sizes.empty()) throw InputError("--sizes: give at least one particle count");
+  if (options.tolerances.empty()) throw InputError("--tolerances: give at least one tolerance");
+  if (options.seeds < 1) throw InputError("--seeds must be at least 1");
   if (options.largest_seeds < 1) throw InputError("--largest-seeds must be at least 1");
-  const int seeds = std::max({options.seeds, options.largest_seeds, options.explicit_seeds});
-  const auto static_seeds = [&](std::size_t n) {
-    return n == sizes.back() ? std::min(options.largest_seeds, options.seeds) : options.seeds;
-  };
+  BenchGrid g;
+  g.sizes = sorted_unique(options.sizes);
+  g.tolerances = options.tolerances;
+  std::sort(g.tolerances.rbegin(), g.tolerances.rend());  // loosest first, tightest last
+  g.explicit_sizes = options.explicit_sizes;
+  std::sort(g.explicit_sizes.begin(), g.explicit_sizes.end());
+  g.all_sizes = g.sizes;
+  g.all_sizes.insert(g.all_sizes.end(), g.explicit_sizes.begin(), g.explicit_sizes.end());
+  g.all_sizes = sorted_unique(g.all_sizes);
+  g.rules = bench_rules();
+  g.seeds = std::max({options.seeds, options.largest_seeds, options.explicit_seeds});
+  g.largest_seeds = options.largest_seeds;
+  g.static_seeds_below = options.seeds;
+  g.explicit_seeds = options.explicit_seeds;
+  return g;
+}
 
-  for (int seed = 1; seed <= seeds; ++seed) {
-    for (std::size_t n : all_sizes) {
-      const bool is_static =
-          seed <= static_seeds(n) && std::find(sizes.begin(), sizes.end(), n) != sizes.end();
-      const bool is_explicit =
-          seed <= options.explicit_seeds &&
-          std::find(explicit_sizes.begin(), explicit_sizes.end(), n) != explicit_sizes.end();
-      if (!is_static && !is_explicit) continue;
-      PackingSpec spec;
-      spec.particles = n;
-      spec.seed = static_cast<std::uint64_t>(seed);
-      auto start = Clock::now();
-      Sample sample;
-      sample.packing = generate_packing(spec);
-      const double packing = seconds_since(start);
-      if (is_static) m.packing_seconds[n].push_back(packing);
-      sample.phase.assign(n, 0);
-      sample.materials = {glass};
-      sample.phase_names = {rve.setup.phases.matrix_name};
-      sample.bonding = rve.bonding;
-      sample.bonding.interface_rule = InterfaceRule::matrix;
+// What every measurement shares: the grid, the RVE case, the memory probe and the results.
+struct Bench {
+  const BenchGrid& grid;
+  const RveCase& rve;
+  PeakMemory memory;
+  Measurements m;
+};
 
-      double glass_s = 0.0, rve_s = 0.0;
-      if (is_static) {
-        // Glass cell: E and nu need the normal load cases only.
-        for (double tol : tolerances) {
-          StaticSolverOptions solver;
-          solver.tolerance = tol;
-          solver.cases = LoadCases::normal;
-          memory.reset();
-          Homogenization h;
-          Run r;
-          r.seconds = timed([&] {
-            h = homogenize(sample, solver);
-            return h.seconds_bonding + h.seconds_setup + h.seconds_solve;
-          });
-          r.peak_rss = memory.bytes();
-          r.q[0] = h.isotropic.E;
-          r.q[1] = h.isotropic.nu;
-          r.iterations = h.solution.iterations;
-          r.seed = seed;
-          glass_s += r.seconds;
-          m.runs[{"glass", "static", "", n, tol}].push_back(r);
-        }
-        // RVE: the one-phase bonds once (as `dempc homogenize` does), then every rule and
-        // tolerance on them; their time is part of every run's.
-        memory.reset();
-        start = Clock::now();
-        const std::vector<Bond> base =
-            build_bonds(sample.packing, sample.phase, {glass}, sample.bonding);
-        const double bonding = seconds_since(start);
-        const double base_peak = memory.bytes();
-        for (InterfaceRule rule : rules) {
-          for (double tol : tolerances) {
-            RveOptions ro = rve.setup.options;
-            ro.rules.interface = rule;
-            ro.solver.tolerance = tol;
-            ro.solver.cases = LoadCases::all;
-            ro.free_boundary = false;
-            memory.reset();
-            RveResult res;
-            Run r;
-            r.seconds = timed([&] {
-              res = analyse_rve(sample.packing, base, rve.setup.spec, rve.setup.phases, ro);
-              return bonding + res.seconds;
-            });
-            const Eigen::Vector3d c = cubic_means(res.periodic.solution.C);
-            r.quantities = 5;
-            r.q = {res.periodic.isotropic.E, res.periodic.isotropic.nu, c[0], c[1], c[2]};
-            r.iterations = res.periodic.solution.iterations;
-            r.peak_rss = std::max(base_peak, memory.bytes());
-            r.seed = seed;
-            rve_s += r.seconds;
-            m.runs[{"ga_50", "static", to_string(rule), n, tol}].push_back(r);
-          }
-        }
-      }
-      std::fprintf(stderr,
-                   "error bench: seed %d/%d N=%zu: packing %.2f s, glass %zu tolerances %.2f s, "
-                   "RVE %zu rules x %zu tolerances %.2f s (%.0f s elapsed)\n",
-                   seed, seeds, n, packing, is_static ? tolerances.size() : 0, glass_s,
-                   is_static ? rules.size() : 0, is_static ? tolerances.size() : 0, rve_s,
-                   seconds_since(bench_start));
-      if (is_explicit) {
-        measure_explicit(sample, "glass", "", n, seed, m, memory);
-        // The RVE with interface bonds in series, installed by build_bonds from the phase of
-        // each sphere centre (`split` needs the inclusion geometry, which only the RVE builder
-        // has).
-        Sample two = sample;
-        const Inclusions inc = place_inclusions(two.packing.cell, rve.setup.spec);
-        for (std::size_t p = 0; p < n; ++p)
-          two.phase[p] = inside_inclusion(two.packing.cell, inc, two.packing.x[p]) ? 1 : 0;
-        two.materials = {glass, rve.setup.phases.inclusion};
-        two.phase_names = {rve.setup.phases.matrix_name, rve.setup.phases.inclusion_name};
-        two.bonding.interface_rule = InterfaceRule::series;
-        measure_explicit(two, "ga_50", "series", n, seed, m, memory);
-      }
+// The glass cell on a packing: the scene's matrix phase everywhere, the scene's bonding.
+Sample glass_cell(Packing packing, const RveCase& rve) {
+  Sample sample;
+  sample.phase.assign(packing.x.size(), 0);
+  sample.packing = std::move(packing);
+  sample.materials = {rve.setup.phases.matrix};
+  sample.phase_names = {rve.setup.phases.matrix_name};
+  sample.bonding = rve.bonding;
+  sample.bonding.interface_rule = InterfaceRule::matrix;
+  return sample;
+}
+
+// The RVE with interface bonds in series on the glass cell's packing, installed by build_bonds
+// from the phase of each sphere centre (`split` needs the inclusion geometry, which only the RVE
+// builder has).
+Sample series_rve_cell(const Sample& glass, const RveCase& rve) {
+  Sample two = glass;
+  const Inclusions inc = place_inclusions(two.packing.cell, rve.setup.spec);
+  for (std::size_t p = 0; p < two.phase.size(); ++p)
+    two.phase[p] = inside_inclusion(two.packing.cell, inc, two.packing.x[p]) ? 1 : 0;
+  two.materials = {rve.setup.phases.matrix, rve.setup.phases.inclusion};
+  two.phase_names = {rve.setup.phases.matrix_name, rve.setup.phases.inclusion_name};
+  two.bonding.interface_rule = InterfaceRule::series;
+  return two;
+}
+
+// The glass cell on the static path at every tolerance; E and nu need the normal load cases
+// only. @returns the summed run times [s].
+double measure_glass_static(const Sample& sample, std::size_t n, int seed, Bench& b) {
+  double total = 0.0;
+  for (double tol : b.grid.tolerances) {
+    StaticSolverOptions solver;
+    solver.tolerance = tol;
+    solver.cases = LoadCases::normal;
+    b.memory.reset();
+    Homogenization h;
+    Run r;
+    r.seconds = timed([&] {
+      h = homogenize(sample, solver);
+      return h.seconds_bonding + h.seconds_setup + h.seconds_solve;
+    });
+    r.peak_rss = b.memory.bytes();
+    r.q[0] = h.isotropic.E;
+    r.q[1] = h.isotropic.nu;
+    r.iterations = h.solution.iterations;
+    r.seed = seed;
+    total += r.seconds;
+    b.m.runs[{"glass", "static", "", n, tol}].push_back(r);
+  }
+  return total;
+}
+
+// The RVE on the static path: the one-phase bonds once (as `dempc homogenize` does), then every
+// rule and tolerance on them; their time is part of every run's. @returns the summed run times.
+double measure_rve_static(const Sample& glass, std::size_t n, int seed, Bench& b) {
+  const RveSetup& setup = b.rve.setup;
+  b.memory.reset();
+  const auto start = Clock::now();
+  const std::vector<Bond> base =
+      build_bonds(glass.packing, glass.phase, {setup.phases.matrix}, glass.bonding);
+  const double bonding = seconds_since(start);
+  const double base_peak = b.memory.bytes();
+  double total = 0.0;
+  for (InterfaceRule rule : b.grid.rules) {
+    for (double tol : b.grid.tolerances) {
+      RveOptions ro = setup.options;
+      ro.rules.interface = rule;
+      ro.solver.tolerance = tol;
+      ro.solver.cases = LoadCases::all;
+      ro.free_boundary = false;
+      b.memory.reset();
+      RveResult res;
+      Run r;
+      r.seconds = timed([&] {
+        res = analyse_rve(glass.packing, base, setup.spec, setup.phases, ro);
+        return bonding + res.seconds;
+      });
+      const Eigen::Vector3d c = cubic_means(res.periodic.solution.C);
+      r.quantities = 5;
+      r.q = {res.periodic.isotropic.E, res.periodic.isotropic.nu, c[0], c[1], c[2]};
+      r.iterations = res.periodic.solution.iterations;
+      r.peak_rss = std::max(base_peak, b.memory.bytes());
+      r.seed = seed;
+      total += r.seconds;
+      b.m.runs[{"ga_50", "static", to_string(rule), n, tol}].push_back(r);
     }
   }
+  return total;
+}
 
-  // References. Glass: the mean over seeds at the largest N and tightest tolerance. RVE: the
-  // continuum tensor of the same cell.
-  std::map<std::string, Reference> refs;
-  {
-    const auto& best = m.runs.at({"glass", "static", "", sizes.back(), tightest});
-    Reference g;
-    for (const Run& r : best) {
-      g.q[0] += r.q[0] / best.size();
-      g.q[1] += r.q[1] / best.size();
-    }
-    char text[200];
-    std::snprintf(text, sizeof text,
-                  "mean over %zu seeds of the static answer at the largest N (%zu) and the "
-                  "tightest tolerance (%.0e)",
-                  best.size(), sizes.back(), tightest);
-    g.source = text;
-    refs["glass"] = g;
-    Reference c;
-    c.quantities = 5;
-    c.q = {rve.continuum_lab.E, rve.continuum_lab.nu, rve.continuum[0], rve.continuum[1],
-           rve.continuum[2]};
-    c.source = "continuum (FFT) tensor of the same FCC cell, " + rve.reference_source +
-               "; E, nu: the lab-test means of that cubic tensor";
-    refs["ga_50"] = c;
+// Every path the grid asks of the packing (n, seed), with a progress line after the static ones.
+void measure_packing(std::size_t n, int seed, Clock::time_point bench_start, Bench& b) {
+  const bool is_static = b.grid.is_static(n, seed);
+  const bool is_explicit = b.grid.is_explicit(n, seed);
+  if (!is_static && !is_explicit) return;
+  PackingSpec spec;
+  spec.particles = n;
+  spec.seed = static_cast<std::uint64_t>(seed);
+  const auto start = Clock::now();
+  Packing generated = generate_packing(spec);
+  const double packing = seconds_since(start);
+  if (is_static) b.m.packing_seconds[n].push_back(packing);
+  const Sample glass = glass_cell(std::move(generated), b.rve);
+  const double glass_s = is_static ? measure_glass_static(glass, n, seed, b) : 0.0;
+  const double rve_s = is_static ? measure_rve_static(glass, n, seed, b) : 0.0;
+  const std::size_t tolerances = is_static ? b.grid.tolerances.size() : 0;
+  std::fprintf(stderr,
+               "error bench: seed %d/%d N=%zu: packing %.2f s, glass %zu tolerances %.2f s, "
+               "RVE %zu rules x %zu tolerances %.2f s (%.0f s elapsed)\n",
+               seed, b.grid.seeds, n, packing, tolerances, glass_s,
+               is_static ? b.grid.rules.size() : 0, tolerances, rve_s, seconds_since(bench_start));
+  if (is_explicit) {
+    measure_explicit(glass, "glass", "", n, seed, b.m, b.memory);
+    measure_explicit(series_rve_cell(glass, b.rve), "ga_50", "series", n, seed, b.m, b.memory);
   }
+}
 
-  // Rows whose error is measured against their own mean (the glass cell at the reference N).
-  const auto is_reference = [&](const SettingKey& key) {
-    return key.cell == "glass" && key.particles == sizes.back();
-  };
+// Glass: the mean over seeds at the largest N and tightest tolerance.
+Reference glass_reference(const Measurements& m, const BenchGrid& grid) {
+  const auto& best = m.runs.at({"glass", "static", "", grid.largest(), grid.tightest()});
+  Reference g;
+  for (const Run& r : best) {
+    g.q[0] += r.q[0] / best.size();
+    g.q[1] += r.q[1] / best.size();
+  }
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "mean over %zu seeds of the static answer at the largest N (%zu) and the "
+                "tightest tolerance (%.0e)",
+                best.size(), grid.largest(), grid.tightest());
+  g.source = text;
+  return g;
+}
+
+// RVE: the continuum tensor of the same cell.
+Reference rve_reference(const RveCase& rve) {
+  Reference c;
+  c.quantities = 5;
+  c.q = {rve.continuum_lab.E, rve.continuum_lab.nu, rve.continuum[0], rve.continuum[1],
+         rve.continuum[2]};
+  c.source = "continuum (FFT) tensor of the same FCC cell, " + rve.reference_source +
+             "; E, nu: the lab-test means of that cubic tensor";
+  return c;
+}
+
+std::pair<double, double> mean_and_sample_std(const std::vector<double>& x) {
+  double mean = 0.0, ss = 0.0;
+  for (double a : x) mean += a / x.size();
+  for (double a : x) ss += (a - mean) * (a - mean);
+  return {mean, x.size() > 1 ? std::sqrt(ss / (x.size() - 1)) : 0.0};
+}
+
+// One row: per quantity the values and errors against the reference over the seeds, the worst
+// errors, the median times and iterations, and for the static path the solver error.
+nlohmann::json setting_row(const SettingKey& key, const std::vector<Run>& runs,
+                           const Reference& ref, bool is_reference, const Measurements& m,
+                           double tightest) {
+  const int nq = std::min(ref.quantities, runs.front().quantities);
+  nlohmann::json values, errors;
+  double error = 0.0, error_all = 0.0;
+  for (int q = 0; q < nq; ++q) {
+    std::vector<double> v, e;
+    for (const Run& r : runs) {
+      v.push_back(r.q[q]);
+      e.push_back(r.q[q] / ref.q[q] - 1.0);
+    }
+    double worst = 0.0;
+    for (double a : e) worst = std::max(worst, std::abs(a));
+    const auto [vm, vs] = mean_and_sample_std(v);
+    const auto [em, es] = mean_and_sample_std(e);
+    values[kQuantityName[q]] = {{"mean", vm}, {"std", vs}};
+    errors[kQuantityName[q]] = {{"mean", em}, {"std", es}, {"worst", worst}};
+    if (q < 2) error = std::max(error, worst);
+    error_all = std::max(error_all, worst);
+  }
+  nlohmann::json quantity_list = nlohmann::json::array();
+  for (int q = 0; q < nq; ++q) quantity_list.push_back(kQuantityName[q]);
+  std::vector<double> seconds, iterations;
+  double peak = 0.0;
+  nlohmann::json seed_list = nlohmann::json::array();
+  for (const Run& r : runs) {
+    seconds.push_back(r.seconds);
+    iterations.push_back(static_cast<double>(r.iterations));
+    peak = std::max(peak, r.peak_rss);
+    seed_list.push_back(r.seed);
+  }
+  nlohmann::json row = {
+      {"cell", key.cell},
+      {"path", key.path},
+      {"rule", key.rule},
+      {"particles", key.particles},
+      {"tolerance", key.tolerance},
+      {"seeds", runs.size()},
+      {"seed_list", seed_list},
+      {"is_reference", is_reference},
+      {"quantities", quantity_list},
+      {"error", error},
+      // Not measured when the row lacks some of the reference's quantities.
+      {"error_all", nq < ref.quantities ? nlohmann::json(nullptr) : nlohmann::json(error_all)},
+      {"values", values},
+      {"errors", errors},
+      {"seconds", median(seconds)},
+      {"seconds_min", *std::min_element(seconds.begin(), seconds.end())},
+      {"seconds_max", *std::max_element(seconds.begin(), seconds.end())},
+      {key.path == "static" ? "iterations" : "steps", median(iterations)},
+      {"peak_rss_bytes", peak}};
+  if (key.path == "static") {
+    // The digits the tolerance buys on its own: against the same cell at the tightest one.
+    const auto& tight = m.runs.at({key.cell, key.path, key.rule, key.particles, tightest});
+    double solver_error = 0.0;
+    for (std::size_t s = 0; s < runs.size(); ++s)
+      for (int q = 0; q < nq; ++q)
+        solver_error = std::max(solver_error, std::abs(runs[s].q[q] / tight[s].q[q] - 1.0));
+    row["solver_error"] = solver_error;
+    row["packing_seconds"] = median(m.packing_seconds.at(key.particles));
+  }
+  return row;
+}
+
+nlohmann::json setting_rows(const Measurements& m, const std::map<std::string, Reference>& refs,
+                            const BenchGrid& grid) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& [key, runs] : m.runs) {
-    const Reference& ref = refs.at(key.cell);
-    const int nq = std::min(ref.quantities, runs.front().quantities);
-    nlohmann::json values, errors;
-    double error = 0.0, error_all = 0.0;
-    for (int q = 0; q < nq; ++q) {
-      std::vector<double> v, e;
-      for (const Run& r : runs) {
-        v.push_back(r.q[q]);
-        e.push_back(r.q[q] / ref.q[q] - 1.0);
-      }
-      const auto mean_std = [](const std::vector<double>& x) {
-        double mean = 0.0, ss = 0.0;
-        for (double a : x) mean += a / x.size();
-        for (double a : x) ss += (a - mean) * (a - mean);
-        return std::pair<double, double>{mean, x.size() > 1 ? std::sqrt(ss / (x.size() - 1)) : 0.0};
-      };
-      double worst = 0.0;
-      for (double a : e) worst = std::max(worst, std::abs(a));
-      const auto [vm, vs] = mean_std(v);
-      const auto [em, es] = mean_std(e);
-      values[kQuantityName[q]] = {{"mean", vm}, {"std", vs}};
-      errors[kQuantityName[q]] = {{"mean", em}, {"std", es}, {"worst", worst}};
-      if (q < 2) error = std::max(error, worst);
-      error_all = std::max(error_all, worst);
-    }
-    nlohmann::json quantity_list = nlohmann::json::array();
-    for (int q = 0; q < nq; ++q) quantity_list.push_back(kQuantityName[q]);
-    std::vector<double> seconds, iterations;
-    double peak = 0.0;
-    nlohmann::json seed_list = nlohmann::json::array();
-    for (const Run& r : runs) {
-      seconds.push_back(r.seconds);
-      iterations.push_back(static_cast<double>(r.iterations));
-      peak = std::max(peak, r.peak_rss);
-      seed_list.push_back(r.seed);
-    }
-    nlohmann::json row = {
-        {"cell", key.cell},
-        {"path", key.path},
-        {"rule", key.rule},
-        {"particles", key.particles},
-        {"tolerance", key.tolerance},
-        {"seeds", runs.size()},
-        {"seed_list", seed_list},
-        {"is_reference", is_reference(key)},
-        {"quantities", quantity_list},
-        {"error", error},
-        // Not measured when the row lacks some of the reference's quantities.
-        {"error_all", nq < ref.quantities ? nlohmann::json(nullptr) : nlohmann::json(error_all)},
-        {"values", values},
-        {"errors", errors},
-        {"seconds", median(seconds)},
-        {"seconds_min", *std::min_element(seconds.begin(), seconds.end())},
-        {"seconds_max", *std::max_element(seconds.begin(), seconds.end())},
-        {key.path == "static" ? "iterations" : "steps", median(iterations)},
-        {"is_reference",
-         "true for the glass rows at the reference N: their error is only the seed scatter "
-         "about their own mean; never recommended (run --large to measure 68000 against "
-         "200000)"},
-        {"peak_rss_bytes", peak}};
-    if (key.path == "static") {
-      // The digits the tolerance buys on its own: against the same cell at the tightest one.
-      const auto& tight = m.runs.at({key.cell, key.path, key.rule, key.particles, tightest});
-      double solver_error = 0.0;
-      for (std::size_t s = 0; s < runs.size(); ++s)
-        for (int q = 0; q < nq; ++q)
-          solver_error = std::max(solver_error, std::abs(runs[s].q[q] / tight[s].q[q] - 1.0));
-      row["solver_error"] = solver_error;
-      row["packing_seconds"] = median(m.packing_seconds.at(key.particles));
-    }
-    rows.push_back(row);
+    // The glass cell at the reference N is measured against its own mean.
+    const bool is_reference = key.cell == "glass" && key.particles == grid.largest();
+    rows.push_back(setting_row(key, runs, refs.at(key.cell), is_reference, m, grid.tightest()));
   }
-  const ErrorBenchTable table = error_bench_table(
-      {{"format", "dempc-error-bench"}, {"version", 1}, {"settings", rows}}, "this run");
+  return rows;
+}
 
-  // Scaling of the median wall time with N, per method and tolerance (log-log least squares
-  // over the measured sizes), and of the packing generation.
+// Scaling of the median wall time with N, per method and tolerance (log-log least squares over
+// the measured sizes).
+nlohmann::json time_scaling(const ErrorBenchTable& table) {
   nlohmann::json scaling = nlohmann::json::array();
   std::map<std::tuple<std::string, std::string, std::string, double>,
            std::vector<std::pair<double, double>>>
@@ -566,146 +624,192 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
     f["tolerance"] = std::get<3>(k);
     scaling.push_back(f);
   }
-  nlohmann::json packing_fit;
-  if (m.packing_seconds.size() >= 2) {
-    std::vector<std::pair<double, double>> points;
-    for (const auto& [n, t] : m.packing_seconds)
-      points.push_back({static_cast<double>(n), median(t)});
-    packing_fit = fit_scaling(points);
-  }
+  return scaling;
+}
 
-  // Key points: the cheapest setting reaching 1 % and 0.1 %, per cell and method and overall.
-  nlohmann::json key_points = nlohmann::json::array();
+// Scaling of the packing generation with N; null with fewer than two sizes.
+nlohmann::json packing_scaling(const Measurements& m) {
+  if (m.packing_seconds.size() < 2) return nullptr;
+  std::vector<std::pair<double, double>> points;
+  for (const auto& [n, t] : m.packing_seconds)
+    points.push_back({static_cast<double>(n), median(t)});
+  return fit_scaling(points);
+}
+
+// One key point: the cheapest setting of `f` reaching `target` in `measure` (or the most
+// accurate one, when none does).
+nlohmann::json key_point(const ErrorBenchTable& table, const SettingFilter& f, ErrorMeasure measure,
+                         double target) {
+  const Recommendation r = recommend(table, target, f, measure);
+  const ErrorBenchSetting& s = r.is_found ? r.setting : r.best;
+  return {{"cell", f.cell},
+          {"path", f.path.empty() ? "any" : f.path},
+          {"rule", f.rule.empty() ? "any" : f.rule},
+          {"measure", measure == ErrorMeasure::all ? "E, nu, C11, C12, C44" : "E and nu"},
+          {"target", target},
+          {"reached", r.is_found},
+          {"setting",
+           {{"path", s.path},
+            {"rule", s.rule},
+            {"particles", s.particles},
+            {"tolerance", s.tolerance},
+            {"error", measure == ErrorMeasure::all ? s.error_all : s.error},
+            {"seconds", s.seconds}}},
+          {"line", "[" + f.cell + ", " + (f.path.empty() ? "any path" : f.path) +
+                       (f.rule.empty() ? "" : ", " + f.rule) + "] " + r.line}};
+}
+
+// Key points: the cheapest setting reaching 1 % and 0.1 %, per cell and method and overall.
+nlohmann::json key_points(const ErrorBenchTable& table, const std::vector<InterfaceRule>& rules) {
   std::vector<SettingFilter> filters = {
       {"glass", "", ""}, {"glass", "static", ""}, {"glass", "explicit", ""}, {"ga_50", "", ""}};
   for (InterfaceRule rule : rules) filters.push_back({"ga_50", "static", to_string(rule)});
   filters.push_back({"ga_50", "explicit", "series"});
+  nlohmann::json points = nlohmann::json::array();
   for (const SettingFilter& f : filters) {
+    const bool any =
+        std::any_of(table.settings.begin(), table.settings.end(), [&](const ErrorBenchSetting& s) {
+          return s.cell == f.cell && (f.path.empty() || s.path == f.path) &&
+                 (f.rule.empty() || s.rule == f.rule);
+        });
+    if (!any) continue;
     for (ErrorMeasure measure : {ErrorMeasure::E_nu, ErrorMeasure::all}) {
       if (measure == ErrorMeasure::all && (f.cell == "glass" || f.path == "explicit")) continue;
-      for (double target : {1e-2, 1e-3}) {
-        const bool any = std::any_of(
-            table.settings.begin(), table.settings.end(), [&](const ErrorBenchSetting& s) {
-              return s.cell == f.cell && (f.path.empty() || s.path == f.path) &&
-                     (f.rule.empty() || s.rule == f.rule);
-            });
-        if (!any) continue;
-        const Recommendation r = recommend(table, target, f, measure);
-        const ErrorBenchSetting& s = r.is_found ? r.setting : r.best;
-        key_points.push_back(
-            {{"cell", f.cell},
-             {"path", f.path.empty() ? "any" : f.path},
-             {"rule", f.rule.empty() ? "any" : f.rule},
-             {"measure", measure == ErrorMeasure::all ? "E, nu, C11, C12, C44" : "E and nu"},
-             {"target", target},
-             {"reached", r.is_found},
-             {"setting",
-              {{"path", s.path},
-               {"rule", s.rule},
-               {"particles", s.particles},
-               {"tolerance", s.tolerance},
-               {"error", measure == ErrorMeasure::all ? s.error_all : s.error},
-               {"seconds", s.seconds}}},
-             {"line", "[" + f.cell + ", " + (f.path.empty() ? "any path" : f.path) +
-                          (f.rule.empty() ? "" : ", " + f.rule) + "] " + r.line}});
-      }
+      for (double target : {1e-2, 1e-3}) points.push_back(key_point(table, f, measure, target));
     }
   }
+  return points;
+}
 
-  int threads = 1;
+int openmp_threads() {
 #ifdef _OPENMP
-  threads = omp_get_max_threads();
+  return omp_get_max_threads();
+#else
+  return 1;
 #endif
+}
+
+std::string machine_description(const std::string& load_start) {
   char machine[400];
   std::snprintf(machine, sizeof machine,
                 "%u cores (%s), %d OpenMP threads, load average %s at "
                 "the start and %s at the end (shared machine)",
                 std::thread::hardware_concurrency(),
-                first_line_of("/proc/cpuinfo", "model name").c_str(), threads, load_start.c_str(),
-                load_average().c_str());
-  nlohmann::json tolerance_list = tolerances, size_list = sizes, explicit_list = explicit_sizes;
-  nlohmann::json glass_ref = {
-      {"E", refs["glass"].q[0]}, {"nu", refs["glass"].q[1]}, {"source", refs["glass"].source}};
-  const Reference& cr = refs["ga_50"];
-  nlohmann::json rve_ref = {{"E", cr.q[0]},   {"nu", cr.q[1]},  {"C11", cr.q[2]},
-                            {"C12", cr.q[3]}, {"C44", cr.q[4]}, {"source", cr.source}};
-  nlohmann::json doc = {
-      {"format", "dempc-error-bench"},
-      {"version", 1},
-      {"units", "SI: moduli Pa, times s, memory bytes; errors relative [-]"},
-      {"command", options.command},
-      {"date", utc_now()},
-      {"machine",
-       {{"description", machine},
-        {"cores", std::thread::hardware_concurrency()},
-        {"threads", threads}}},
-      {"wall_seconds", seconds_since(bench_start)},
-      {"options",
-       {{"sizes", size_list},
-        {"seeds", options.seeds},
-        {"largest_seeds", options.largest_seeds},
-        {"tolerances", tolerance_list},
-        {"explicit_sizes", explicit_list},
-        {"explicit_seeds", options.explicit_seeds},
-        {"scene", options.scene}}},
-      {"cells",
-       {{"glass", "one-phase periodic cell of the scene's matrix phase (" +
-                      rve.setup.phases.matrix_name +
-                      ", local parameters from the scene's calibration table), random packing "
-                      "(PackingSpec defaults, seeds 1..), gap ratio " +
-                      std::to_string(rve.bonding.gap_ratio) + " of the mean radius"},
-        {"ga_50", "the scene's two-phase RVE (" + options.scene + ": " +
-                      to_string(rve.setup.spec.layout) + " inclusions of " +
-                      rve.setup.phases.inclusion_name + ", geometric fraction " +
-                      std::to_string(rve.setup.spec.fraction) +
-                      ") on the same packings, phases from its calibration table"}}},
-      {"definitions",
-       {{"E, nu",
-         "lab-test means: E = mean of the three E_i (uniaxial stress along i, lateral "
-         "stresses free), nu = mean of the six nu_ij = -eps_j/eps_i"},
-        {"C11, C12, C44", "cubic means of the 6x6 C (RVE only)"},
-        {"errors",
-         "per seed, value / reference - 1; per row mean and sample std over the seeds and worst = "
-         "max |.| over the seeds"},
-        {"error", "max over the seeds of max(|E error|, |nu error|) [-]"},
-        {"error_all",
-         "the same over the row's quantities: E, nu, C11, C12, C44 for the static "
-         "RVE; E, nu (= error) for the glass cell and the explicit path (tension "
-         "tests only)"},
-        {"solver_error",
-         "static: max over seeds and quantities of |value / value at the tightest tolerance on "
-         "the same packing - 1|: the error due to the solver tolerance alone"},
-        {"tolerance",
-         "static: StaticSolverOptions::tolerance (estimated relative error of the diagonal of "
-         "C); explicit: the level within which E and nu of the explicit tests stay of the "
-         "static answer of the same cell (tolerance 1e-10) from that moment on (an oracle "
-         "stop)"},
-        {"seconds",
-         "median over the seeds of the wall time of one run from a packing in memory, packing "
-         "generation excluded (packing_seconds, on its own; `dempc pack` saves packings). Glass "
-         "static: bonding + operator set-up + solve of the 3 normal load cases (E, nu). RVE "
-         "static: one-phase bonding + RVE network + set-up + solve of all 6 load cases. "
-         "Explicit: model set-up (bonds, masses, time step) + the three servo-controlled tension "
-         "tests (x, y, z; PFC local damping 0.7, density scaling) up to the stop"},
-        {"is_reference",
-         "true for the glass rows at the reference N: their error is only the seed scatter "
-         "about their own mean; never recommended (run --large to measure 68000 against "
-         "200000)"},
-        {"peak_rss_bytes",
-         memory.is_per_setting()
-             ? "max over the seeds of the peak resident set size during the run (VmHWM, reset "
-               "before each run; includes the process's baseline and the packing)"
-             : "process peak so far (the per-run reset was refused)"},
-        {"scaling",
-         "log-log least-squares fit seconds = a N^exponent over the sizes of a "
-         "method at one tolerance"}}},
-      {"references", {{"glass", glass_ref}, {"ga_50", rve_ref}}},
-      {"settings", rows},
-      {"scaling", scaling},
-      {"packing_scaling", packing_fit},
-      {"key_points", key_points},
-      {"explicit_not_reached", m.explicit_not_reached}};
-  return doc;
+                first_line_of("/proc/cpuinfo", "model name").c_str(), openmp_threads(),
+                load_start.c_str(), load_average().c_str());
+  return machine;
+}
+
+nlohmann::json references_json(const Reference& glass, const Reference& rve) {
+  return {{"glass", {{"E", glass.q[0]}, {"nu", glass.q[1]}, {"source", glass.source}}},
+          {"ga_50",
+           {{"E", rve.q[0]},
+            {"nu", rve.q[1]},
+            {"C11", rve.q[2]},
+            {"C12", rve.q[3]},
+            {"C44", rve.q[4]},
+            {"source", rve.source}}}};
+}
+
+nlohmann::json cell_descriptions(const RveCase& rve, const std::string& scene) {
+  return {
+      {"glass", "one-phase periodic cell of the scene's matrix phase (" +
+                    rve.setup.phases.matrix_name +
+                    ", local parameters from the scene's calibration table), random packing "
+                    "(PackingSpec defaults, seeds 1..), gap ratio " +
+                    std::to_string(rve.bonding.gap_ratio) + " of the mean radius"},
+      {"ga_50", "the scene's two-phase RVE (" + scene + ": " + to_string(rve.setup.spec.layout) +
+                    " inclusions of " + rve.setup.phases.inclusion_name + ", geometric fraction " +
+                    std::to_string(rve.setup.spec.fraction) +
+                    ") on the same packings, phases from its calibration table"}};
+}
+
+// What each field of a row means.
+nlohmann::json definitions(bool is_memory_per_setting) {
+  return {
+      {"E, nu",
+       "lab-test means: E = mean of the three E_i (uniaxial stress along i, lateral "
+       "stresses free), nu = mean of the six nu_ij = -eps_j/eps_i"},
+      {"C11, C12, C44", "cubic means of the 6x6 C (RVE only)"},
+      {"errors",
+       "per seed, value / reference - 1; per row mean and sample std over the seeds and worst = "
+       "max |.| over the seeds"},
+      {"error", "max over the seeds of max(|E error|, |nu error|) [-]"},
+      {"error_all",
+       "the same over the row's quantities: E, nu, C11, C12, C44 for the static "
+       "RVE; E, nu (= error) for the glass cell and the explicit path (tension "
+       "tests only)"},
+      {"solver_error",
+       "static: max over seeds and quantities of |value / value at the tightest tolerance on "
+       "the same packing - 1|: the error due to the solver tolerance alone"},
+      {"tolerance",
+       "static: StaticSolverOptions::tolerance (estimated relative error of the diagonal of "
+       "C); explicit: the level within which E and nu of the explicit tests stay of the "
+       "static answer of the same cell (tolerance 1e-10) from that moment on (an oracle "
+       "stop)"},
+      {"seconds",
+       "median over the seeds of the wall time of one run from a packing in memory, packing "
+       "generation excluded (packing_seconds, on its own; `dempc pack` saves packings). Glass "
+       "static: bonding + operator set-up + solve of the 3 normal load cases (E, nu). RVE "
+       "static: one-phase bonding + RVE network + set-up + solve of all 6 load cases. "
+       "Explicit: model set-up (bonds, masses, time step) + the three servo-controlled tension "
+       "tests (x, y, z; PFC local damping 0.7, density scaling) up to the stop"},
+      {"is_reference",
+       "true for the glass rows at the reference N: their error is only the seed scatter "
+       "about their own mean; never recommended (run --large to measure 68000 against "
+       "200000)"},
+      {"peak_rss_bytes",
+       is_memory_per_setting
+           ? "max over the seeds of the peak resident set size during the run (VmHWM, reset "
+             "before each run; includes the process's baseline and the packing)"
+           : "process peak so far (the per-run reset was refused)"},
+      {"scaling",
+       "log-log least-squares fit seconds = a N^exponent over the sizes of a "
+       "method at one tolerance"}};
+}
+
+}  // namespace
+
+nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
+  const BenchGrid grid = bench_grid(options);
+  const auto bench_start = Clock::now();
+  const std::string load_start = load_average();
+  const RveCase rve = load_rve_case(options.scene);
+  Bench b{grid, rve, {}, {}};
+  for (int seed = 1; seed <= grid.seeds; ++seed)
+    for (std::size_t n : grid.all_sizes) measure_packing(n, seed, bench_start, b);
+
+  const std::map<std::string, Reference> refs = {{"glass", glass_reference(b.m, grid)},
+                                                 {"ga_50", rve_reference(rve)}};
+  const nlohmann::json rows = setting_rows(b.m, refs, grid);
+  const ErrorBenchTable table = error_bench_table(
+      {{"format", "dempc-error-bench"}, {"version", 1}, {"settings", rows}}, "this run");
+  return {{"format", "dempc-error-bench"},
+          {"version", 1},
+          {"units", "SI: moduli Pa, times s, memory bytes; errors relative [-]"},
+          {"command", options.command},
+          {"date", utc_now()},
+          {"machine",
+           {{"description", machine_description(load_start)},
+            {"cores", std::thread::hardware_concurrency()},
+            {"threads", openmp_threads()}}},
+          {"wall_seconds", seconds_since(bench_start)},
+          {"options",
+           {{"sizes", grid.sizes},
+            {"seeds", options.seeds},
+            {"largest_seeds", options.largest_seeds},
+            {"tolerances", grid.tolerances},
+            {"explicit_sizes", grid.explicit_sizes},
+            {"explicit_seeds", options.explicit_seeds},
+            {"scene", options.scene}}},
+          {"cells", cell_descriptions(rve, options.scene)},
+          {"definitions", definitions(b.memory.is_per_setting())},
+          {"references", references_json(refs.at("glass"), refs.at("ga_50"))},
+          {"settings", rows},
+          {"scaling", time_scaling(table)},
+          {"packing_scaling", packing_scaling(b.m)},
+          {"key_points", key_points(table, grid.rules)},
+          {"explicit_not_reached", b.m.explicit_not_reached}};
 }
 
 void write_error_bench_csv(const nlohmann::json& doc, const std::string& path) {
