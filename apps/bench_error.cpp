@@ -1,5 +1,7 @@
 // Run time against error: the measurements, the rows, the fits, the CSV and the plot.
 // SPDX-License-Identifier: MIT
+#include "apps/bench_error.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -14,7 +16,7 @@
 #include <tuple>
 #include <utility>
 
-#include "apps/bench_error.hpp"
+#include "apps/bench_explicit.hpp"
 #include "apps/error_study.hpp"
 #include "apps/plot_sweep.hpp"
 #include "apps/reference_io.hpp"
@@ -191,7 +193,7 @@ Trajectory tension_trajectory(ExplicitModel& model, const ExplicitOptions& optio
 void measure_explicit(const Sample& sample, const std::string& cell, const std::string& rule,
                       std::size_t n, int seed, Measurements& m, PeakMemory& memory) {
   StaticSolverOptions tight;
-  tight.tolerance = 1e-10;
+  tight.tolerance = kStaticReferenceTolerance;
   tight.cases = LoadCases::normal;
   const Homogenization exact = homogenize(sample, tight);
   memory.reset();
@@ -203,20 +205,11 @@ void measure_explicit(const Sample& sample, const std::string& cell, const std::
   const Trajectory t = tension_trajectory(model, options);
   const double peak = memory.bytes();
   std::vector<double> err;
-  for (std::size_t k = 0; k < t.E.size(); ++k) {
-    const double e = std::max(std::abs(t.E[k] / exact.isotropic.E - 1.0),
-                              std::abs(t.nu[k] / exact.isotropic.nu - 1.0));
-    err.push_back(std::isfinite(e) ? e : INFINITY);
-  }
+  for (std::size_t k = 0; k < t.E.size(); ++k)
+    err.push_back(moduli_error(t.E[k], t.nu[k], exact.isotropic.E, exact.isotropic.nu));
   std::string shown;
   for (double level : {1e-2, 1e-3, 1e-4}) {
-    long first = -1;
-    for (std::size_t k = 0; k < err.size(); ++k) {
-      if (err[k] > level)
-        first = -1;
-      else if (first < 0)
-        first = static_cast<long>(k);
-    }
+    const long first = settled_within(err, level);
     char text[96];
     if (first < 0) {
       std::snprintf(text, sizeof text, "%s %s N=%zu seed %d: never within %.0e", cell.c_str(),
@@ -529,12 +522,15 @@ std::pair<double, double> mean_and_sample_std(const std::vector<double>& x) {
 
 // One row: per quantity the values and errors against the reference over the seeds, the worst
 // errors, the median times and iterations, and for the static path the solver error.
-nlohmann::json setting_row(const SettingKey& key, const std::vector<Run>& runs,
-                           const Reference& ref, bool is_reference, const Measurements& m,
-                           double tightest) {
-  const int nq = std::min(ref.quantities, runs.front().quantities);
-  nlohmann::json values, errors;
-  double error = 0.0, error_all = 0.0;
+struct RowErrors {
+  nlohmann::json values, errors;  // per quantity: mean and std (errors: also worst)
+  double error = 0.0;             // worst over seeds, E and nu
+  double error_all = 0.0;         // worst over seeds, all quantities compared
+};
+
+// The first `nq` quantities of the runs over the seeds, against the reference.
+RowErrors row_errors(const std::vector<Run>& runs, const Reference& ref, int nq) {
+  RowErrors r;
   for (int q = 0; q < nq; ++q) {
     std::vector<double> v, e;
     for (const Run& r : runs) {
@@ -545,11 +541,28 @@ nlohmann::json setting_row(const SettingKey& key, const std::vector<Run>& runs,
     for (double a : e) worst = std::max(worst, std::abs(a));
     const auto [vm, vs] = mean_and_sample_std(v);
     const auto [em, es] = mean_and_sample_std(e);
-    values[kQuantityName[q]] = {{"mean", vm}, {"std", vs}};
-    errors[kQuantityName[q]] = {{"mean", em}, {"std", es}, {"worst", worst}};
-    if (q < 2) error = std::max(error, worst);
-    error_all = std::max(error_all, worst);
+    r.values[kQuantityName[q]] = {{"mean", vm}, {"std", vs}};
+    r.errors[kQuantityName[q]] = {{"mean", em}, {"std", es}, {"worst", worst}};
+    if (q < 2) r.error = std::max(r.error, worst);
+    r.error_all = std::max(r.error_all, worst);
   }
+  return r;
+}
+
+// The digits the tolerance buys on its own: the worst change against the same packings at the
+// tightest tolerance.
+double solver_error(const std::vector<Run>& runs, const std::vector<Run>& tight, int nq) {
+  double e = 0.0;
+  for (std::size_t s = 0; s < runs.size(); ++s)
+    for (int q = 0; q < nq; ++q) e = std::max(e, std::abs(runs[s].q[q] / tight[s].q[q] - 1.0));
+  return e;
+}
+
+nlohmann::json setting_row(const SettingKey& key, const std::vector<Run>& runs,
+                           const Reference& ref, bool is_reference, const Measurements& m,
+                           double tightest) {
+  const int nq = std::min(ref.quantities, runs.front().quantities);
+  const RowErrors e = row_errors(runs, ref, nq);
   nlohmann::json quantity_list = nlohmann::json::array();
   for (int q = 0; q < nq; ++q) quantity_list.push_back(kQuantityName[q]);
   std::vector<double> seconds, iterations;
@@ -571,24 +584,19 @@ nlohmann::json setting_row(const SettingKey& key, const std::vector<Run>& runs,
       {"seed_list", seed_list},
       {"is_reference", is_reference},
       {"quantities", quantity_list},
-      {"error", error},
+      {"error", e.error},
       // Not measured when the row lacks some of the reference's quantities.
-      {"error_all", nq < ref.quantities ? nlohmann::json(nullptr) : nlohmann::json(error_all)},
-      {"values", values},
-      {"errors", errors},
+      {"error_all", nq < ref.quantities ? nlohmann::json(nullptr) : nlohmann::json(e.error_all)},
+      {"values", e.values},
+      {"errors", e.errors},
       {"seconds", median(seconds)},
       {"seconds_min", *std::min_element(seconds.begin(), seconds.end())},
       {"seconds_max", *std::max_element(seconds.begin(), seconds.end())},
       {key.path == "static" ? "iterations" : "steps", median(iterations)},
       {"peak_rss_bytes", peak}};
   if (key.path == "static") {
-    // The digits the tolerance buys on its own: against the same cell at the tightest one.
     const auto& tight = m.runs.at({key.cell, key.path, key.rule, key.particles, tightest});
-    double solver_error = 0.0;
-    for (std::size_t s = 0; s < runs.size(); ++s)
-      for (int q = 0; q < nq; ++q)
-        solver_error = std::max(solver_error, std::abs(runs[s].q[q] / tight[s].q[q] - 1.0));
-    row["solver_error"] = solver_error;
+    row["solver_error"] = solver_error(runs, tight, nq);
     row["packing_seconds"] = median(m.packing_seconds.at(key.particles));
   }
   return row;

@@ -55,19 +55,6 @@ Moduli measured(ExplicitTestKind kind, const ExplicitHistoryPoint& p) {
   return {p.stress[0] / p.strain[0], -0.5 * (p.strain[1] + p.strain[2]) / p.strain[0]};
 }
 
-// First history index from which both errors stay within tol to the end, or -1.
-long settled_within(const std::vector<double>& err, double tol) {
-  long first = -1;
-  for (std::size_t k = 0; k < err.size(); ++k) {
-    if (err[k] <= tol) {
-      if (first < 0) first = static_cast<long>(k);
-    } else {
-      first = -1;
-    }
-  }
-  return first;
-}
-
 nlohmann::json test_row(ExplicitModel& model, ExplicitTestKind kind, const ExplicitOptions& o,
                         const Moduli& reference, int repeats) {
   std::vector<ExplicitTestResult> runs;
@@ -76,9 +63,7 @@ nlohmann::json test_row(ExplicitModel& model, ExplicitTestKind kind, const Expli
   std::vector<double> err;
   for (const ExplicitHistoryPoint& p : first.history) {
     const Moduli m = measured(kind, p);
-    const double e =
-        std::max(std::abs(m.E / reference.E - 1.0), std::abs(m.nu / reference.nu - 1.0));
-    err.push_back(std::isfinite(e) ? e : INFINITY);
+    err.push_back(moduli_error(m.E, m.nu, reference.E, reference.nu));
   }
   nlohmann::json row;
   for (const auto& [key, tol] : {std::pair<const char*, double>{"1pct", 1e-2}, {"0.1pct", 1e-3}}) {
@@ -118,6 +103,22 @@ Sample bench_cell(Packing packing, double K_star, double gap_ratio) {
   return sample;
 }
 
+double moduli_error(double E, double nu, double E_ref, double nu_ref) {
+  const double e = std::max(std::abs(E / E_ref - 1.0), std::abs(nu / nu_ref - 1.0));
+  return std::isfinite(e) ? e : INFINITY;
+}
+
+long settled_within(const std::vector<double>& error, double level) {
+  long first = -1;
+  for (std::size_t k = 0; k < error.size(); ++k) {
+    if (error[k] > level)
+      first = -1;
+    else if (first < 0)
+      first = static_cast<long>(k);
+  }
+  return first;
+}
+
 nlohmann::json bench_explicit(const ExplicitBenchOptions& options) {
   int threads = 1;
 #ifdef _OPENMP
@@ -129,8 +130,7 @@ nlohmann::json bench_explicit(const ExplicitBenchOptions& options) {
     spec.particles = n;
     const Sample sample = bench_cell(generate_packing(spec), options.K_star, options.gap_ratio);
     StaticSolverOptions so;
-    so.tolerance =
-        1e-10;  // the reference: converged far below the 0.1 % asked of the explicit path
+    so.tolerance = kStaticReferenceTolerance;
     const Homogenization h = homogenize(sample, so);
     const Matrix6d& C = h.solution.C;
     const Moduli strain_ref = from_uniaxial_strain(C(0, 0), 0.5 * (C(1, 0) + C(2, 0)));

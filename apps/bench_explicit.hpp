@@ -17,6 +17,17 @@ constexpr double kBenchEStar = 1.0e11;
 /// bond material E* = kBenchEStar and `K_star`, bonded at `gap_ratio` of the mean radius.
 Sample bench_cell(Packing packing, double K_star, double gap_ratio);
 
+/// Solver tolerance of the static answer the explicit benches measure against: converged far
+/// below the 0.1 % asked of the explicit path [-].
+constexpr double kStaticReferenceTolerance = 1e-10;
+
+/// max(|E / E_ref - 1|, |nu / nu_ref - 1|) of one measurement; infinity where not finite [-].
+double moduli_error(double E, double nu, double E_ref, double nu_ref);
+
+/// First index from which `error` stays within `level` to the end, or -1 (an oracle stop: the
+/// explicit test itself cannot know that moment).
+long settled_within(const std::vector<double>& error, double level);
+
 struct ExplicitBenchOptions {
   std::vector<std::size_t> sizes{5000, 20000};
   int repeats = 3;      ///< wall times are medians of this many runs
