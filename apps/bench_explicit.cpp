@@ -7,10 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "core/explicit/lab_test.hpp"
-#include "core/statics/homogenization.hpp"
 #include "core/packing/generator.hpp"
+#include "core/statics/homogenization.hpp"
+#include "core/timing.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -19,24 +21,19 @@
 namespace dem::app {
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
 struct Profile {
   const char* name;
   double local, viscous;
   bool density_scaling;
 };
 
-constexpr Profile kProfiles[] = {
-    {"paper", 0.7, 0.0, true}, {"fast", 0.0, 0.3, true}, {"physical", 0.7, 0.0, false}};
+// "paper" is the explicit path's default (PFC local damping 0.7, density scaling); "physical" the
+// same damping with solid-sphere masses.
+const DampingOptions kPaperDamping;
+const Profile kProfiles[] = {
+    {"paper", kPaperDamping.local, kPaperDamping.viscous, ExplicitOptions{}.density_scaling},
+    {"fast", 0.0, 0.3, true},
+    {"physical", kPaperDamping.local, kPaperDamping.viscous, false}};
 
 // E and nu a test gives at one measurement, and the static answer for the same test.
 // Uniaxial strain along x: M = s11/e11, l = (s22 + s33)/(2 e11), the isotropic relations
@@ -58,19 +55,6 @@ Moduli measured(ExplicitTestKind kind, const ExplicitHistoryPoint& p) {
   return {p.stress[0] / p.strain[0], -0.5 * (p.strain[1] + p.strain[2]) / p.strain[0]};
 }
 
-// First history index from which both errors stay within tol to the end, or -1.
-long settled_within(const std::vector<double>& err, double tol) {
-  long first = -1;
-  for (std::size_t k = 0; k < err.size(); ++k) {
-    if (err[k] <= tol) {
-      if (first < 0) first = static_cast<long>(k);
-    } else {
-      first = -1;
-    }
-  }
-  return first;
-}
-
 nlohmann::json test_row(ExplicitModel& model, ExplicitTestKind kind, const ExplicitOptions& o,
                         const Moduli& reference, int repeats) {
   std::vector<ExplicitTestResult> runs;
@@ -79,9 +63,7 @@ nlohmann::json test_row(ExplicitModel& model, ExplicitTestKind kind, const Expli
   std::vector<double> err;
   for (const ExplicitHistoryPoint& p : first.history) {
     const Moduli m = measured(kind, p);
-    const double e =
-        std::max(std::abs(m.E / reference.E - 1.0), std::abs(m.nu / reference.nu - 1.0));
-    err.push_back(std::isfinite(e) ? e : INFINITY);
+    err.push_back(moduli_error(m.E, m.nu, reference.E, reference.nu));
   }
   nlohmann::json row;
   for (const auto& [key, tol] : {std::pair<const char*, double>{"1pct", 1e-2}, {"0.1pct", 1e-3}}) {
@@ -112,6 +94,31 @@ nlohmann::json test_row(ExplicitModel& model, ExplicitTestKind kind, const Expli
 
 }  // namespace
 
+Sample bench_cell(Packing packing, double K_star, double gap_ratio) {
+  Sample sample;
+  sample.phase.assign(packing.x.size(), 0);
+  sample.packing = std::move(packing);
+  sample.materials = {{kBenchEStar, K_star, BondMaterial{}.radius_factor}};
+  sample.bonding.gap_ratio = gap_ratio;
+  return sample;
+}
+
+double moduli_error(double E, double nu, double E_ref, double nu_ref) {
+  const double e = std::max(std::abs(E / E_ref - 1.0), std::abs(nu / nu_ref - 1.0));
+  return std::isfinite(e) ? e : INFINITY;
+}
+
+long settled_within(const std::vector<double>& error, double level) {
+  long first = -1;
+  for (std::size_t k = 0; k < error.size(); ++k) {
+    if (error[k] > level)
+      first = -1;
+    else if (first < 0)
+      first = static_cast<long>(k);
+  }
+  return first;
+}
+
 nlohmann::json bench_explicit(const ExplicitBenchOptions& options) {
   int threads = 1;
 #ifdef _OPENMP
@@ -121,14 +128,9 @@ nlohmann::json bench_explicit(const ExplicitBenchOptions& options) {
   for (std::size_t n : options.sizes) {
     PackingSpec spec;
     spec.particles = n;
-    Sample sample;
-    sample.packing = generate_packing(spec);
-    sample.phase.assign(n, 0);
-    sample.materials = {{1.0e11, options.K_star, 1.0}};
-    sample.bonding.gap_ratio = options.gap_ratio;
+    const Sample sample = bench_cell(generate_packing(spec), options.K_star, options.gap_ratio);
     StaticSolverOptions so;
-    so.tolerance =
-        1e-10;  // the reference: converged far below the 0.1 % asked of the explicit path
+    so.tolerance = kStaticReferenceTolerance;
     const Homogenization h = homogenize(sample, so);
     const Matrix6d& C = h.solution.C;
     const Moduli strain_ref = from_uniaxial_strain(C(0, 0), 0.5 * (C(1, 0) + C(2, 0)));

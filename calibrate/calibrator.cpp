@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <exception>
 #include <functional>
 #include <limits>
@@ -23,23 +22,10 @@
 #include "calibrate/stiffness_ratio_search.hpp"
 #include "calibrate/text_format.hpp"
 #include "core/error.hpp"
+#include "core/timing.hpp"
 
 namespace dem::calibrate {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
-
 
 // The evaluation budget of a phase ran out.
 struct BudgetExhausted {};
@@ -463,8 +449,8 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
     } else {
       double gap = options.gap_ratio;
       if (options.gap_mode == GapMode::coordination) {
-        const CoordinationGap g = cached_gap_for_coordination(
-            evaluator, options.coordination, options.gap_min, options.gap_max);
+        const CoordinationGap g = cached_gap_for_coordination(evaluator, options.coordination,
+                                                              options.gap_min, options.gap_max);
         c.note(fmt("coordination number %.4f at gap ratio %.6g (target %.4f)", g.coordination,
                    g.gap_ratio, options.coordination));
         gap = g.gap_ratio;
@@ -498,14 +484,11 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
   const double gap = found->point.gap_ratio;
   double E_star = target.E * found->point.material.E_star / found->E;
   Evaluation v;
-  bool is_verified = false;
-  for (int attempt = 0; attempt < 3; ++attempt) {
+  for (int attempt = 0; attempt < 3; ++attempt) {  // at least one verification run
     v = c.probe(K_star, gap, LoadCases::all, E_star);
-    is_verified = true;
     if (std::abs(v.E - target.E) <= c.tol_E * target.E) break;
     E_star *= target.E / v.E;  // the normal block of the search and the full solve differ slightly
   }
-  if (!is_verified) throw NumericalError("phase " + target.name + ": no verification run");
 
   record_verification(r, v, evaluator);
   const EvaluatorStats& after = evaluator.stats();
