@@ -66,7 +66,7 @@ void run(const RunOptions& options) {
   }
   const Homogenization h = homogenize(scene_sample(scene, std::move(packing)), scene.solver);
   nlohmann::json report = homogenization_report(h);
-  if (scene.solver_type != "static") report["solver"]["why"] = path.why;
+  if (scene.solver_type != SolverType::static_equilibrium) report["solver"]["why"] = path.why;
   report["scene"] = options.scene;
   report["timings"]["packing"] = seconds_packing;
   report["timings"]["total"] =

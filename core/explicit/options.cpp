@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: MIT
 #include "core/explicit/options.hpp"
 
+#include <iterator>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -67,24 +68,43 @@ void validate(const ExplicitOptions& o, const std::string& f) {
   }
 }
 
-SolverPath choose_solver_path(const std::string& type, const ExplicitOptions& options) {
+std::string to_string(SolverType type) {
+  switch (type) {
+    case SolverType::static_equilibrium:
+      return "static";
+    case SolverType::explicit_dem:
+      return "explicit";
+    case SolverType::automatic:
+      return "auto";
+  }
+  return "?";
+}
+
+SolverType solver_type_from_string(const std::string& name, const std::string& field) {
+  std::string allowed;
+  for (std::size_t k = 0; k < std::size(kAllSolverTypes); ++k) {
+    const SolverType type = kAllSolverTypes[k];
+    if (name == to_string(type)) return type;
+    if (k > 0) allowed += k + 1 == std::size(kAllSolverTypes) ? " or " : ", ";
+    allowed += "\"" + to_string(type) + "\"";
+  }
+  throw InputError(field + " must be " + allowed + ", got \"" + name + "\"");
+}
+
+SolverPath choose_solver_path(SolverType type, const ExplicitOptions& options) {
   SolverPath p;
-  if (type == "static") {
+  if (type == SolverType::static_equilibrium) {
     p.why =
         "solver.type \"static\" requested: the equilibrium of the linear bond network is "
         "solved directly, no time stepping";
     return p;
   }
-  if (type == "explicit") {
+  if (type == SolverType::explicit_dem) {
     p.is_explicit = true;
     p.why =
         "solver.type \"explicit\" requested: damped explicit DEM with periodic-frame "
         "distortion and servo control (the paper's method)";
     return p;
-  }
-  if (type != "auto") {
-    throw InputError("solver.type must be \"static\", \"explicit\" or \"auto\", got \"" + type +
-                     "\"");
   }
   std::ostringstream why;
   if (options.contacts.enabled) {

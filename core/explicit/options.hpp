@@ -81,15 +81,30 @@ struct ExplicitOptions {
 /// @throws InputError naming `field` + "." + the option for a value out of range.
 void validate(const ExplicitOptions& options, const std::string& field);
 
+/// The engine a scene asks for (scene key solver.type).
+enum class SolverType {
+  static_equilibrium,  ///< "static": the linear bond network's equilibrium, solved directly
+  explicit_dem,        ///< "explicit": damped explicit DEM with servo control (the paper's method)
+  automatic,           ///< "auto": static where it is exact, explicit otherwise
+};
+
+/// Every solver type, in the order the messages list them.
+inline constexpr SolverType kAllSolverTypes[] = {SolverType::static_equilibrium,
+                                                 SolverType::explicit_dem, SolverType::automatic};
+
+/// Name used in scene files ("static", "explicit", "auto").
+std::string to_string(SolverType type);
+/// @throws InputError "<field> must be "static", "explicit" or "auto", got ..." for another name.
+SolverType solver_type_from_string(const std::string& name, const std::string& field);
+
 /// Which solver a scene runs and why.
 struct SolverPath {
   bool is_explicit = false;
   std::string why;
 };
 
-/// `type` is "static", "explicit" or "auto". Auto takes the static path for a linear elastic
-/// bonded network at small strain (no unbonded contacts, strain <= kSmallStrainLimit), the explicit
-/// path otherwise. @throws InputError for another type.
-SolverPath choose_solver_path(const std::string& type, const ExplicitOptions& options);
+/// Auto takes the static path for a linear elastic bonded network at small strain (no unbonded
+/// contacts, strain <= kSmallStrainLimit), the explicit path otherwise.
+SolverPath choose_solver_path(SolverType type, const ExplicitOptions& options);
 
 }  // namespace dem

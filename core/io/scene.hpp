@@ -5,9 +5,9 @@
 #include <optional>
 #include <string>
 
-#include "core/network/bond_network.hpp"
 #include "core/elasticity/elastic_tensor.hpp"
 #include "core/explicit/options.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/packing/packing.hpp"
 #include "core/rve/builder.hpp"
 #include "core/statics/static_solver.hpp"
@@ -38,24 +38,24 @@ struct CalibrationReference {
 
 /// Contents of a scene file (format "dempc-scene", version 1; keys documented in data/README.md).
 struct Scene {
-  std::string source;                     ///< file it was read from (for messages)
-  std::optional<PackingSpec> generate;    ///< packing to generate, or
-  std::string packing_file;               ///< a saved packing (path resolved against the scene)
+  std::string source;                   ///< file it was read from (for messages)
+  std::optional<PackingSpec> generate;  ///< packing to generate, or
+  std::string packing_file;             ///< a saved packing (path resolved against the scene)
   BondingOptions bonding;
   std::map<std::string, BondMaterial> materials;  ///< by name
-  std::string matrix;                     ///< name of the material of the single phase
+  std::string matrix;                             ///< name of the material of the single phase
   StaticSolverOptions solver;
-  /// solver.type: "static", "explicit" or "auto" (see choose_solver_path).
-  std::string solver_type = "static";
-  ExplicitOptions explicit_solver;  ///< the explicit path's solver keys (types explicit, auto)
+  SolverType solver_type =
+      SolverType::static_equilibrium;  ///< solver.type (see choose_solver_path)
+  ExplicitOptions explicit_solver;     ///< the explicit path's solver keys (types explicit, auto)
   /// Continuum moduli a material was calibrated to (optional material keys "E" [Pa], "nu" [-]);
   /// the Hashin-Shtrikman bounds use them, or measure the phase on the packing when absent.
   std::map<std::string, IsotropicModuli> moduli;
   /// Materials to take from calibration tables (their entry in `materials` has E* = NaN until the
   /// apps resolve it with the calibrate layer).
   std::map<std::string, CalibrationReference> calibrations;
-  std::optional<RveScene> rve;               ///< inclusions or pores, if any
-  std::optional<SceneReference> reference;   ///< published values to compare with, if any
+  std::optional<RveScene> rve;              ///< inclusions or pores, if any
+  std::optional<SceneReference> reference;  ///< published values to compare with, if any
 };
 
 /// Reads and validates a scene. Unknown keys, missing keys and out-of-range values are

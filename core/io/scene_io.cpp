@@ -5,8 +5,8 @@
 
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
-#include "core/packing/generator.hpp"
 #include "core/io/scene.hpp"
+#include "core/packing/generator.hpp"
 
 namespace dem {
 namespace {
@@ -53,8 +53,7 @@ ExplicitOptions read_explicit_solver(JsonFields& f) {
   o.stress_tolerance = f.number_or("stress_tolerance", o.stress_tolerance, 1e-14, 1.0);
   o.settle_tolerance = f.number_or("settle_tolerance", o.settle_tolerance, 1e-14, 1.0);
   o.settle_window = static_cast<int>(f.integer_or("settle_window", o.settle_window, 2, 1000000));
-  o.force_ratio_tolerance =
-      f.number_or("force_ratio_tolerance", o.force_ratio_tolerance, 0.0, 1.0);
+  o.force_ratio_tolerance = f.number_or("force_ratio_tolerance", o.force_ratio_tolerance, 0.0, 1.0);
   o.measure_interval =
       static_cast<int>(f.integer_or("measure_interval", o.measure_interval, 1, 1000000));
   o.max_steps = static_cast<long>(f.integer_or("max_steps", o.max_steps, 1, 1000000000));
@@ -74,25 +73,22 @@ ExplicitOptions read_explicit_solver(JsonFields& f) {
   return o;
 }
 
-StaticSolverOptions read_solver(JsonFields& f, std::string& type,
-                                ExplicitOptions& explicit_solver) {
+StaticSolverOptions read_solver(JsonFields& f, SolverType& type, ExplicitOptions& explicit_solver) {
   StaticSolverOptions s;
-  type = f.text_or("type", "static");
-  if (type != "static" && type != "explicit" && type != "auto") {
-    throw InputError(f.path("type") + " must be \"static\", \"explicit\" or \"auto\", got \"" +
-                     type + "\"");
-  }
-  if (type != "static") explicit_solver = read_explicit_solver(f);
-  if (type == "explicit") return s;  // the static keys are then unknown keys
+  type = solver_type_from_string(f.text_or("type", to_string(type)), f.path("type"));
+  if (type != SolverType::static_equilibrium) explicit_solver = read_explicit_solver(f);
+  if (type == SolverType::explicit_dem) return s;  // the static keys are then unknown keys
   s.tolerance = f.number_or("tolerance", s.tolerance, 1e-14, 0.1);
-  s.max_iterations = static_cast<int>(f.integer_or("max_iterations", s.max_iterations, 1, 10000000));
+  s.max_iterations =
+      static_cast<int>(f.integer_or("max_iterations", s.max_iterations, 1, 10000000));
   const std::string cases = f.text_or("load_cases", "all");
   if (cases == "all") {
     s.cases = LoadCases::all;
   } else if (cases == "normal") {
     s.cases = LoadCases::normal;
   } else {
-    throw InputError(f.path("load_cases") + " must be \"all\" or \"normal\", got \"" + cases + "\"");
+    throw InputError(f.path("load_cases") + " must be \"all\" or \"normal\", got \"" + cases +
+                     "\"");
   }
   return s;
 }
@@ -149,7 +145,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   std::string interface_rule, pore_rule;
   if (top.has("bonding")) {
     JsonFields bonding(top.member("bonding"), top.path("bonding"));
-    scene.bonding.gap_ratio = bonding.number_or("gap_ratio", 0.4, 0.0, 10.0);
+    scene.bonding.gap_ratio = bonding.number_or("gap_ratio", scene.bonding.gap_ratio, 0.0, 10.0);
     interface_rule = bonding.text_or("interface_rule", "");
     scene.bonding.interface_rule = interface_rule_from_string(
         interface_rule.empty() ? "matrix" : interface_rule, bonding.path("interface_rule"));

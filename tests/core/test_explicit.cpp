@@ -529,17 +529,30 @@ TEST_CASE("Explicit results are identical for one and two threads", "[core][expl
 TEST_CASE("The auto solver choice takes the static path for small-strain bonded networks",
           "[core][explicit][solver]") {
   dem::ExplicitOptions o;
-  CHECK_FALSE(dem::choose_solver_path("auto", o).is_explicit);
-  CHECK_FALSE(dem::choose_solver_path("static", o).is_explicit);
-  CHECK(dem::choose_solver_path("explicit", o).is_explicit);
+  CHECK_FALSE(dem::choose_solver_path(dem::SolverType::automatic, o).is_explicit);
+  CHECK_FALSE(dem::choose_solver_path(dem::SolverType::static_equilibrium, o).is_explicit);
+  CHECK(dem::choose_solver_path(dem::SolverType::explicit_dem, o).is_explicit);
   o.contacts.enabled = true;
-  const dem::SolverPath contacts = dem::choose_solver_path("auto", o);
+  const dem::SolverPath contacts = dem::choose_solver_path(dem::SolverType::automatic, o);
   CHECK(contacts.is_explicit);
   CHECK(contacts.why.find("contacts") != std::string::npos);
   o.contacts.enabled = false;
   o.strain = 0.01;
-  CHECK(dem::choose_solver_path("auto", o).is_explicit);
-  CHECK_THROWS_AS(dem::choose_solver_path("dynamic", o), dem::InputError);
+  CHECK(dem::choose_solver_path(dem::SolverType::automatic, o).is_explicit);
+}
+
+TEST_CASE("Solver types round-trip through their scene names; others are refused naming them",
+          "[core][explicit][solver]") {
+  for (dem::SolverType type : dem::kAllSolverTypes) {
+    CHECK(dem::solver_type_from_string(dem::to_string(type), "solver.type") == type);
+  }
+  try {
+    dem::solver_type_from_string("dynamic", "solver.type");
+    FAIL("no error");
+  } catch (const dem::InputError& e) {
+    CHECK(std::string(e.what()) ==
+          "solver.type must be \"static\", \"explicit\" or \"auto\", got \"dynamic\"");
+  }
 }
 
 TEST_CASE("Explicit options out of range are input errors naming the option",
@@ -612,12 +625,12 @@ TEST_CASE("Scenes choose the solver and carry the explicit options", "[core][exp
   };
   const dem::Scene plain =
       dem::parse_scene(head.substr(0, head.rfind(',')) + "}", "scene.json", ".");
-  CHECK(plain.solver_type == "static");
+  CHECK(plain.solver_type == dem::SolverType::static_equilibrium);
   const dem::Scene e = parse(R"({"type": "explicit", "tests": "cubic", "strain": 2e-5,
       "ramp_steps": 10, "local_damping": 0.5, "viscous_damping": 0.1, "density_scaling": false,
       "density": 3950, "time_step_policy": "refuse", "lateral_stress": -1e5,
       "settle_tolerance": 1e-6, "contacts": {"friction": 0.2}})");
-  CHECK(e.solver_type == "explicit");
+  CHECK(e.solver_type == dem::SolverType::explicit_dem);
   const dem::ExplicitOptions& o = e.explicit_solver;
   CHECK(o.tests == dem::ExplicitTests::cubic);
   CHECK(o.strain == 2e-5);
@@ -632,7 +645,7 @@ TEST_CASE("Scenes choose the solver and carry the explicit options", "[core][exp
   CHECK(o.contacts.enabled);
   CHECK(o.contacts.friction == 0.2);
   const dem::Scene a = parse(R"({"type": "auto", "tolerance": 1e-7, "strain": 1e-4})");
-  CHECK(a.solver_type == "auto");
+  CHECK(a.solver_type == dem::SolverType::automatic);
   CHECK(a.solver.tolerance == 1e-7);
   CHECK(a.explicit_solver.strain == 1e-4);
   CHECK_FALSE(dem::choose_solver_path(a.solver_type, a.explicit_solver).is_explicit);
