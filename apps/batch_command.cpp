@@ -15,6 +15,7 @@
 #include "calibrate/calibration_table_io.hpp"
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
+#include "core/network/bond_network.hpp"
 
 namespace dem::app {
 namespace {
@@ -24,7 +25,7 @@ struct BatchCommandOptions {
   std::string table;
   EvaluationChoice evaluation;
   SurrogateChoice surrogate;
-  double gap = 0.4;
+  double gap = BondingOptions{}.gap_ratio;
   int max_dem_runs = 4;
   std::string out;
 };
@@ -57,11 +58,10 @@ void run(const BatchCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<calibrate::PhaseTarget> phases = calibrate::load_phase_targets(o.phases);
   const calibrate::EvaluatorOptions eval_options = evaluator_options(o.evaluation);
-  calibrate::EvaluatorPool pool(packing_source(o.evaluation), eval_options,
-                                job_count(o.surrogate));
-  const std::string folder =
-      o.table.empty() ? cache_folder(o.evaluation)
-                      : std::filesystem::path(o.table).parent_path().string();
+  calibrate::EvaluatorPool pool(packing_source(o.evaluation), eval_options, job_count(o.surrogate));
+  const std::string folder = o.table.empty()
+                                 ? cache_folder(o.evaluation)
+                                 : std::filesystem::path(o.table).parent_path().string();
   const std::string path = surrogate_path(o.surrogate, folder.empty() ? "." : folder, pool);
   bool is_built = false;
   const calibrate::PhaseSurrogate surrogate = calibrate::obtain_phase_surrogate(
@@ -103,11 +103,10 @@ void run(const BatchCommandOptions& o) {
          {"calibration", ordered::parse(calibrate::phase_calibration_json(*p.calibration))}});
   }
   summary["table"] = result.is_table_written ? ordered(o.table) : ordered(nullptr);
-  summary["seconds"] = {{"surrogate", seconds_surrogate},
-                        {"design", seconds_design},
-                        {"total", std::chrono::duration<double>(
-                                      std::chrono::steady_clock::now() - start)
-                                      .count()}};
+  summary["seconds"] = {
+      {"surrogate", seconds_surrogate},
+      {"design", seconds_design},
+      {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
   const std::string text = summary.dump(2) + "\n";
   if (o.out.empty() || o.out == "-") {
     std::cout << text;

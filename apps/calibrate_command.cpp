@@ -13,6 +13,7 @@
 #include "calibrate/calibration_table_io.hpp"
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
+#include "core/network/bond_network.hpp"
 
 namespace dem::app {
 namespace {
@@ -21,7 +22,7 @@ struct CalibrateOptions {
   std::string name;
   double E = 0.0, nu = 0.0;
   EvaluationChoice evaluation;
-  double gap = 0.4;
+  double gap = BondingOptions{}.gap_ratio;
   bool is_free_gap = false;
   double coordination = 0.0;
   double modulus_ratio = 1.0;

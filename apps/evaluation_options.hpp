@@ -7,6 +7,7 @@
 #include <string>
 
 #include "calibrate/evaluator.hpp"
+#include "core/statics/static_solver.hpp"
 
 namespace dem::app {
 
@@ -16,7 +17,7 @@ struct EvaluationChoice {
   std::string packing;  ///< packing file instead of generating one
   std::string cache;    ///< run-cache file; empty = the default path
   bool is_cache_off = false;
-  double solver_tolerance = 1.0e-5;
+  double solver_tolerance = StaticSolverOptions{}.tolerance;
 };
 
 /// Adds --particles, --seed, --packing, --cache, --no-cache and --solver-tolerance.

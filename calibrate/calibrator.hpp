@@ -29,8 +29,9 @@ struct CalibrationTarget {
 
 struct CalibrationOptions {
   GapMode gap_mode = GapMode::fixed;
-  double gap_ratio = 0.4;     ///< fixed: the gap; free: the start (of the MEAN radius) [-]
-  double coordination = 0.0;  ///< coordination mode: target Z [-]
+  double gap_ratio =
+      BondingOptions{}.gap_ratio;  ///< fixed: the gap; free: the start (of the MEAN radius) [-]
+  double coordination = 0.0;       ///< coordination mode: target Z [-]
   /// fixed mode: when nu is out of reach at gap_ratio, move the gap within [gap_min, gap_max]
   /// (bounded 1-D NLopt search) just far enough that the target lies gap_move_margin inside
   /// the reachable range; otherwise refuse.

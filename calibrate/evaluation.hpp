@@ -4,8 +4,9 @@
 #include <cstddef>
 #include <string>
 
-#include "core/network/bond_material.hpp"
 #include "core/elasticity/elastic_tensor.hpp"
+#include "core/network/bond_material.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/statics/static_solver.hpp"
 
 namespace dem::calibrate {
@@ -14,7 +15,7 @@ namespace dem::calibrate {
 struct EvaluationPoint {
   BondMaterial material;  ///< E* [Pa], K* [-], radius factor lambda [-]
   /// Bonding gap as a fraction of the MEAN sphere radius (BondingOptions::gap_ratio) [-].
-  double gap_ratio = 0.4;
+  double gap_ratio = BondingOptions{}.gap_ratio;
   InterfaceRule interface_rule = InterfaceRule::matrix;  ///< irrelevant for one phase, keyed
   LoadCases cases = LoadCases::normal;                   ///< normal: E and nu only; all: + G
 };

@@ -22,7 +22,7 @@ struct EvaluatorOptions {
   std::string cache_path;
   /// Static solver tolerance (StaticSolverOptions::tolerance) of every evaluation [-]. Part of
   /// every cache key.
-  double solver_tolerance = 1.0e-5;
+  double solver_tolerance = StaticSolverOptions{}.tolerance;
   int max_iterations = 20000;  ///< StaticSolverOptions::max_iterations, keyed as well
   Progress progress;           ///< packing generation and cache notes
 };

@@ -3,9 +3,11 @@
 #pragma once
 #include <string>
 
-#include "core/network/bond_material.hpp"
 #include "core/elasticity/elastic_tensor.hpp"
+#include "core/network/bond_material.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/packing/packing.hpp"
+#include "core/statics/static_solver.hpp"
 
 namespace dem::calibrate {
 
@@ -27,8 +29,8 @@ struct PhaseCalibration {
   double nu_target = 0.0;  ///< [-]
 
   // Local (particle-scale) parameters found.
-  BondMaterial material;   ///< E* [Pa], K* [-], radius factor lambda [-]
-  double gap_ratio = 0.4;  ///< bonding gap / MEAN sphere radius [-]
+  BondMaterial material;                          ///< E* [Pa], K* [-], radius factor lambda [-]
+  double gap_ratio = BondingOptions{}.gap_ratio;  ///< bonding gap / MEAN sphere radius [-]
   InterfaceRule interface_rule = InterfaceRule::matrix;
 
   // Achieved by the independent verification run (all six load cases) with those parameters.
@@ -42,8 +44,9 @@ struct PhaseCalibration {
   double E_tolerance = 1.0e-4;    ///< relative [-]
 
   // How the gap was chosen and what could be reached.
-  std::string gap_mode = "fixed";       ///< "fixed", "moved", "free" or "coordination"
-  double gap_requested = 0.4;           ///< the given gap (fixed, moved, free start) [-]
+  std::string gap_mode = "fixed";  ///< "fixed", "moved", "free" or "coordination"
+  double gap_requested =
+      BondingOptions{}.gap_ratio;       ///< the given gap (fixed, moved, free start) [-]
   double coordination_target = 0.0;     ///< for "coordination" [-]
   double modulus_ratio = 0.0;           ///< for "free": the E* / E_target imposed [-]
   double K_min = 1.0, K_max = 100.0;    ///< K* search range [-]
@@ -52,13 +55,14 @@ struct PhaseCalibration {
 
   // Provenance.
   PackingRecord packing;
-  double solver_tolerance = 1.0e-5;  ///< StaticSolverOptions::tolerance of every run [-]
-  int evaluations = 0;               ///< DEM evaluations requested, verification included [-]
-  int computed = 0;                  ///< of those, computed (cache misses) [-]
-  int cache_hits = 0;                ///< of those, read from the run cache [-]
-  double wall_seconds = 0.0;         ///< wall time of the calibration, packing included [s]
-  std::string code_version;          ///< DEM_VERSION of the program
-  std::string date;                  ///< UTC, ISO 8601
+  double solver_tolerance =
+      StaticSolverOptions{}.tolerance;  ///< StaticSolverOptions::tolerance of every run [-]
+  int evaluations = 0;                  ///< DEM evaluations requested, verification included [-]
+  int computed = 0;                     ///< of those, computed (cache misses) [-]
+  int cache_hits = 0;                   ///< of those, read from the run cache [-]
+  double wall_seconds = 0.0;            ///< wall time of the calibration, packing included [s]
+  std::string code_version;             ///< DEM_VERSION of the program
+  std::string date;                     ///< UTC, ISO 8601
 };
 
 }  // namespace dem::calibrate
