@@ -1,11 +1,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 file(GLOB DEM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(dempc ${DEM_APP_SOURCES})
-target_link_libraries(dempc PRIVATE dem::core CLI11::CLI11 nlohmann_json::nlohmann_json)
-foreach(layer dem_calibrate dem_surrogate)
-  if(TARGET ${layer})
-    target_link_libraries(dempc PRIVATE ${layer})
-  endif()
-endforeach()
+target_link_libraries(dempc PRIVATE dem::core dem::calibrate dem::surrogate CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 # Where the bundled data (default error bench, scenes) is found when the working directory has none.
 target_compile_definitions(dempc PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

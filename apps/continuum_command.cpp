@@ -9,9 +9,9 @@
 #include "apps/commands.hpp"
 #include "apps/continuum_io.hpp"
 #include "apps/report.hpp"
-#include "apps/rve_report.hpp"
-#include "core/error.hpp"
+#include "apps/sample_builder.hpp"
 #include "core/elasticity/hashin_shtrikman.hpp"
+#include "core/error.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/io/sweep_file.hpp"
 

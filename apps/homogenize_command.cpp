@@ -8,7 +8,10 @@
 #include "apps/commands.hpp"
 #include "apps/error_study.hpp"
 #include "apps/report.hpp"
+#include "apps/rule_options.hpp"
 #include "apps/rve_report.hpp"
+#include "apps/rve_setup.hpp"
+#include "apps/sample_builder.hpp"
 #include "core/error.hpp"
 #include "core/io/packing_io.hpp"
 #include "core/io/vtk_export.hpp"
@@ -20,7 +23,7 @@ struct HomogenizeOptions {
   std::string scene;
   std::string out;
   std::string vtk;
-  std::string interface_rule, pore_rule;
+  RuleOptions rules;
   double fraction = -1.0;
   std::size_t realisations = 1;
   bool free_boundary = false;
@@ -33,17 +36,17 @@ struct HomogenizeOptions {
 // is within the target; the scene's packing is replaced by a generated one of that N if needed.
 void apply_target_error(const HomogenizeOptions& o, Scene& scene) {
   if (!scene.rve || scene.rve->spec.kind != InclusionKind::solid) {
-    throw InputError("--target-error: the error bench measures the two-phase 50 % glass/alumina "
-                     "RVE; " + o.scene + " has no solid inclusions");
+    throw InputError(
+        "--target-error: the error bench measures the two-phase 50 % glass/alumina "
+        "RVE; " +
+        o.scene + " has no solid inclusions");
   }
-  const InterfaceRule rule = o.interface_rule.empty()
-                                 ? scene.rve->rules.interface
-                                 : interface_rule_from_string(o.interface_rule, "--interface-rule");
+  const InterfaceRule rule = with_rule_options(o.rules, scene.rve->rules).interface;
   const TargetSetting t = pick_for_target(o.target_error, "--target-error", o.error_bench,
                                           {"ga_50", "static", to_string(rule)}, ErrorMeasure::all);
   scene.solver.tolerance = t.tolerance;
-  const std::size_t n = scene.generate ? scene.generate->particles
-                                       : load_packing(scene.packing_file).x.size();
+  const std::size_t n =
+      scene.generate ? scene.generate->particles : load_packing(scene.packing_file).x.size();
   std::cout << t.line << "\n";
   if (n != t.particles) {
     PackingSpec spec = scene.generate.value_or(PackingSpec{});
@@ -55,9 +58,52 @@ void apply_target_error(const HomogenizeOptions& o, Scene& scene) {
   const double f = o.fraction >= 0.0 ? o.fraction : scene.rve->spec.fraction;
   if (scene.rve->spec.layout != InclusionLayout::fcc || std::abs(f - 0.5) > 1e-9) {
     std::cout << "  note: the bench measured the 50 % FCC cell; for this " +
-                     to_string(scene.rve->spec.layout) + " cell at fraction " << f
-              << " the setting is a guide, not a measured bound\n";
+                     to_string(scene.rve->spec.layout) + " cell at fraction "
+              << f << " the setting is a guide, not a measured bound\n";
   }
+}
+
+// The set-up's rules with each pore rule (porous RVE) or each interface rule in turn.
+std::vector<RveRules> every_rule(const RveSetup& setup) {
+  std::vector<RveRules> all;
+  if (setup.spec.kind == InclusionKind::pore) {
+    for (PoreRule pore : kAllPoreRules) all.push_back({setup.options.rules.interface, pore});
+  } else {
+    for (InterfaceRule rule : kAllInterfaceRules) all.push_back({rule, setup.options.rules.pore});
+  }
+  return all;
+}
+
+// --all-rules: the RVE under every rule (PBC only), one console line and JSON entry each.
+nlohmann::json compare_rules(const RveSetup& setup) {
+  const bool pores = setup.spec.kind == InclusionKind::pore;
+  std::cout
+      << "\nInterface rules (cubic means [GPa] at the geometric fraction; E, nu lab tests):\n";
+  nlohmann::json rules = nlohmann::json::array();
+  for (const RveRules& rule : every_rule(setup)) {
+    RveOptions options = setup.options;
+    options.free_boundary = false;
+    options.rules = rule;
+    const std::string name = pores ? to_string(rule.pore) : to_string(rule.interface);
+    const RveResult rr =
+        analyse_rve(setup.packing, setup.base_bonds, setup.spec, setup.phases, options);
+    const Eigen::Vector3d c = cubic_means(rr.periodic.solution.C) / 1e9;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "  %-12s C11 %8.2f  C12 %7.2f  C44 %7.2f  E %7.2f  nu %.4f  f: geo %.4f, "
+                  "vol %.4f, bonds %.4f\n",
+                  name.c_str(), c[0], c[1], c[2], rr.periodic.isotropic.E / 1e9,
+                  rr.periodic.isotropic.nu, rr.fractions.geometric, rr.fractions.sphere_volume,
+                  rr.fractions.bond_count);
+    std::cout << line;
+    rules.push_back({{"rule", name},
+                     {"C11", c[0] * 1e9},
+                     {"C12", c[1] * 1e9},
+                     {"C44", c[2] * 1e9},
+                     {"E", rr.periodic.isotropic.E},
+                     {"nu", rr.periodic.isotropic.nu}});
+  }
+  return rules;
 }
 
 void homogenize(const HomogenizeOptions& o) {
@@ -67,14 +113,8 @@ void homogenize(const HomogenizeOptions& o) {
   if (!o.target_error.empty()) apply_target_error(o, scene);
   RveSetup setup = rve_setup(scene);
   if (o.fraction >= 0.0) setup.spec.fraction = o.fraction;
-  if (!o.interface_rule.empty()) {
-    setup.options.rules.interface =
-        interface_rule_from_string(o.interface_rule, "--interface-rule");
-  }
-  if (!o.pore_rule.empty())
-    setup.options.rules.pore = pore_rule_from_string(o.pore_rule, "--pore-rule");
+  setup.options.rules = with_rule_options(o.rules, setup.options.rules);
   setup.options.free_boundary = o.free_boundary;
-  const bool pores = setup.spec.kind == InclusionKind::pore;
   std::cout << "packing: " << setup.packing.x.size() << " spheres, " << setup.base_bonds.size()
             << " bonds; phase moduli: " << setup.phase_source << "\n";
 
@@ -87,42 +127,7 @@ void homogenize(const HomogenizeOptions& o) {
 
   nlohmann::json doc = rve_result_json(r, setup.phases);
   doc["scene"] = o.scene;
-  if (o.all_rules) {
-    std::cout
-        << "\nInterface rules (cubic means [GPa] at the geometric fraction; E, nu lab tests):\n";
-    nlohmann::json rules = nlohmann::json::array();
-    const int count = 4;  // every PoreRule or InterfaceRule
-    for (int k = 0; k < count; ++k) {
-      RveOptions options = setup.options;
-      options.free_boundary = false;
-      std::string name;
-      if (pores) {
-        options.rules.pore = static_cast<PoreRule>(k);
-        name = to_string(options.rules.pore);
-      } else {
-        options.rules.interface = static_cast<InterfaceRule>(k);
-        name = to_string(options.rules.interface);
-      }
-      const RveResult rr =
-          analyse_rve(setup.packing, setup.base_bonds, setup.spec, setup.phases, options);
-      const Eigen::Vector3d c = cubic_means(rr.periodic.solution.C) / 1e9;
-      char line[256];
-      std::snprintf(line, sizeof line,
-                    "  %-12s C11 %8.2f  C12 %7.2f  C44 %7.2f  E %7.2f  nu %.4f  f: geo %.4f, "
-                    "vol %.4f, bonds %.4f\n",
-                    name.c_str(), c[0], c[1], c[2], rr.periodic.isotropic.E / 1e9,
-                    rr.periodic.isotropic.nu, rr.fractions.geometric, rr.fractions.sphere_volume,
-                    rr.fractions.bond_count);
-      std::cout << line;
-      rules.push_back({{"rule", name},
-                       {"C11", c[0] * 1e9},
-                       {"C12", c[1] * 1e9},
-                       {"C44", c[2] * 1e9},
-                       {"E", rr.periodic.isotropic.E},
-                       {"nu", rr.periodic.isotropic.nu}});
-    }
-    doc["rules"] = rules;
-  }
+  if (o.all_rules) doc["rules"] = compare_rules(setup);
   if (!o.vtk.empty()) {
     std::vector<int> classes;
     for (BondClass c : network.bond_class) classes.push_back(static_cast<int>(c));
@@ -150,8 +155,7 @@ void add_homogenize_command(CLI::App& app) {
   cmd->add_option("--vtk", o->vtk, "Write STEM_spheres.vtu and STEM_bonds.vtu for ParaView");
   cmd->add_option("--fraction", o->fraction, "Override the scene's inclusion fraction [-]")
       ->check(CLI::Range(0.0, 0.75));
-  cmd->add_option("--interface-rule", o->interface_rule, "matrix | series | split | majority");
-  cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment | fibre");
+  add_rule_options(cmd, o->rules);
   cmd->add_flag("--fbc", o->free_boundary, "Also run the free-boundary (FBC) tension tests");
   cmd->add_option("--realisations", o->realisations,
                   "Average over K placements of the inclusions in the packing (lattice shifts, "

@@ -7,7 +7,6 @@
 #include "apps/commands.hpp"
 #include "apps/explicit_report.hpp"
 #include "apps/report.hpp"
-#include "apps/rve_report.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/io/scene.hpp"
 

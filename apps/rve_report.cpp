@@ -1,4 +1,4 @@
-// RVE set-up from scenes and result reports.
+// Reports of RVE results.
 // SPDX-License-Identifier: MIT
 #include "apps/rve_report.hpp"
 
@@ -8,16 +8,8 @@
 
 #include "apps/reference_io.hpp"
 #include "apps/report.hpp"
-#include "apps/sample_builder.hpp"
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
-
-// Calibration tables (issue 4) resolve scene materials given as "calibration": FILE.
-#if __has_include("calibrate/calibration_table_io.hpp")
-#include "calibrate/calibration_table.hpp"
-#include "calibrate/calibration_table_io.hpp"
-#define DEM_HAVE_CALIBRATION_TABLES 1
-#endif
 
 namespace dem::app {
 namespace {
@@ -29,68 +21,6 @@ nlohmann::json moduli_json(const IsotropicModuli& m) {
 const char* kDefinitions[3] = {"geometric", "sphere_volume", "bond_count"};
 
 }  // namespace
-
-void resolve_calibrated_materials(Scene& scene) {
-  for (const auto& [name, ref] : scene.calibrations) {
-#ifdef DEM_HAVE_CALIBRATION_TABLES
-    const calibrate::CalibrationTable table = calibrate::load_calibration_table(ref.file);
-    const calibrate::PhaseCalibration& phase = calibrate::find_phase(table, ref.phase);
-    if (std::abs(phase.gap_ratio - scene.bonding.gap_ratio) > 1e-12) {
-      throw InputError(scene.source + ": materials." + name + " was calibrated with gap ratio " +
-                       std::to_string(phase.gap_ratio) + " (" + ref.file + "), the scene bonds " +
-                       "with " + std::to_string(scene.bonding.gap_ratio));
-    }
-    scene.materials[name] = phase.material;
-    scene.moduli[name] = from_bulk_shear(phase.E_target / (3.0 * (1.0 - 2.0 * phase.nu_target)),
-                                         phase.E_target / (2.0 * (1.0 + phase.nu_target)));
-    std::cerr << "material " << name << ": phase \"" << ref.phase << "\" of " << ref.file << " (E* "
-              << phase.material.E_star / 1e9 << " GPa, K* " << phase.material.K_star
-              << ", targets E " << phase.E_target / 1e9 << " GPa, nu " << phase.nu_target << ")\n";
-#else
-    throw InputError(scene.source + ": materials." + name +
-                     " refers to a calibration table, but this build has no calibrate layer");
-#endif
-  }
-  scene.calibrations.clear();
-}
-
-void rve_phases_from_scene(const Scene& scene, RveSetup& setup) {
-  if (!scene.rve) {
-    throw InputError(scene.source + ": an RVE scene needs an \"inclusions\" key");
-  }
-  setup.spec = scene.rve->spec;
-  setup.options.rules = scene.rve->rules;
-  setup.options.solver = scene.solver;
-  RvePhases& ph = setup.phases;
-  ph.matrix_name = scene.matrix;
-  ph.matrix = scene.materials.at(scene.matrix);
-  const bool pores = setup.spec.kind == InclusionKind::pore;
-  ph.inclusion_name = pores ? "pore" : scene.rve->material;
-  if (!pores) ph.inclusion = scene.materials.at(scene.rve->material);
-  setup.phase_source = "scene";
-  auto moduli = [&](const std::string& name, const BondMaterial& m) {
-    auto it = scene.moduli.find(name);
-    if (it != scene.moduli.end()) return it->second;
-    setup.phase_source = "measured on packing";
-    return measured_phase_moduli(setup.packing, setup.base_bonds, m);
-  };
-  ph.matrix_moduli = moduli(ph.matrix_name, ph.matrix);
-  ph.inclusion_moduli = pores ? IsotropicModuli{} : moduli(ph.inclusion_name, ph.inclusion);
-}
-
-RveSetup rve_setup(const Scene& scene) {
-  if (!scene.rve) {
-    throw InputError(scene.source + ": an RVE scene needs an \"inclusions\" key");
-  }
-  RveSetup setup;
-  setup.packing = scene_packing(scene);
-  BondingOptions bonding = scene.bonding;
-  bonding.interface_rule = InterfaceRule::matrix;
-  setup.base_bonds = build_bonds(setup.packing, std::vector<int>(setup.packing.x.size(), 0),
-                                 {scene.materials.at(scene.matrix)}, bonding);
-  rve_phases_from_scene(scene, setup);
-  return setup;
-}
 
 nlohmann::json rve_result_json(const RveResult& r, const RvePhases& phases) {
   const Homogenization& h = r.periodic;

@@ -1,5 +1,4 @@
-// Reports of RVE results (JSON, CSV, console tables) and the shared set-up of RVE scenes, used by
-// `dempc homogenize` and `dempc sweep`.
+// Reports of RVE results (JSON, CSV, console tables), used by `dempc homogenize` and `dempc sweep`.
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <nlohmann/json.hpp>
@@ -7,33 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "core/rve/analysis.hpp"
 #include "core/io/scene.hpp"
+#include "core/rve/analysis.hpp"
+// apps/bench_error.cpp takes the RVE set-up through this header; it should include these itself.
+#include "apps/rve_setup.hpp"
+#include "apps/sample_builder.hpp"
 
 namespace dem::app {
-
-/// A scene's packing with its one-phase bonds, and the phases of its RVE.
-struct RveSetup {
-  Packing packing;
-  std::vector<Bond> base_bonds;
-  RvePhases phases;
-  RveOptions options;
-  InclusionSpec spec;
-  std::string phase_source;  ///< "scene" when the moduli were given, else "measured on packing"
-};
-
-/// Loads or generates the packing, installs its bonds once and sets up the phases (continuum
-/// moduli from the scene, or measured on the packing).
-/// @throws InputError if the scene has no "inclusions" key.
-RveSetup rve_setup(const Scene& scene);
-
-/// Replaces the scene's table-calibrated materials ("calibration": FILE) by the phases of those
-/// tables (local parameters and target E, nu). @throws InputError for a missing table or phase,
-/// or a table calibrated with another gap ratio than the scene's.
-void resolve_calibrated_materials(Scene& scene);
-
-/// The phases and options of `scene` on an existing set-up's packing (a sweep's next series).
-void rve_phases_from_scene(const Scene& scene, RveSetup& setup);
 
 /// JSON document of one RVE result (format "dempc-rve-result", version 1).
 nlohmann::json rve_result_json(const RveResult& r, const RvePhases& phases);

@@ -4,15 +4,21 @@
 
 #include <iostream>
 
-#include "core/packing/generator.hpp"
+#include "calibrate/scene_calibration.hpp"
 #include "core/io/packing_io.hpp"
+#include "core/packing/generator.hpp"
 
 namespace dem::app {
 
 Packing scene_packing(const Scene& scene) {
   if (!scene.generate) return load_packing(scene.packing_file);
-  return generate_packing(*scene.generate,
-                          [](const std::string& line) { std::cerr << "packing: " << line << "\n"; });
+  return generate_packing(
+      *scene.generate, [](const std::string& line) { std::cerr << "packing: " << line << "\n"; });
+}
+
+void resolve_calibrated_materials(Scene& scene) {
+  calibrate::resolve_calibrated_materials(
+      scene, [](const std::string& line) { std::cerr << line << "\n"; });
 }
 
 Sample scene_sample(const Scene& scene, Packing packing) {

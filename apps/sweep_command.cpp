@@ -5,13 +5,19 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "apps/commands.hpp"
 #include "apps/continuum_comparison.hpp"
 #include "apps/plot_sweep.hpp"
 #include "apps/reference_io.hpp"
 #include "apps/report.hpp"
+#include "apps/rule_options.hpp"
 #include "apps/rve_report.hpp"
+#include "apps/rve_setup.hpp"
+#include "apps/sample_builder.hpp"
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/io/sweep_file.hpp"
@@ -25,7 +31,7 @@ struct SweepOptions {
   bool free_boundary = false;
   bool no_plots = false;
   std::size_t realisations = 1;
-  std::string interface_rule, pore_rule;
+  RuleOptions rules;
 };
 
 const char* kDefinitions[3] = {"geometric", "sphere_volume", "bond_count"};
@@ -34,12 +40,244 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// Series that share a packing description and gap share one packing and base network.
+std::string packing_key(const Scene& scene) {
+  const nlohmann::json key = {
+      {"file", scene.packing_file},
+      {"generate", scene.generate ? nlohmann::json{{"particles", scene.generate->particles},
+                                                   {"mean_radius", scene.generate->mean_radius},
+                                                   {"radius_ratio", scene.generate->radius_ratio},
+                                                   {"fraction", scene.generate->packing_fraction},
+                                                   {"seed", scene.generate->seed}}
+                                  : nlohmann::json()},
+      {"gap", scene.bonding.gap_ratio}};
+  return key.dump();
+}
+
+// The set-up of a series' scene: a new packing, or the phases of the scene on a known one.
+RveSetup& setup_for(const Scene& scene, std::map<std::string, RveSetup>& setups) {
+  const std::string key = packing_key(scene);
+  if (!setups.count(key)) {
+    setups.emplace(key, rve_setup(scene));
+  } else {
+    rve_phases_from_scene(scene, setups.at(key));
+  }
+  return setups.at(key);
+}
+
+// One console line per RVE of a series.
+std::string progress_line(const SweepSeries& s, const RveResult& r) {
+  char line[256];
+  std::snprintf(
+      line, sizeof line,
+      "%-4s f %.3f (vol %.3f, bonds %.3f): E %7.2f GPa  nu %.4f  dev(HS%s) E %5.2f%% "
+      "nu %5.2f%%%s  [%.2f s]\n",
+      s.name.c_str(), r.fractions.geometric, r.fractions.sphere_volume, r.fractions.bond_count,
+      r.periodic.isotropic.E / 1e9, r.periodic.isotropic.nu, r.reference_is_upper ? "+" : "-",
+      100 * r.comparisons[0].E_deviation, 100 * r.comparisons[0].nu_deviation,
+      r.free_boundary
+          ? ("  FBC E " + std::to_string(r.free_boundary->isotropic.E / 1e9).substr(0, 6) + " nu " +
+             std::to_string(r.free_boundary->isotropic.nu).substr(0, 6))
+                .c_str()
+          : "",
+      r.seconds);
+  return line;
+}
+
+// One summary row: min / max / mean of the E and nu deviations [%].
+std::string summary_row(const std::string& name, const Eigen::Vector3d& E,
+                        const Eigen::Vector3d& nu) {
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-40s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n",
+                name.c_str(), 100 * E[0], 100 * E[1], 100 * E[2], 100 * nu[0], 100 * nu[1],
+                100 * nu[2]);
+  return line;
+}
+
+// A summary row of the deviations `dE`, `dnu` and its JSON entry in `table`.
+std::string summarised_row(const std::string& name, const std::vector<double>& dE,
+                           const std::vector<double>& dnu, nlohmann::json& table) {
+  const DeviationSummary e = summarise(dE), n = summarise(dnu);
+  table[name] = {{"E", {{"min", e.min}, {"max", e.max}, {"mean", e.mean}}},
+                 {"nu", {{"min", n.min}, {"max", n.max}, {"mean", n.mean}}}};
+  return summary_row(name, Eigen::Vector3d(e.min, e.max, e.mean),
+                     Eigen::Vector3d(n.min, n.max, n.mean));
+}
+
+std::string summary_header(const SweepSeries& s, const std::vector<RveResult>& results,
+                           const RveSetup& setup) {
+  const bool upper = !results.empty() && results.front().reference_is_upper;
+  std::ostringstream out;
+  out << "\n"
+      << s.title << ": relative deviation from HS" << (upper ? "+" : "-")
+      << " (Eq. 5-6), min / max / mean over " << results.size() << " RVEs, rule "
+      << (setup.spec.kind == InclusionKind::pore ? to_string(setup.options.rules.pore)
+                                                 : to_string(setup.options.rules.interface))
+      << "\n"
+      << "  (PBC, FBC: lab-test E and uniaxial nu as in the paper; PBC Hill: the isotropic "
+         "Hill projection of C;\n   FBC calibrated: FBC values scaled to match the matrix "
+         "at f = 0, i.e. phases calibrated under FBC)\n";
+  out << "  method                                     E min    E max   E mean    nu min   nu max"
+         "  nu mean\n";
+  return out.str();
+}
+
+// Table 5-6: deviations from the reference bound over the sweep, per fraction definition and
+// method (PBC, PBC Hill, and FBC when it ran).
+std::string deviation_rows(const std::vector<RveResult>& results, bool fbc, nlohmann::json& table) {
+  std::string rows;
+  for (int k = 0; k < 3; ++k) {
+    for (int b = 0; b < (fbc ? 3 : 2); ++b) {
+      std::vector<double> dE, dnu;
+      for (const RveResult& r : results) {
+        const FractionComparison& c = r.comparisons[k];
+        dE.push_back(b == 0 ? c.E_deviation : b == 1 ? c.E_deviation_hill : c.E_deviation_fbc);
+        dnu.push_back(b == 0 ? c.nu_deviation : b == 1 ? c.nu_deviation_hill : c.nu_deviation_fbc);
+      }
+      const char* method[3] = {"PBC", "PBC Hill", "FBC"};
+      rows += summarised_row(std::string("DEM ") + method[b] + ", f " + kDefinitions[k], dE, dnu,
+                             table);
+    }
+  }
+  return rows;
+}
+
+// FBC with the phases calibrated under FBC, as the paper's 0.00 % minimum suggests: every FBC
+// value scaled by (bound / FBC value) at f = 0, where the bound is the matrix itself.
+std::string calibrated_fbc_rows(const std::vector<RveResult>& results, const RvePhases& phases,
+                                nlohmann::json& table) {
+  const RveResult* zero = nullptr;
+  for (const RveResult& r : results)
+    if (r.spec.fraction == 0.0 && r.free_boundary) zero = &r;
+  if (!zero) return "";
+  const double scale_E = phases.matrix_moduli.E / zero->free_boundary->isotropic.E;
+  const double scale_nu = phases.matrix_moduli.nu / zero->free_boundary->isotropic.nu;
+  std::string rows;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> dE, dnu;
+    for (const RveResult& r : results) {
+      const HashinShtrikmanBounds& b = r.comparisons[k].bounds;
+      const IsotropicModuli& ref = r.reference_is_upper ? b.upper : b.lower;
+      dE.push_back(relative_deviation(scale_E * r.free_boundary->isotropic.E, ref.E));
+      dnu.push_back(relative_deviation(scale_nu * r.free_boundary->isotropic.nu, ref.nu));
+    }
+    const std::string name = std::string("DEM FBC calibrated, f ") + kDefinitions[k];
+    rows += summarised_row(name, dE, dnu, table);
+    table[name]["scale_E"] = scale_E;
+    table[name]["scale_nu"] = scale_nu;
+  }
+  return rows;
+}
+
+// The paper's rows of the series' table, if the reference file has it.
+std::string paper_rows(const SweepSeries& s, const ReferenceFile& paper) {
+  if (s.paper_table.empty() || !paper.tables.count(s.paper_table)) return "";
+  std::string rows;
+  for (const DeviationRow& row : paper.tables.at(s.paper_table).rows) {
+    rows += summary_row("paper " + row.name, row.E, row.nu);
+  }
+  return rows;
+}
+
+// What every series reads once: the reference tables and the continuum results.
+struct SweepReferences {
+  ReferenceFile paper;
+  ContinuumTable continuum;
+};
+
+SweepReferences load_references(const SweepFile& file) {
+  SweepReferences refs;
+  if (!file.reference.empty()) refs.paper = load_reference_file(file.reference);
+  if (!file.continuum.empty()) refs.continuum = load_continuum_table(file.continuum);
+  return refs;
+}
+
+// Everything one series adds to the outputs.
+struct SeriesOutput {
+  nlohmann::json entry;
+  std::string csv;
+  std::string summary;
+  double seconds_rves = 0.0;
+  std::size_t rves = 0;
+};
+
+// The RVEs of one series over its fractions, with their console lines, CSV rows and JSON.
+std::vector<RveResult> run_fractions(const SweepSeries& s, const RveSetup& setup,
+                                     std::size_t realisations, SeriesOutput& out,
+                                     nlohmann::json& items) {
+  std::vector<RveResult> results;
+  for (double f : s.fractions) {
+    InclusionSpec spec = setup.spec;
+    spec.fraction = f;
+    const RveResult r = analyse_rve_realisations(setup.packing, setup.base_bonds, spec,
+                                                 setup.phases, setup.options, realisations);
+    out.seconds_rves += r.seconds;
+    ++out.rves;
+    std::cout << progress_line(s, r) << std::flush;
+    out.csv += rve_csv_row(s.name, r) + "\n";
+    items.push_back(rve_result_json(r, setup.phases));
+    results.push_back(r);
+  }
+  return results;
+}
+
+// The series' plots and the summary lines that name them.
+nlohmann::json plots(const SweepOptions& o, const SweepSeries& s,
+                     const std::vector<RveResult>& results, const RvePhases& phases,
+                     std::string& summary) {
+  const std::vector<std::string> svgs =
+      write_sweep_plots(o.out_dir, s.name, s.title, results, phases);
+  if (svgs.empty()) {
+    summary +=
+        "  (gnuplot not found or failed: run gnuplot on " + o.out_dir + "/" + s.name + ".gp)\n";
+  } else {
+    summary += "  plots: " + svgs[0] + ", " + svgs[1] + "\n";
+  }
+  return svgs;
+}
+
+SeriesOutput run_series(const SweepOptions& o, const SweepSeries& s, bool fbc,
+                        const SweepReferences& refs, std::map<std::string, RveSetup>& setups) {
+  Scene scene = load_scene(s.scene);
+  resolve_calibrated_materials(scene);
+  if (!scene.rve) throw InputError(s.scene + ": a sweep scene needs \"inclusions\"");
+  RveSetup& setup = setup_for(scene, setups);
+  setup.options.rules = with_rule_options(o.rules, setup.options.rules);
+  setup.options.free_boundary = fbc;
+  SeriesOutput out;
+  nlohmann::json items = nlohmann::json::array();
+  const std::vector<RveResult> results = run_fractions(s, setup, o.realisations, out, items);
+  nlohmann::json table;
+  out.summary = summary_header(s, results, setup) + deviation_rows(results, fbc, table);
+  if (fbc) out.summary += calibrated_fbc_rows(results, setup.phases, table);
+  out.summary += paper_rows(s, refs.paper);
+  nlohmann::json against_continuum;
+  if (refs.continuum.count(s.name)) {
+    out.summary +=
+        compare_with_continuum(refs.continuum.at(s.name), results, setup.phases, against_continuum);
+  }
+  out.entry = {{"name", s.name},
+               {"title", s.title},
+               {"scene", s.scene},
+               {"summary", table},
+               {"continuum", against_continuum},
+               {"results", items}};
+  if (!o.no_plots) out.entry["plots"] = plots(o, s, results, setup.phases, out.summary);
+  return out;
+}
+
+void write_outputs(const std::string& out_dir, const nlohmann::json& out, const std::string& csv,
+                   const std::string& summary) {
+  const std::filesystem::path dir(out_dir);
+  write_file_atomically((dir / "sweep.json").string(), out.dump(1) + "\n");
+  write_file_atomically((dir / "sweep.csv").string(), csv);
+  write_file_atomically((dir / "summary.txt").string(), summary);
+}
+
 void sweep(const SweepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const SweepFile file = load_sweep_file(o.sweep);
   const bool fbc = file.is_free_boundary || o.free_boundary;
-  const std::string& reference_file = file.reference;
-  const std::vector<SweepSeries>& series = file.series;
   std::filesystem::create_directories(o.out_dir);
 
   // One packing and one base network per distinct packing description: reused by every RVE.
@@ -50,175 +288,22 @@ void sweep(const SweepOptions& o) {
   out["units"] = "SI";
   out["sweep"] = o.sweep;
   std::string csv = rve_csv_header() + "\n";
-  std::ostringstream summary;
-  ReferenceFile paper;
-  if (!reference_file.empty()) paper = load_reference_file(reference_file);
-  ContinuumTable continuum;
-  if (!file.continuum.empty()) continuum = load_continuum_table(file.continuum);
+  std::string summary;
+  const SweepReferences refs = load_references(file);
   double seconds_rves = 0.0;
   std::size_t rves = 0;
-  for (const SweepSeries& s : series) {
-    Scene scene = load_scene(s.scene);
-    resolve_calibrated_materials(scene);
-    if (!scene.rve) throw InputError(s.scene + ": a sweep scene needs \"inclusions\"");
-    const nlohmann::json packing_key = {
-        {"file", scene.packing_file},
-        {"generate", scene.generate ? nlohmann::json{{"particles", scene.generate->particles},
-                                                     {"mean_radius", scene.generate->mean_radius},
-                                                     {"radius_ratio", scene.generate->radius_ratio},
-                                                     {"fraction", scene.generate->packing_fraction},
-                                                     {"seed", scene.generate->seed}}
-                                    : nlohmann::json()},
-        {"gap", scene.bonding.gap_ratio}};
-    const std::string key = packing_key.dump();
-    if (!setups.count(key)) {
-      setups.emplace(key, rve_setup(scene));
-    } else {
-      rve_phases_from_scene(scene, setups.at(key));
-    }
-    RveSetup& setup = setups.at(key);
-    if (!o.interface_rule.empty()) {
-      setup.options.rules.interface =
-          interface_rule_from_string(o.interface_rule, "--interface-rule");
-    }
-    if (!o.pore_rule.empty())
-      setup.options.rules.pore = pore_rule_from_string(o.pore_rule, "--pore-rule");
-    setup.options.free_boundary = fbc;
-    std::vector<RveResult> results;
-    nlohmann::json items = nlohmann::json::array();
-    for (double f : s.fractions) {
-      InclusionSpec spec = setup.spec;
-      spec.fraction = f;
-      const RveResult r = analyse_rve_realisations(setup.packing, setup.base_bonds, spec,
-                                                   setup.phases, setup.options, o.realisations);
-      seconds_rves += r.seconds;
-      ++rves;
-      char line[256];
-      std::snprintf(
-          line, sizeof line,
-          "%-4s f %.3f (vol %.3f, bonds %.3f): E %7.2f GPa  nu %.4f  dev(HS%s) E %5.2f%% "
-          "nu %5.2f%%%s  [%.2f s]\n",
-          s.name.c_str(), r.fractions.geometric, r.fractions.sphere_volume, r.fractions.bond_count,
-          r.periodic.isotropic.E / 1e9, r.periodic.isotropic.nu, r.reference_is_upper ? "+" : "-",
-          100 * r.comparisons[0].E_deviation, 100 * r.comparisons[0].nu_deviation,
-          r.free_boundary
-              ? ("  FBC E " + std::to_string(r.free_boundary->isotropic.E / 1e9).substr(0, 6) +
-                 " nu " + std::to_string(r.free_boundary->isotropic.nu).substr(0, 6))
-                    .c_str()
-              : "",
-          r.seconds);
-      std::cout << line << std::flush;
-      csv += rve_csv_row(s.name, r) + "\n";
-      items.push_back(rve_result_json(r, setup.phases));
-      results.push_back(r);
-    }
-    // Table 5-6: deviations from the reference bound over the sweep, per fraction definition.
-    nlohmann::json table;
-    const bool upper = !results.empty() && results.front().reference_is_upper;
-    summary << "\n"
-            << s.title << ": relative deviation from HS" << (upper ? "+" : "-")
-            << " (Eq. 5-6), min / max / mean over " << results.size() << " RVEs, rule "
-            << (setup.spec.kind == InclusionKind::pore ? to_string(setup.options.rules.pore)
-                                                       : to_string(setup.options.rules.interface))
-            << "\n"
-            << "  (PBC, FBC: lab-test E and uniaxial nu as in the paper; PBC Hill: the isotropic "
-               "Hill projection of C;\n   FBC calibrated: FBC values scaled to match the matrix "
-               "at f = 0, i.e. phases calibrated under FBC)\n";
-    summary
-        << "  method                                     E min    E max   E mean    nu min   nu max"
-           "  nu mean\n";
-    char line[256];
-    for (int k = 0; k < 3; ++k) {
-      for (int b = 0; b < (fbc ? 3 : 2); ++b) {
-        std::vector<double> dE, dnu;
-        for (const RveResult& r : results) {
-          const FractionComparison& c = r.comparisons[k];
-          dE.push_back(b == 0 ? c.E_deviation : b == 1 ? c.E_deviation_hill : c.E_deviation_fbc);
-          dnu.push_back(b == 0   ? c.nu_deviation
-                        : b == 1 ? c.nu_deviation_hill
-                                 : c.nu_deviation_fbc);
-        }
-        const DeviationSummary e = summarise(dE), n = summarise(dnu);
-        const char* method[3] = {"PBC", "PBC Hill", "FBC"};
-        const std::string name = std::string("DEM ") + method[b] + ", f " + kDefinitions[k];
-        std::snprintf(line, sizeof line,
-                      "  %-40s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n", name.c_str(),
-                      100 * e.min, 100 * e.max, 100 * e.mean, 100 * n.min, 100 * n.max,
-                      100 * n.mean);
-        summary << line;
-        table[name] = {{"E", {{"min", e.min}, {"max", e.max}, {"mean", e.mean}}},
-                       {"nu", {{"min", n.min}, {"max", n.max}, {"mean", n.mean}}}};
-      }
-    }
-    // FBC with the phases calibrated under FBC, as the paper's 0.00 % minimum suggests: every FBC
-    // value scaled by (bound / FBC value) at f = 0, where the bound is the matrix itself.
-    const RveResult* zero = nullptr;
-    for (const RveResult& r : results)
-      if (r.spec.fraction == 0.0 && r.free_boundary) zero = &r;
-    if (fbc && zero) {
-      const double scale_E = setup.phases.matrix_moduli.E / zero->free_boundary->isotropic.E;
-      const double scale_nu = setup.phases.matrix_moduli.nu / zero->free_boundary->isotropic.nu;
-      for (int k = 0; k < 3; ++k) {
-        std::vector<double> dE, dnu;
-        for (const RveResult& r : results) {
-          const HashinShtrikmanBounds& b = r.comparisons[k].bounds;
-          const IsotropicModuli& ref = r.reference_is_upper ? b.upper : b.lower;
-          dE.push_back(relative_deviation(scale_E * r.free_boundary->isotropic.E, ref.E));
-          dnu.push_back(relative_deviation(scale_nu * r.free_boundary->isotropic.nu, ref.nu));
-        }
-        const DeviationSummary e = summarise(dE), n = summarise(dnu);
-        const std::string name = std::string("DEM FBC calibrated, f ") + kDefinitions[k];
-        std::snprintf(line, sizeof line,
-                      "  %-40s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n", name.c_str(),
-                      100 * e.min, 100 * e.max, 100 * e.mean, 100 * n.min, 100 * n.max,
-                      100 * n.mean);
-        summary << line;
-        table[name] = {{"E", {{"min", e.min}, {"max", e.max}, {"mean", e.mean}}},
-                       {"nu", {{"min", n.min}, {"max", n.max}, {"mean", n.mean}}},
-                       {"scale_E", scale_E},
-                       {"scale_nu", scale_nu}};
-      }
-    }
-    if (!s.paper_table.empty() && paper.tables.count(s.paper_table)) {
-      for (const DeviationRow& row : paper.tables.at(s.paper_table).rows) {
-        std::snprintf(line, sizeof line,
-                      "  %-40s %6.2f%% %6.2f%% %6.2f%%   %6.2f%% %6.2f%% %6.2f%%\n",
-                      ("paper " + row.name).c_str(), 100 * row.E[0], 100 * row.E[1],
-                      100 * row.E[2], 100 * row.nu[0], 100 * row.nu[1], 100 * row.nu[2]);
-        summary << line;
-      }
-    }
-    nlohmann::json against_continuum;
-    if (continuum.count(s.name)) {
-      summary << compare_with_continuum(continuum.at(s.name), results, setup.phases,
-                                        against_continuum);
-    }
-    nlohmann::json entry = {{"name", s.name},
-                            {"title", s.title},
-                            {"scene", s.scene},
-                            {"summary", table},
-                            {"continuum", against_continuum},
-                            {"results", items}};
-    if (!o.no_plots) {
-      const std::vector<std::string> svgs =
-          write_sweep_plots(o.out_dir, s.name, s.title, results, setup.phases);
-      entry["plots"] = svgs;
-      if (svgs.empty()) {
-        summary << "  (gnuplot not found or failed: run gnuplot on " << o.out_dir << "/" << s.name
-                << ".gp)\n";
-      } else {
-        summary << "  plots: " << svgs[0] << ", " << svgs[1] << "\n";
-      }
-    }
-    out["series"].push_back(entry);
+  for (const SweepSeries& s : file.series) {
+    const SeriesOutput series = run_series(o, s, fbc, refs, setups);
+    csv += series.csv;
+    summary += series.summary;
+    seconds_rves += series.seconds_rves;
+    rves += series.rves;
+    out["series"].push_back(series.entry);
   }
   const double total = seconds_since(start);
   out["timings"] = {{"total", total}, {"rves", seconds_rves}, {"rve_count", rves}};
-  write_file_atomically((std::filesystem::path(o.out_dir) / "sweep.json").string(),
-                        out.dump(1) + "\n");
-  write_file_atomically((std::filesystem::path(o.out_dir) / "sweep.csv").string(), csv);
-  write_file_atomically((std::filesystem::path(o.out_dir) / "summary.txt").string(), summary.str());
-  std::cout << summary.str();
+  write_outputs(o.out_dir, out, csv, summary);
+  std::cout << summary;
   std::printf(
       "\n%zu RVEs in %.2f s wall (%.2f s in the RVEs, the rest packing and set-up); "
       "results in %s/\n",
@@ -241,8 +326,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--realisations", o->realisations,
                   "Average every RVE over K placements of its inclusions (default 1)")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--interface-rule", o->interface_rule, "matrix | series | split | majority");
-  cmd->add_option("--pore-rule", o->pore_rule, "centre | contact | segment | fibre");
+  add_rule_options(cmd, o->rules);
   cmd->callback([o]() { sweep(*o); });
 }
 

@@ -1,7 +1,4 @@
 file(GLOB DEM_CALIBRATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT DEM_CALIBRATE_SOURCES)
-  return()  # the calibration layer is not written yet
-endif()
 add_library(dem_calibrate ${DEM_CALIBRATE_SOURCES})
 add_library(dem::calibrate ALIAS dem_calibrate)
 target_include_directories(dem_calibrate PUBLIC ${PROJECT_SOURCE_DIR})

@@ -18,8 +18,7 @@ namespace dem {
 struct RveScene {
   InclusionSpec spec;
   std::string material;  ///< name of the inclusion material (solid inclusions; "" for pores)
-  /// bonding.interface_rule (default "majority") and bonding.pore_rule (default "fibre").
-  RveRules rules{InterfaceRule::majority, PoreRule::fibre};
+  RveRules rules;        ///< bonding.interface_rule and bonding.pore_rule (defaults: RveRules)
 };
 
 /// Published values to print next to a result (scene key "reference"): a case of a
@@ -42,6 +41,9 @@ struct Scene {
   std::optional<PackingSpec> generate;  ///< packing to generate, or
   std::string packing_file;             ///< a saved packing (path resolved against the scene)
   BondingOptions bonding;
+  /// bonding.gap_ratio is in the file; else the default, or the gap of the scene's calibration
+  /// tables (see calibrate/scene_calibration.hpp).
+  bool is_gap_ratio_given = false;
   std::map<std::string, BondMaterial> materials;  ///< by name
   std::string matrix;                             ///< name of the material of the single phase
   StaticSolverOptions solver;

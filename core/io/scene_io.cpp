@@ -93,6 +93,16 @@ StaticSolverOptions read_solver(JsonFields& f, SolverType& type, ExplicitOptions
   return s;
 }
 
+// The "bonding" keys: the gap, and the one home of the RVE's interface and pore rules.
+void read_bonding(JsonFields& f, Scene& scene, RveRules& rules) {
+  scene.is_gap_ratio_given = f.has("gap_ratio");
+  scene.bonding.gap_ratio = f.number_or("gap_ratio", scene.bonding.gap_ratio, 0.0, 10.0);
+  rules.interface = interface_rule_from_string(
+      f.text_or("interface_rule", to_string(rules.interface)), f.path("interface_rule"));
+  rules.pore =
+      pore_rule_from_string(f.text_or("pore_rule", to_string(rules.pore)), f.path("pore_rule"));
+}
+
 RveScene read_inclusions(JsonFields& f) {
   RveScene rve;
   InclusionSpec& spec = rve.spec;
@@ -127,6 +137,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   const nlohmann::json doc = parse_json_text(text, source);
   Scene scene;
   scene.source = source;
+  scene.bonding.gap_ratio_name = "bonding.gap_ratio";
   JsonFields top(doc, source);
   top.expect("format", "dempc-scene");
   const std::int64_t version = top.integer("version", 1, 1);
@@ -142,25 +153,17 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
   packing.finish();
 
-  std::string interface_rule, pore_rule;
+  RveRules rules;
   if (top.has("bonding")) {
     JsonFields bonding(top.member("bonding"), top.path("bonding"));
-    scene.bonding.gap_ratio = bonding.number_or("gap_ratio", scene.bonding.gap_ratio, 0.0, 10.0);
-    interface_rule = bonding.text_or("interface_rule", "");
-    scene.bonding.interface_rule = interface_rule_from_string(
-        interface_rule.empty() ? "matrix" : interface_rule, bonding.path("interface_rule"));
-    pore_rule = bonding.text_or("pore_rule", "");
-    if (!pore_rule.empty()) pore_rule_from_string(pore_rule, bonding.path("pore_rule"));
+    read_bonding(bonding, scene, rules);
     bonding.finish();
   }
   if (top.has("inclusions")) {
     JsonFields inclusions(top.member("inclusions"), top.path("inclusions"));
     scene.rve = read_inclusions(inclusions);
     inclusions.finish();
-    if (!interface_rule.empty()) scene.rve->rules.interface = scene.bonding.interface_rule;
-    if (!pore_rule.empty()) {
-      scene.rve->rules.pore = pore_rule_from_string(pore_rule, top.path("bonding.pore_rule"));
-    }
+    scene.rve->rules = rules;
   }
   if (top.has("reference")) {
     JsonFields reference(top.member("reference"), top.path("reference"));

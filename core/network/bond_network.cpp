@@ -12,10 +12,6 @@
 #include "core/types.hpp"
 
 namespace dem {
-namespace {
-
-
-}  // namespace
 
 Bond bond_from_moduli(double normal_per_area, double shear_per_area, double interface_radius) {
   const double area = kPi * interface_radius * interface_radius;
@@ -46,7 +42,7 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
                               const BondingOptions& options) {
   if (!(options.gap_ratio >= 0.0) || !std::isfinite(options.gap_ratio)) {
     std::ostringstream msg;
-    msg << "bonding.gap_ratio must be a finite ratio >= 0 (of the mean radius), got "
+    msg << options.gap_ratio_name << " must be a finite ratio >= 0 (of the mean radius), got "
         << options.gap_ratio;
     throw InputError(msg.str());
   }
@@ -55,9 +51,9 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
   }
   for (std::size_t p = 0; p < phase.size(); ++p) {
     if (phase[p] < 0 || static_cast<std::size_t>(phase[p]) >= materials.size()) {
-      throw InputError("phase " + std::to_string(phase[p]) + " of sphere " + std::to_string(p) +
-                       " has no bond material (materials defined: " +
-                       std::to_string(materials.size()) + ")");
+      throw InputError(
+          "phase " + std::to_string(phase[p]) + " of sphere " + std::to_string(p) +
+          " has no bond material (materials defined: " + std::to_string(materials.size()) + ")");
     }
   }
   if (needs_geometry(options.interface_rule) &&
@@ -86,7 +82,7 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
   }
   if (bonds.empty()) {
     std::ostringstream msg;
-    msg << "bonding.gap_ratio = " << options.gap_ratio
+    msg << options.gap_ratio_name << " = " << options.gap_ratio
         << " bonds nothing: no two spheres are within " << max_gap
         << " m of each other; raise the gap ratio or densify the packing";
     throw InputError(msg.str());

@@ -3,6 +3,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/network/bond_material.hpp"
@@ -17,10 +18,10 @@ namespace dem {
 struct Bond {
   std::uint32_t i = 0, j = 0;
   Eigen::Vector3i image = Eigen::Vector3i::Zero();  ///< image shift of j [-]
-  double normal = 0.0;    ///< k_n A [N/m]
-  double shear = 0.0;     ///< k_s A [N/m]
-  double bending = 0.0;   ///< k_n I [N m]
-  double twisting = 0.0;  ///< k_s J [N m]
+  double normal = 0.0;                              ///< k_n A [N/m]
+  double shear = 0.0;                               ///< k_s A [N/m]
+  double bending = 0.0;                             ///< k_n I [N m]
+  double twisting = 0.0;                            ///< k_s J [N m]
 };
 
 /// How bonds are installed and given their stiffness.
@@ -28,8 +29,15 @@ struct BondingOptions {
   /// A bond joins two spheres whose surface gap is <= gap_ratio * (mean sphere radius) [-].
   /// The paper's Table 3 uses the mean radius (0.4 of it); this is not the diameter.
   double gap_ratio = 0.4;
+  /// How errors name the gap ratio: the scene key or command-line option the value came from.
+  std::string gap_ratio_name = "gap ratio";
+  /// For samples built with several phases directly; a scene's RVE keeps its rule in RveRules.
   InterfaceRule interface_rule = InterfaceRule::matrix;
 };
+
+/// Every interface rule, in the order of the enum (to iterate, e.g. `--all-rules`).
+inline constexpr InterfaceRule kAllInterfaceRules[] = {
+    InterfaceRule::matrix, InterfaceRule::series, InterfaceRule::split, InterfaceRule::majority};
 
 /// Flat-joint stiffness of a bond between radii r1 (material m1) and r2 (material m2) [m].
 /// Each half-bond of length r_k has k_n,k = E*_k / r_k and k_s,k = k_n,k / K*_k per area, and the
@@ -46,8 +54,8 @@ Bond bond_from_moduli(double normal_per_area, double shear_per_area, double inte
 /// interface bond takes its stiffness per `options.interface_rule` (for `matrix`, the material of
 /// the lower phase index).
 /// @throws InputError for a negative or non-finite gap ratio, a phase without material, a
-/// network with no bond at all ("gap_ratio ... bonds nothing"), or the `split` rule on more than
-/// one phase (it needs inclusion geometry: see build_rve_bonds in core/rve_builder.hpp).
+/// network with no bond at all ("<gap_ratio_name> = ... bonds nothing"), or the `split` rule on
+/// more than one phase (it needs inclusion geometry: see build_rve_bonds in core/rve_builder.hpp).
 std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
                               const std::vector<BondMaterial>& materials,
                               const BondingOptions& options);

@@ -12,7 +12,8 @@
 namespace dem {
 
 IsotropicModuli measured_phase_moduli(const Packing& packing, const std::vector<Bond>& base_bonds,
-                                      const BondMaterial& material) {
+                                      const BondMaterial& material,
+                                      const StaticSolverOptions& solver) {
   std::vector<Bond> bonds = base_bonds;
   for (Bond& b : bonds) {
     Bond s = flat_joint_bond(packing.radius[b.i], material, packing.radius[b.j], material);
@@ -25,10 +26,9 @@ IsotropicModuli measured_phase_moduli(const Packing& packing, const std::vector<
   sample.packing = packing;
   sample.phase.assign(packing.x.size(), 0);
   sample.materials = {material};
-  StaticSolverOptions solver;
-  solver.cases = LoadCases::normal;
-  solver.tolerance = 1e-7;
-  const Homogenization h = homogenize(sample, bonds, solver);
+  StaticSolverOptions normal_only = solver;
+  normal_only.cases = LoadCases::normal;  // E and nu need only the normal load cases
+  const Homogenization h = homogenize(sample, bonds, normal_only);
   return isotropic_moduli(h.isotropic.E, h.isotropic.nu);
 }
 

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "core/rve/free_boundary.hpp"
 #include "core/elasticity/hashin_shtrikman.hpp"
-#include "core/statics/homogenization.hpp"
-#include "core/rve/fractions.hpp"
 #include "core/rve/builder.hpp"
+#include "core/rve/fractions.hpp"
+#include "core/rve/free_boundary.hpp"
+#include "core/statics/homogenization.hpp"
 
 namespace dem {
 
@@ -101,7 +101,9 @@ void compare_with_bounds(const RvePhases& phases, RveResult& r);
 
 /// Continuum moduli of a one-phase material on this packing: lab-test E and nu of the
 /// homogeneous network (normal load cases only), for phases whose target moduli are not given.
+/// `solver` is the user's (its tolerance and iteration limit); its load cases are not used.
 IsotropicModuli measured_phase_moduli(const Packing& packing, const std::vector<Bond>& base_bonds,
-                                      const BondMaterial& material);
+                                      const BondMaterial& material,
+                                      const StaticSolverOptions& solver);
 
 }  // namespace dem

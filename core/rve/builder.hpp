@@ -6,15 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "core/cell.hpp"
 #include "core/network/bond_material.hpp"
 #include "core/network/bond_network.hpp"
-#include "core/cell.hpp"
 #include "core/packing/packing.hpp"
 #include "core/rve/inclusion_geometry.hpp"
 
 namespace dem {
-
-
 
 /// How a pore cuts the bond network.
 enum class PoreRule {
@@ -35,10 +33,13 @@ enum class PoreRule {
   fibre,
 };
 
+/// Every pore rule, in the order of the enum (to iterate, e.g. `--all-rules`).
+inline constexpr PoreRule kAllPoreRules[] = {PoreRule::centre, PoreRule::contact, PoreRule::segment,
+                                             PoreRule::fibre};
+
 std::string to_string(PoreRule rule);
 /// @throws InputError naming `field` for an unknown name.
 PoreRule pore_rule_from_string(const std::string& name, const std::string& field);
-
 
 /// Which phases a bond joins.
 enum class BondClass : std::uint8_t {

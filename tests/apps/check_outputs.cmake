@@ -44,6 +44,12 @@ if(NOT realisations EQUAL 3 OR NOT se GREATER 0)
   message(FATAL_ERROR "r3.json: expected 3 realisations and a positive standard error:\n${r3}")
 endif()
 refused("--realisations" ${DEMPC} homogenize ${DATA}/small_ga.json --realisations 0)
+# Both commands with rule options read them through one place: unknown names are refused naming
+# the option and the allowed rules.
+refused("--interface-rule: unknown interface rule \"glue\"" ${DEMPC} homogenize
+        ${DATA}/small_ga.json --interface-rule glue)
+refused("--pore-rule: unknown pore rule \"drill\" (allowed: \"centre\", \"contact\", \"segment\", \"fibre\")"
+        ${DEMPC} sweep ${DATA}/small_sweep.json -o ${OUT}/bad_rule --pore-rule drill)
 
 # A small sweep with free boundaries: JSON, CSV, summary, gnuplot scripts and plots.
 run(0 ${DEMPC} sweep ${DATA}/small_sweep.json -o ${OUT}/sweep)

@@ -1,18 +1,18 @@
 // Numerical stress tests of the static path: extreme parameters give the right answer or a clear
 // refusal, never NaN or a silently wrong number.
-#include <catch2/catch.hpp>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <numeric>
 #include <random>
 
-#include "core/statics/bond_operator.hpp"
 #include "core/error.hpp"
-#include "core/statics/homogenization.hpp"
 #include "core/network/topology.hpp"
 #include "core/packing/generator.hpp"
 #include "core/rve/builder.hpp"
+#include "core/statics/bond_operator.hpp"
+#include "core/statics/homogenization.hpp"
 
 namespace {
 
@@ -179,14 +179,14 @@ TEST_CASE("Tiny and wide-radius cells are solved or refused clearly", "[core][st
   const dem::Homogenization wide = run(dem::generate_packing(spec), {1e11, 5.6, 1.0}, 1e-8);
   CHECK(wide.solution.converged);
   CHECK(wide.isotropic.nu > 0.0);
-  // A gap too small to connect anything is refused with the key named, not solved to zeros.
+  // A gap too small to connect anything is refused with the gap named, not solved to zeros.
   dem::Sample s;
   s.packing = dem::generate_packing(spec);
   for (double& r : s.packing.radius) r *= 0.3;
   s.phase.assign(s.packing.x.size(), 0);
   s.materials = {{1e11, 5.6, 1.0}};
   s.bonding.gap_ratio = 0.01;
-  CHECK_THROWS_WITH(dem::homogenize(s, {}), Catch::Contains("gap_ratio"));
+  CHECK_THROWS_WITH(dem::homogenize(s, {}), Catch::Contains("gap ratio = 0.01 bonds nothing"));
 }
 
 TEST_CASE("Rattlers are excluded and counted without harming the solve", "[core][stress]") {
@@ -288,13 +288,13 @@ TEST_CASE("Porosity up to 74 %: a correct, monotone answer with fragments counte
     bool must_refuse;
   };
   int tried = 0, answered = 0, refused_total = 0;
-  for (const Series& series : {Series{dem::PoreRule::segment, 1, false},
-                               Series{dem::PoreRule::centre, 1, false},
-                               Series{dem::PoreRule::centre, 3, true}}) {
-    dem::Matrix6d previous = solve_network(dem::build_rve_network(p, rve_base_bonds(), {}, {},
-                                                                  {glass, glass}, {}),
-                                           1e-10)
-                                 .solution.C;
+  for (const Series& series :
+       {Series{dem::PoreRule::segment, 1, false}, Series{dem::PoreRule::centre, 1, false},
+        Series{dem::PoreRule::centre, 3, true}}) {
+    dem::Matrix6d previous =
+        solve_network(dem::build_rve_network(p, rve_base_bonds(), {}, {}, {glass, glass}, {}),
+                      1e-10)
+            .solution.C;
     bool refused = false;
     for (double f : {0.3, 0.55, 0.7, 0.74}) {
       INFO("pore rule " << dem::to_string(series.rule) << ", " << series.cells

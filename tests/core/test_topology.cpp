@@ -1,10 +1,11 @@
 // Rattlers, floating clusters and the spanning check of a bond network.
 #include <catch2/catch.hpp>
 
-#include "core/network/bond_network.hpp"
-#include "core/statics/bond_operator.hpp"
 #include "core/error.hpp"
+#include "core/io/scene.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/network/topology.hpp"
+#include "core/statics/bond_operator.hpp"
 #include "lattices.hpp"
 
 namespace {
@@ -58,9 +59,31 @@ TEST_CASE("A gap that bonds nothing is refused naming the gap ratio", "[core][bo
   for (double& r : p.radius) r *= 0.5;  // spheres far apart
   dem::BondingOptions options;
   options.gap_ratio = 0.1;
-  CHECK_THROWS_WITH(dem::build_bonds(p, std::vector<int>(p.x.size(), 0), {{1e9, 2.0, 1.0}}, options),
-                    Catch::Contains("gap_ratio"));
+  CHECK_THROWS_WITH(
+      dem::build_bonds(p, std::vector<int>(p.x.size(), 0), {{1e9, 2.0, 1.0}}, options),
+      Catch::Contains("gap ratio = 0.1 bonds nothing"));
   options.gap_ratio = -1.0;
   CHECK_THROWS_AS(dem::build_bonds(p, std::vector<int>(p.x.size(), 0), {{1e9, 2.0, 1.0}}, options),
                   dem::InputError);
+}
+
+TEST_CASE("Gap errors name where the gap came from, not a scene key for a command-line value",
+          "[core][bonding][errors]") {
+  dem::Packing p = dem::testing::simple_cubic(1e-3, 2);
+  for (double& r : p.radius) r *= 0.5;  // spheres far apart
+  dem::BondingOptions options;
+  options.gap_ratio = 0.1;
+  options.gap_ratio_name = "--gap";
+  const std::vector<int> phase(p.x.size(), 0);
+  CHECK_THROWS_WITH(
+      dem::build_bonds(p, phase, {{1e9, 2.0, 1.0}}, options),
+      Catch::StartsWith("--gap = 0.1 bonds nothing") && !Catch::Contains("bonding.gap_ratio"));
+  options.gap_ratio = -1.0;
+  CHECK_THROWS_WITH(dem::build_bonds(p, phase, {{1e9, 2.0, 1.0}}, options),
+                    Catch::StartsWith("--gap must be a finite ratio"));
+  const dem::Scene scene = dem::parse_scene(
+      R"({"format": "dempc-scene", "version": 1, "units": "SI", "packing": {"particles": 10},
+          "materials": {"glass": {"E_star": 1e11, "K_star": 5.6}}, "matrix": "glass"})",
+      "scene.json", ".");
+  CHECK(scene.bonding.gap_ratio_name == "bonding.gap_ratio");
 }
