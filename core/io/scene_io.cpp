@@ -5,8 +5,8 @@
 
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
-#include "core/packing/generator.hpp"
 #include "core/io/scene.hpp"
+#include "core/packing/generator.hpp"
 
 namespace dem {
 namespace {
@@ -53,8 +53,7 @@ ExplicitOptions read_explicit_solver(JsonFields& f) {
   o.stress_tolerance = f.number_or("stress_tolerance", o.stress_tolerance, 1e-14, 1.0);
   o.settle_tolerance = f.number_or("settle_tolerance", o.settle_tolerance, 1e-14, 1.0);
   o.settle_window = static_cast<int>(f.integer_or("settle_window", o.settle_window, 2, 1000000));
-  o.force_ratio_tolerance =
-      f.number_or("force_ratio_tolerance", o.force_ratio_tolerance, 0.0, 1.0);
+  o.force_ratio_tolerance = f.number_or("force_ratio_tolerance", o.force_ratio_tolerance, 0.0, 1.0);
   o.measure_interval =
       static_cast<int>(f.integer_or("measure_interval", o.measure_interval, 1, 1000000));
   o.max_steps = static_cast<long>(f.integer_or("max_steps", o.max_steps, 1, 1000000000));
@@ -74,27 +73,34 @@ ExplicitOptions read_explicit_solver(JsonFields& f) {
   return o;
 }
 
-StaticSolverOptions read_solver(JsonFields& f, std::string& type,
-                                ExplicitOptions& explicit_solver) {
+StaticSolverOptions read_solver(JsonFields& f, SolverType& type, ExplicitOptions& explicit_solver) {
   StaticSolverOptions s;
-  type = f.text_or("type", "static");
-  if (type != "static" && type != "explicit" && type != "auto") {
-    throw InputError(f.path("type") + " must be \"static\", \"explicit\" or \"auto\", got \"" +
-                     type + "\"");
-  }
-  if (type != "static") explicit_solver = read_explicit_solver(f);
-  if (type == "explicit") return s;  // the static keys are then unknown keys
+  type = solver_type_from_string(f.text_or("type", to_string(type)), f.path("type"));
+  if (type != SolverType::static_equilibrium) explicit_solver = read_explicit_solver(f);
+  if (type == SolverType::explicit_dem) return s;  // the static keys are then unknown keys
   s.tolerance = f.number_or("tolerance", s.tolerance, 1e-14, 0.1);
-  s.max_iterations = static_cast<int>(f.integer_or("max_iterations", s.max_iterations, 1, 10000000));
+  s.max_iterations =
+      static_cast<int>(f.integer_or("max_iterations", s.max_iterations, 1, 10000000));
   const std::string cases = f.text_or("load_cases", "all");
   if (cases == "all") {
     s.cases = LoadCases::all;
   } else if (cases == "normal") {
     s.cases = LoadCases::normal;
   } else {
-    throw InputError(f.path("load_cases") + " must be \"all\" or \"normal\", got \"" + cases + "\"");
+    throw InputError(f.path("load_cases") + " must be \"all\" or \"normal\", got \"" + cases +
+                     "\"");
   }
   return s;
+}
+
+// The "bonding" keys: the gap, and the one home of the RVE's interface and pore rules.
+void read_bonding(JsonFields& f, Scene& scene, RveRules& rules) {
+  scene.is_gap_ratio_given = f.has("gap_ratio");
+  scene.bonding.gap_ratio = f.number_or("gap_ratio", scene.bonding.gap_ratio, 0.0, 10.0);
+  rules.interface = interface_rule_from_string(
+      f.text_or("interface_rule", to_string(rules.interface)), f.path("interface_rule"));
+  rules.pore =
+      pore_rule_from_string(f.text_or("pore_rule", to_string(rules.pore)), f.path("pore_rule"));
 }
 
 RveScene read_inclusions(JsonFields& f) {
@@ -131,6 +137,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   const nlohmann::json doc = parse_json_text(text, source);
   Scene scene;
   scene.source = source;
+  scene.bonding.gap_ratio_name = "bonding.gap_ratio";
   JsonFields top(doc, source);
   top.expect("format", "dempc-scene");
   const std::int64_t version = top.integer("version", 1, 1);
@@ -146,25 +153,17 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
   packing.finish();
 
-  std::string interface_rule, pore_rule;
+  RveRules rules;
   if (top.has("bonding")) {
     JsonFields bonding(top.member("bonding"), top.path("bonding"));
-    scene.bonding.gap_ratio = bonding.number_or("gap_ratio", 0.4, 0.0, 10.0);
-    interface_rule = bonding.text_or("interface_rule", "");
-    scene.bonding.interface_rule = interface_rule_from_string(
-        interface_rule.empty() ? "matrix" : interface_rule, bonding.path("interface_rule"));
-    pore_rule = bonding.text_or("pore_rule", "");
-    if (!pore_rule.empty()) pore_rule_from_string(pore_rule, bonding.path("pore_rule"));
+    read_bonding(bonding, scene, rules);
     bonding.finish();
   }
   if (top.has("inclusions")) {
     JsonFields inclusions(top.member("inclusions"), top.path("inclusions"));
     scene.rve = read_inclusions(inclusions);
     inclusions.finish();
-    if (!interface_rule.empty()) scene.rve->rules.interface = scene.bonding.interface_rule;
-    if (!pore_rule.empty()) {
-      scene.rve->rules.pore = pore_rule_from_string(pore_rule, top.path("bonding.pore_rule"));
-    }
+    scene.rve->rules = rules;
   }
   if (top.has("reference")) {
     JsonFields reference(top.member("reference"), top.path("reference"));
