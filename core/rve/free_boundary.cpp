@@ -8,16 +8,57 @@
 #include <cmath>
 #include <map>
 
-#include "core/statics/block_inverse.hpp"
-#include "core/statics/bond_operator.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "core/statics/block_inverse.hpp"
+#include "core/statics/bond_operator.hpp"
+#include "core/statics/lockstep_pcg.hpp"
 
 namespace dem {
 namespace {
 
 constexpr int kCases = 3;
 
+// Stopping rule and step weights of the lockstep CG (detail::lockstep_pcg): stop once every
+// case's residual norm has fallen to `tolerance` of its initial value.
+class ResidualControl {
+ public:
+  ResidualControl(const double* res, std::size_t spheres, double tolerance)
+      : res_(res),
+        spheres_(spheres),
+        tolerance_(tolerance),
+        initial_(detail::case_dots<kCases>(res, res, spheres)) {}
+
+  // The largest |res_r| / |res_r at the start| over the cases.
+  double worst_residual() const {
+    const std::array<double, kCases> now = detail::case_dots<kCases>(res_, res_, spheres_);
+    double worst = 0.0;
+    for (int r = 0; r < kCases; ++r)
+      if (initial_[r] > 0.0) worst = std::max(worst, std::sqrt(now[r] / initial_[r]));
+    return worst;
+  }
+  bool converged(const std::array<double, kCases>&) const {
+    return !(worst_residual() > tolerance_);
+  }
+  std::array<double, kCases> step(const std::array<double, kCases>& rz,
+                                  const std::array<double, kCases>& curvature) const {
+    std::array<double, kCases> alpha{};
+    for (int r = 0; r < kCases; ++r) alpha[r] = curvature[r] > 0.0 ? rz[r] / curvature[r] : 0.0;
+    return alpha;
+  }
+  std::array<double, kCases> direction_weights(const std::array<double, kCases>& rz_new,
+                                               const std::array<double, kCases>& rz) const {
+    std::array<double, kCases> beta{};
+    for (int r = 0; r < kCases; ++r) beta[r] = rz[r] > 0.0 ? rz_new[r] / rz[r] : 0.0;
+    return beta;
+  }
+
+ private:
+  const double* res_;
+  std::size_t spheres_;
+  double tolerance_;
+  std::array<double, kCases> initial_;  // res . res at the start
+};
 
 // The largest connected cluster of the cut network, described as a one-component topology so
 // that BondOperator treats it as the loaded set (its rigid motions are the null space of K).
@@ -142,6 +183,12 @@ FreeBoundaryResult free_boundary_tests(const Packing& packing, const std::vector
         m(r, r) = 1.0;
         masked[{b, r}] = invert_semidefinite(m);
       }
+  auto apply = [&](const double* in, double* out) {
+    op.apply<R>(in, out);
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < entries; ++k)
+      if (fixed[k]) out[k] = 0.0;
+  };
   auto precondition = [&](std::size_t b) {
     for (int r = 0; r < R; ++r) {
       const bool is_fixed = fixed[(b * 6 + r) * R + r] != 0;
@@ -153,56 +200,11 @@ FreeBoundaryResult free_boundary_tests(const Packing& packing, const std::vector
       if (is_fixed) z[(b * 6 + r) * R + r] = 0.0;
     }
   };
-  auto dots = [&](const std::vector<double>& a, const std::vector<double>& c) {
-    const std::vector<double> sum = deterministic_sum(spheres, R, [&](std::size_t b, double* acc) {
-      for (int d = 0; d < 6; ++d)
-        for (int r = 0; r < R; ++r) acc[r] += a[(b * 6 + d) * R + r] * c[(b * 6 + d) * R + r];
-    });
-    return std::array<double, R>{sum[0], sum[1], sum[2]};
-  };
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < spheres; ++b) precondition(b);
-  p = z;
-  std::array<double, R> rz = dots(res, z);
-  const std::array<double, R> res0 = dots(res, res);
-  std::array<double, R> res_now = res0;
-  int it = 0;
-  auto worst_residual = [&]() {
-    double worst = 0.0;
-    for (int r = 0; r < R; ++r)
-      if (res0[r] > 0.0) worst = std::max(worst, std::sqrt(res_now[r] / res0[r]));
-    return worst;
-  };
-  for (; it < options.max_iterations && worst_residual() > options.tolerance; ++it) {
-    op.apply<R>(p.data(), s.data());
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < entries; ++k)
-      if (fixed[k]) s[k] = 0.0;
-    const std::array<double, R> ps = dots(p, s);
-    std::array<double, R> alpha{};
-    for (int r = 0; r < R; ++r) alpha[r] = ps[r] > 0.0 ? rz[r] / ps[r] : 0.0;
-#pragma omp parallel for schedule(static)
-    for (std::size_t b = 0; b < spheres; ++b) {
-      for (int d = 0; d < 6; ++d)
-        for (int r = 0; r < R; ++r) {
-          const std::size_t k = (b * 6 + d) * R + r;
-          q[k] += alpha[r] * p[k];
-          res[k] -= alpha[r] * s[k];
-        }
-      precondition(b);
-    }
-    const std::array<double, R> rz_new = dots(res, z);
-    res_now = dots(res, res);
-    for (int r = 0; r < R; ++r) {
-      const double beta = rz[r] > 0.0 ? rz_new[r] / rz[r] : 0.0;
-      rz[r] = rz_new[r];
-#pragma omp parallel for schedule(static)
-      for (std::size_t b = 0; b < spheres * 6; ++b)
-        p[b * R + r] = z[b * R + r] + beta * p[b * R + r];
-    }
-  }
-  result.iterations = it;
-  result.relative_residual = worst_residual();
+  ResidualControl control(res.data(), spheres, options.tolerance);
+  result.iterations = detail::lockstep_pcg<R>(spheres, options.max_iterations,
+                                              {q.data(), res.data(), z.data(), p.data(), s.data()},
+                                              apply, precondition, control);
+  result.relative_residual = control.worst_residual();
   result.converged = result.relative_residual <= options.tolerance;
 
   // Reactions: the energy gradient at the prescribed top-platen unknowns.

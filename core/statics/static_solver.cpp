@@ -7,12 +7,13 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/statics/block_inverse.hpp"
+#include "core/elasticity/voigt.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "core/statics/block_inverse.hpp"
+#include "core/statics/lockstep_pcg.hpp"
 #include "core/statics/solver_buffer.hpp"
 #include "core/statics/solver_kernels.hpp"
-#include "core/elasticity/voigt.hpp"
 
 namespace dem {
 namespace {
@@ -25,7 +26,6 @@ Matrix6d unpack(const double* packed) {
     for (int c = 0; c < 6; ++c) M(r, c) = packed[detail::packed_index(r, c)];
   return M;
 }
-
 
 // Inverse of a symmetric positive definite 6x6 block (packed, detail::packed_index) by Cholesky
 // factorisation, scaled by `scale`, written packed. Returns false if a pivot is not positive
@@ -67,20 +67,6 @@ bool invert_definite_block(const double* packed, double scale, double* out) {
       out[detail::packed_index(i, j)] = scale * v;
     }
   return true;
-}
-
-// Per-case dot products a_r . b_r of two R-wide vectors, in a fixed summation order.
-template <int R>
-std::array<double, R> dots(const double* a, const double* b, std::size_t spheres) {
-  const std::vector<double> s = deterministic_sum(spheres, R, [&](std::size_t p, double* acc) {
-    const double* x = a + p * 6 * R;
-    const double* y = b + p * 6 * R;
-    for (int d = 0; d < 6; ++d)
-      for (int r = 0; r < R; ++r) acc[r] += x[d * R + r] * y[d * R + r];
-  });
-  std::array<double, R> out;
-  std::copy(s.begin(), s.end(), out.begin());
-  return out;
 }
 
 // Per-tile partial sums added in tile order: the same rounding for any thread count.
@@ -126,10 +112,13 @@ int persistence_for_contrast(double contrast) {
   return 2 + static_cast<int>(std::ceil(2.0 * std::log10(std::min(contrast, 1e12))));
 }
 
-// Convergence bookkeeping shared by the preconditioned CG variants. Each CG step lowers the
-// energy by alpha gamma / 2, i.e. the diagonal C_rr by alpha gamma / V.
+// Convergence bookkeeping shared by the preconditioned CG variants (the Control of
+// detail::lockstep_pcg). Each CG step lowers the energy by alpha gamma / 2, i.e. the diagonal
+// C_rr by alpha gamma / V.
 template <int R>
 struct Monitor {
+  double tolerance = 0.0;         // of the error estimate, relative to the largest C_rr [-]
+  double volume = 0.0;            // cell volume [m^3]
   std::array<double, R> start{};  // diagonal of C at the initial guess [Pa]
   std::array<ErrorEstimate, R> estimate;
   std::array<bool, R> done{};
@@ -140,7 +129,7 @@ struct Monitor {
   bool met() const { return below >= persistence; }
 
   // Errors are relative to the largest diagonal entry of the current C estimate.
-  bool converged(const std::array<double, R>& gamma, double tolerance) {
+  bool converged(const std::array<double, R>& gamma) {
     double scale = 0.0;
     for (int r = 0; r < R; ++r) {
       double relaxed = start[r];
@@ -161,7 +150,7 @@ struct Monitor {
 
   // Step lengths for the active cases (0 for the others), recording the energy decreases.
   std::array<double, R> step(const std::array<double, R>& gamma,
-                             const std::array<double, R>& curvature, double volume) {
+                             const std::array<double, R>& curvature) {
     std::array<double, R> alpha{};
     for (int r = 0; r < R; ++r) {
       if (done[r] || !(curvature[r] > 0.0)) continue;
@@ -186,6 +175,15 @@ struct IterationResult {
   double estimated_error = 0.0;
 };
 
+template <int R>
+IterationResult iteration_result(int iterations, const Monitor<R>& monitor) {
+  IterationResult out;
+  out.iterations = iterations;
+  out.converged = monitor.met();
+  out.estimated_error = monitor.worst;
+  return out;
+}
+
 // Block-Jacobi PCG on K q = b (b = -load), q holding the initial guess on entry and kq = K q then.
 template <int R>
 IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& options,
@@ -193,7 +191,6 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
                              const Buffer<double>& kq, bool has_guess, Monitor<R>& monitor) {
   const std::size_t spheres = op.sphere_count();
   const std::size_t entries = spheres * 6 * R;
-  const double volume = op.volume();
   const detail::OperatorLayout& layout = op.layout();
   Buffer<double> res(entries), z(entries), p(entries), s(entries), inverse(36 * spheres);
 #pragma omp parallel for schedule(static)
@@ -208,48 +205,16 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < entries; ++k) res[k] = -load[k];
   }
+  auto apply = [&](const double* in, double* out) { op.apply<R>(in, out); };
   auto precondition_block = [&](std::size_t b) {
     Eigen::Map<const Eigen::Matrix<double, 6, R, Eigen::RowMajor>> rb(&res[b * 6 * R]);
     Eigen::Map<Eigen::Matrix<double, 6, R, Eigen::RowMajor>> zb(&z[b * 6 * R]);
     zb.noalias() = Eigen::Map<const RowBlock>(&inverse[36 * b]) * rb;
   };
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < spheres; ++b) precondition_block(b);
-  std::copy(z.begin(), z.end(), p.begin());
-  std::array<double, R> rz = dots<R>(res.data(), z.data(), spheres);
-
-  IterationResult out;
-  int it = 0;
-  for (; it < options.max_iterations; ++it) {
-    if (monitor.converged(rz, options.tolerance)) break;
-    op.apply<R>(p.data(), s.data());
-    const std::array<double, R> alpha =
-        monitor.step(rz, dots<R>(p.data(), s.data(), spheres), volume);
-    // One fused pass: update q and the residual, precondition, and form r.z per case.
-    const std::vector<double> rz_sum =
-        deterministic_sum(spheres, R, [&](std::size_t b, double* acc) {
-          const std::size_t row = b * 6 * R;
-          for (int d = 0; d < 6; ++d)
-            for (int r = 0; r < R; ++r) {
-              q[row + d * R + r] += alpha[r] * p[row + d * R + r];
-              res[row + d * R + r] -= alpha[r] * s[row + d * R + r];
-            }
-          precondition_block(b);
-          for (int d = 0; d < 6; ++d)
-            for (int r = 0; r < R; ++r) acc[r] += res[row + d * R + r] * z[row + d * R + r];
-        });
-    std::array<double, R> rz_new;
-    std::copy(rz_sum.begin(), rz_sum.end(), rz_new.begin());
-    const std::array<double, R> beta = monitor.direction_weights(rz_new, rz);
-    rz = rz_new;
-#pragma omp parallel for schedule(static)
-    for (std::size_t b = 0; b < spheres * 6; ++b)
-      for (int r = 0; r < R; ++r) p[b * R + r] = z[b * R + r] + beta[r] * p[b * R + r];
-  }
-  out.iterations = it;
-  out.converged = monitor.met();
-  out.estimated_error = monitor.worst;
-  return out;
+  const int iterations = detail::lockstep_pcg<R>(
+      spheres, options.max_iterations, {q.data(), res.data(), z.data(), p.data(), s.data()}, apply,
+      precondition_block, monitor);
+  return iteration_result(iterations, monitor);
 }
 
 // SSOR-preconditioned CG with Eisenstat's trick. With D the block diagonal of K, L its strictly
@@ -272,7 +237,6 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
                      Monitor<R>& monitor, const Buffer<double>& inverse) {
   const std::size_t spheres = op.sphere_count();
   const std::size_t entries = spheres * 6 * R;
-  const double volume = op.volume();
   const double omega = options.relaxation, c = (2.0 - omega) / omega;
   const detail::OperatorLayout& layout = op.layout();
   const detail::SweepKernels<R>& kernel = detail::sweep_kernels<R>();
@@ -339,7 +303,7 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
 #pragma omp parallel
   for (;;) {
 #pragma omp single
-    stop = it >= options.max_iterations || monitor.converged(gamma, options.tolerance);
+    stop = it >= options.max_iterations || monitor.converged(gamma);
     if (stop) break;
     // [xh += alpha ph, rh -= alpha s], ph = D rh + beta ph, t = U^-1 ph.
     detail::BackwardArgs back;
@@ -406,7 +370,7 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
         for (int k = 0; k < 3 * R; ++k) sums[k] += forward_partial[tile * 3 * R + k];
       std::array<double, R> curvature, gamma_next;
       for (int r = 0; r < R; ++r) curvature[r] = sums[r];
-      alpha = monitor.step(gamma, curvature, volume);
+      alpha = monitor.step(gamma, curvature);
       for (int r = 0; r < R; ++r) {
         gamma_next[r] =
             gamma[r] - 2.0 * alpha[r] * sums[R + r] + alpha[r] * alpha[r] * sums[2 * R + r];
@@ -441,11 +405,7 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
         kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
     }
   }
-  IterationResult out;
-  out.iterations = it;
-  out.converged = monitor.met();
-  out.estimated_error = monitor.worst;
-  return out;
+  return iteration_result(it, monitor);
 }
 
 template <int R>
@@ -486,6 +446,8 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
   }
 
   Monitor<R> monitor;
+  monitor.tolerance = options.tolerance;
+  monitor.volume = volume;
   for (int r = 0; r < R; ++r) monitor.start[r] = affine(r, r);
   {
     std::vector<double> trace(spheres);
@@ -503,8 +465,8 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
   if (guess) {
     // C_rr at the guess: affine + (2 f.q + q.K q) / V.
     op.apply<R>(q.data(), s.data());
-    const std::array<double, R> fq = dots<R>(load.data(), q.data(), spheres);
-    const std::array<double, R> qkq = dots<R>(q.data(), s.data(), spheres);
+    const std::array<double, R> fq = detail::case_dots<R>(load.data(), q.data(), spheres);
+    const std::array<double, R> qkq = detail::case_dots<R>(q.data(), s.data(), spheres);
     for (int r = 0; r < R; ++r) monitor.start[r] += (2.0 * fq[r] + qkq[r]) / volume;
   }
 
