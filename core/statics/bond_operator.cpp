@@ -44,73 +44,38 @@ void add_own_block(const detail::HalfBond& h, double* M) {
     }
 }
 
-}  // namespace
+// Loaded spheres in original order: the provisional numbering, before tiling.
+struct LoadedSpheres {
+  std::vector<std::uint32_t> index_of;  // provisional number of sphere p, UINT32_MAX if unloaded
+  std::vector<std::uint32_t> original;  // sphere of provisional number s
+  // A bond of the loaded set (its ends lie in one cluster, so one end decides).
+  bool has(const Bond& b) const { return index_of[b.i] != UINT32_MAX; }
+};
 
-BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
-                           const std::vector<double>& radius, const std::vector<Bond>& bonds,
-                           const NetworkTopology& topology)
-    : volume_(cell.volume()) {
-  if (topology.component.size() != x.size() || radius.size() != x.size()) {
-    throw std::invalid_argument("BondOperator: positions, radii and topology differ in size");
-  }
-  if (topology.spanning_components == 0) {
-    throw NumericalError(
-        "bond network does not span the periodic cell: no bonded cluster connects to its own "
-        "images in three independent directions (raise the gap ratio or densify the packing)");
-  }
-  component_count_ = static_cast<int>(topology.spanning_components);
-
-  // Loaded spheres in original order first (provisional numbering).
-  std::vector<std::uint32_t> provisional(x.size(), UINT32_MAX);
-  std::vector<std::uint32_t> original;
-  for (std::size_t p = 0; p < x.size(); ++p) {
+LoadedSpheres list_loaded_spheres(const NetworkTopology& topology) {
+  LoadedSpheres loaded;
+  loaded.index_of.assign(topology.component.size(), UINT32_MAX);
+  for (std::size_t p = 0; p < topology.component.size(); ++p) {
     if (topology.component[p] >= 0) {
-      provisional[p] = static_cast<std::uint32_t>(original.size());
-      original.push_back(static_cast<std::uint32_t>(p));
+      loaded.index_of[p] = static_cast<std::uint32_t>(loaded.original.size());
+      loaded.original.push_back(static_cast<std::uint32_t>(p));
     }
   }
-  const std::size_t spheres = original.size();
+  return loaded;
+}
 
-  // Geometry of a loaded bond from the input (computed again where needed rather than stored).
-  for (const Bond& b : bonds) {
-    if (b.i >= x.size() || b.j >= x.size()) {
-      throw std::invalid_argument("BondOperator: a bond names a sphere beyond the packing");
-    }
-  }
-  auto geometry = [&](const Bond& b) {
-    BondData d;
-    d.i = provisional[b.i];
-    d.j = provisional[b.j];
-    d.l = cell.branch(x[b.i], x[b.j], b.image);
-    const double length = d.l.norm();
-    if (!(length > 0.0)) throw NumericalError("bond between coincident sphere centres");
-    d.n = d.l / length;
-    const double half_gap = 0.5 * (length - radius[b.i] - radius[b.j]);
-    d.lever_i = radius[b.i] + half_gap;
-    d.lever_j = radius[b.j] + half_gap;
-    d.normal = b.normal;
-    d.shear = b.shear;
-    d.bending = b.bending;
-    d.twisting = b.twisting;
-    return d;
-  };
-  auto is_loaded = [&](const Bond& b) { return provisional[b.i] != UINT32_MAX; };
-  auto is_self = [&](const Bond& b) { return b.i == b.j; };
+bool is_self(const Bond& b) { return b.i == b.j; }
 
-  // Tile grid in fractional coordinates: n_d tiles along edge d, each at least as wide as the
-  // largest fractional extent of a bond, and 1 or even so that the colours alternate around the
-  // periodic cell.
-  const Eigen::Matrix3d& h_inv = cell.h_inverse();
-  std::vector<Eigen::Vector3d> fractional(spheres);
-  for (std::size_t s = 0; s < spheres; ++s) {
-    const Eigen::Vector3d f = h_inv * x[original[s]];
-    for (int a = 0; a < 3; ++a) fractional[s][a] = f[a] - std::floor(f[a]);
-  }
-  Eigen::Vector3d extent = Eigen::Vector3d::Zero();
-  for (const Bond& b : bonds) {
-    if (!is_loaded(b) || is_self(b)) continue;
-    extent = extent.cwiseMax((h_inv * cell.branch(x[b.i], x[b.j], b.image)).cwiseAbs());
-  }
+// The tile grid and the tile of each loaded sphere (provisional order).
+struct TilePlan {
+  std::array<int, 3> tiles{{1, 1, 1}};
+  std::vector<std::array<int, 3>> coord;
+};
+
+// Tiles per axis: each at least as wide as the largest fractional extent of a bond and 1 or even
+// (so that the colours alternate around the periodic cell), then coarsened until the tiles hold
+// about the target number of spheres.
+std::array<int, 3> tiles_per_axis(const Eigen::Vector3d& extent, std::size_t spheres) {
   std::array<int, 3> tiles{{1, 1, 1}};
   for (int a = 0; a < 3; ++a) {
     const double allowed =
@@ -125,87 +90,213 @@ BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>&
     const int a = static_cast<int>(std::max_element(tiles.begin(), tiles.end()) - tiles.begin());
     tiles[a] = tiles[a] > 2 ? tiles[a] - 2 : 1;
   }
-  std::vector<std::array<int, 3>> coord(spheres);
-  auto place = [&]() {
-    for (std::size_t s = 0; s < spheres; ++s)
-      for (int a = 0; a < 3; ++a)
-        coord[s][a] = std::min(tiles[a] - 1, static_cast<int>(fractional[s][a] * tiles[a]));
-  };
-  place();
-  // Guard against rounding at tile faces: every bond must join the same or adjacent tiles.
+  return tiles;
+}
+
+std::vector<std::array<int, 3>> place_in_tiles(const std::vector<Eigen::Vector3d>& fractional,
+                                               const std::array<int, 3>& tiles) {
+  std::vector<std::array<int, 3>> coord(fractional.size());
+  for (std::size_t s = 0; s < fractional.size(); ++s)
+    for (int a = 0; a < 3; ++a)
+      coord[s][a] = std::min(tiles[a] - 1, static_cast<int>(fractional[s][a] * tiles[a]));
+  return coord;
+}
+
+// Guard against rounding at tile faces: every bond must join the same or adjacent tiles.
+bool bonds_join_adjacent_tiles(const TilePlan& plan, const std::vector<Bond>& bonds,
+                               const LoadedSpheres& loaded) {
   bool adjacent = true;
   for (const Bond& b : bonds) {
-    if (!is_loaded(b) || is_self(b)) continue;
-    const std::uint32_t i = provisional[b.i], j = provisional[b.j];
+    if (!loaded.has(b) || is_self(b)) continue;
+    const std::uint32_t i = loaded.index_of[b.i], j = loaded.index_of[b.j];
     for (int a = 0; a < 3 && adjacent; ++a) {
-      if (tiles[a] < 3) continue;
-      const int diff = ((coord[j][a] - coord[i][a]) % tiles[a] + tiles[a]) % tiles[a];
-      adjacent = diff == 0 || diff == 1 || diff == tiles[a] - 1;
+      const int n = plan.tiles[a];
+      if (n < 3) continue;
+      const int diff = ((plan.coord[j][a] - plan.coord[i][a]) % n + n) % n;
+      adjacent = diff == 0 || diff == 1 || diff == n - 1;
     }
   }
-  if (!adjacent) {
-    tiles = {{1, 1, 1}};
-    place();
-  }
-  layout_.tiles_per_axis = tiles;
+  return adjacent;
+}
 
-  // Tile rank: by colour (parities), then lexicographic (z, y, x) within the colour.
-  const std::size_t tile_count = std::size_t(tiles[0]) * tiles[1] * tiles[2];
-  std::vector<std::uint32_t> rank_of_tile(tile_count);
-  {
-    std::vector<std::uint32_t> per_colour(8, 0);
-    auto colour_of = [](int tx, int ty, int tz) {
-      return (tx & 1) | (ty & 1) << 1 | (tz & 1) << 2;
-    };
-    for (int tz = 0; tz < tiles[2]; ++tz)
-      for (int ty = 0; ty < tiles[1]; ++ty)
-        for (int tx = 0; tx < tiles[0]; ++tx) ++per_colour[colour_of(tx, ty, tz)];
-    layout_.colour_first[0] = 0;
-    for (int c = 0; c < 8; ++c)
-      layout_.colour_first[c + 1] = layout_.colour_first[c] + per_colour[c];
-    std::vector<std::uint32_t> fill(layout_.colour_first.begin(), layout_.colour_first.end() - 1);
-    for (int tz = 0; tz < tiles[2]; ++tz)
-      for (int ty = 0; ty < tiles[1]; ++ty)
-        for (int tx = 0; tx < tiles[0]; ++tx)
-          rank_of_tile[(std::size_t(tz) * tiles[1] + ty) * tiles[0] + tx] =
-              fill[colour_of(tx, ty, tz)]++;
-  }
-  std::vector<std::uint32_t> tile_of(spheres);
-  layout_.tile_first.assign(tile_count + 1, 0);
+// Tile grid in fractional coordinates and the tile of each loaded sphere; a single tile when
+// rounding puts a bond across non-adjacent tiles.
+TilePlan plan_tiles(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+                    const std::vector<Bond>& bonds, const LoadedSpheres& loaded) {
+  const Eigen::Matrix3d& h_inv = cell.h_inverse();
+  const std::size_t spheres = loaded.original.size();
+  std::vector<Eigen::Vector3d> fractional(spheres);
   for (std::size_t s = 0; s < spheres; ++s) {
-    tile_of[s] =
-        rank_of_tile[(std::size_t(coord[s][2]) * tiles[1] + coord[s][1]) * tiles[0] + coord[s][0]];
-    ++layout_.tile_first[tile_of[s] + 1];
+    const Eigen::Vector3d f = h_inv * x[loaded.original[s]];
+    for (int a = 0; a < 3; ++a) fractional[s][a] = f[a] - std::floor(f[a]);
   }
-  for (std::size_t t = 0; t < tile_count; ++t) layout_.tile_first[t + 1] += layout_.tile_first[t];
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();
+  for (const Bond& b : bonds) {
+    if (!loaded.has(b) || is_self(b)) continue;
+    extent = extent.cwiseMax((h_inv * cell.branch(x[b.i], x[b.j], b.image)).cwiseAbs());
+  }
+  TilePlan plan;
+  plan.tiles = tiles_per_axis(extent, spheres);
+  plan.coord = place_in_tiles(fractional, plan.tiles);
+  if (!bonds_join_adjacent_tiles(plan, bonds, loaded)) {
+    plan.tiles = {{1, 1, 1}};
+    plan.coord = place_in_tiles(fractional, plan.tiles);
+  }
+  return plan;
+}
 
-  // Final numbering: stable by tile rank.
-  std::vector<std::uint32_t> final_of(spheres);
-  {
-    std::vector<std::uint32_t> fill(layout_.tile_first.begin(), layout_.tile_first.end() - 1);
-    for (std::size_t s = 0; s < spheres; ++s) final_of[s] = fill[tile_of[s]]++;
+// Tile rank: by colour (parities), then lexicographic (z, y, x) within the colour. Sets
+// layout.colour_first.
+std::vector<std::uint32_t> rank_tiles(const std::array<int, 3>& tiles,
+                                      detail::OperatorLayout& layout) {
+  std::vector<std::uint32_t> rank_of_tile(std::size_t(tiles[0]) * tiles[1] * tiles[2]);
+  std::vector<std::uint32_t> per_colour(8, 0);
+  auto colour_of = [](int tx, int ty, int tz) { return (tx & 1) | (ty & 1) << 1 | (tz & 1) << 2; };
+  for (int tz = 0; tz < tiles[2]; ++tz)
+    for (int ty = 0; ty < tiles[1]; ++ty)
+      for (int tx = 0; tx < tiles[0]; ++tx) ++per_colour[colour_of(tx, ty, tz)];
+  layout.colour_first[0] = 0;
+  for (int c = 0; c < 8; ++c) layout.colour_first[c + 1] = layout.colour_first[c] + per_colour[c];
+  std::vector<std::uint32_t> fill(layout.colour_first.begin(), layout.colour_first.end() - 1);
+  for (int tz = 0; tz < tiles[2]; ++tz)
+    for (int ty = 0; ty < tiles[1]; ++ty)
+      for (int tx = 0; tx < tiles[0]; ++tx)
+        rank_of_tile[(std::size_t(tz) * tiles[1] + ty) * tiles[0] + tx] =
+            fill[colour_of(tx, ty, tz)]++;
+  return rank_of_tile;
+}
+
+// Final (sweep-order) number of each provisional sphere: stable by tile rank. Sets the tile
+// arrays of `layout`.
+std::vector<std::uint32_t> number_spheres(const TilePlan& plan, detail::OperatorLayout& layout) {
+  const std::array<int, 3>& tiles = plan.tiles;
+  const std::size_t spheres = plan.coord.size();
+  const std::vector<std::uint32_t> rank_of_tile = rank_tiles(tiles, layout);
+  layout.tiles_per_axis = tiles;
+  std::vector<std::uint32_t> tile_of(spheres);
+  layout.tile_first.assign(rank_of_tile.size() + 1, 0);
+  for (std::size_t s = 0; s < spheres; ++s) {
+    const std::array<int, 3>& c = plan.coord[s];
+    tile_of[s] = rank_of_tile[(std::size_t(c[2]) * tiles[1] + c[1]) * tiles[0] + c[0]];
+    ++layout.tile_first[tile_of[s] + 1];
   }
+  for (std::size_t t = 0; t + 1 < layout.tile_first.size(); ++t)
+    layout.tile_first[t + 1] += layout.tile_first[t];
+  std::vector<std::uint32_t> final_of(spheres);
+  std::vector<std::uint32_t> fill(layout.tile_first.begin(), layout.tile_first.end() - 1);
+  for (std::size_t s = 0; s < spheres; ++s) final_of[s] = fill[tile_of[s]]++;
+  return final_of;
+}
+
+// Sorts the half-bonds of sphere s by far end (insertion sort: short and stable) and sets
+// upper[s], the first with a far end after s.
+void sort_half_bonds(detail::OperatorLayout& layout, std::size_t s) {
+  detail::HalfBond* begin = layout.half.data() + layout.first[s];
+  detail::HalfBond* end = layout.half.data() + layout.first[s + 1];
+  for (detail::HalfBond* a = begin + 1; a < end; ++a) {
+    const detail::HalfBond key = *a;
+    detail::HalfBond* b = a;
+    for (; b > begin && (b - 1)->other > key.other; --b) *b = *(b - 1);
+    *b = key;
+  }
+  std::uint32_t k = layout.first[s];
+  while (k < layout.first[s + 1] && layout.half[k].other < s) ++k;
+  layout.upper[s] = k;
+}
+
+// The packed diagonal block of sphere s from its half-bonds, symmetrised.
+void assemble_block(detail::OperatorLayout& layout, std::size_t s) {
+  double M[36] = {};
+  for (std::uint32_t q = layout.first[s]; q < layout.first[s + 1]; ++q)
+    add_own_block(layout.half[q], M);
+  double* packed = &layout.block[detail::kBlockStride * s];
+  std::fill(packed, packed + detail::kBlockStride, 0.0);
+  for (int r = 0; r < 6; ++r)
+    for (int c = r; c < 6; ++c)
+      packed[detail::packed_index(r, c)] = 0.5 * (M[6 * r + c] + M[6 * c + r]);
+}
+
+}  // namespace
+
+BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+                           const std::vector<double>& radius, const std::vector<Bond>& bonds,
+                           const NetworkTopology& topology)
+    : volume_(cell.volume()) {
+  check_inputs(x, radius, bonds, topology);
+  component_count_ = static_cast<int>(topology.spanning_components);
+  const LoadedSpheres loaded = list_loaded_spheres(topology);
+  const std::vector<std::uint32_t> final_of =
+      number_spheres(plan_tiles(cell, x, bonds, loaded), layout_);
+  const std::size_t spheres = final_of.size();
+  std::vector<std::uint32_t> dof_of(x.size(), UINT32_MAX);  // final number of sphere p
   sphere_of_dof_.resize(spheres);
   component_.resize(spheres);
   for (std::size_t s = 0; s < spheres; ++s) {
-    sphere_of_dof_[final_of[s]] = original[s];
-    component_[final_of[s]] = topology.component[original[s]];
+    dof_of[loaded.original[s]] = final_of[s];
+    sphere_of_dof_[final_of[s]] = loaded.original[s];
+    component_[final_of[s]] = topology.component[loaded.original[s]];
   }
+  build_half_bonds(cell, x, radius, bonds, dof_of);
+  add_self_bond_blocks();
+}
 
+void BondOperator::check_inputs(const std::vector<Eigen::Vector3d>& x,
+                                const std::vector<double>& radius, const std::vector<Bond>& bonds,
+                                const NetworkTopology& topology) {
+  if (topology.component.size() != x.size() || radius.size() != x.size()) {
+    throw std::invalid_argument("BondOperator: positions, radii and topology differ in size");
+  }
+  if (topology.spanning_components == 0) {
+    throw NumericalError(
+        "bond network does not span the periodic cell: no bonded cluster connects to its own "
+        "images in three independent directions (raise the gap ratio or densify the packing)");
+  }
+  for (const Bond& b : bonds) {
+    if (b.i >= x.size() || b.j >= x.size()) {
+      throw std::invalid_argument("BondOperator: a bond names a sphere beyond the packing");
+    }
+  }
+}
+
+BondOperator::BondData BondOperator::bond_geometry(const Cell& cell,
+                                                   const std::vector<Eigen::Vector3d>& x,
+                                                   const std::vector<double>& radius, const Bond& b,
+                                                   const std::vector<std::uint32_t>& dof_of) {
+  BondData d;
+  d.i = dof_of[b.i];
+  d.j = dof_of[b.j];
+  d.l = cell.branch(x[b.i], x[b.j], b.image);
+  const double length = d.l.norm();
+  if (!(length > 0.0)) throw NumericalError("bond between coincident sphere centres");
+  d.n = d.l / length;
+  const double half_gap = 0.5 * (length - radius[b.i] - radius[b.j]);
+  d.lever_i = radius[b.i] + half_gap;
+  d.lever_j = radius[b.j] + half_gap;
+  d.normal = b.normal;
+  d.shear = b.shear;
+  d.bending = b.bending;
+  d.twisting = b.twisting;
+  return d;
+}
+
+void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+                                    const std::vector<double>& radius,
+                                    const std::vector<Bond>& bonds,
+                                    const std::vector<std::uint32_t>& dof_of) {
   // Half-bonds, grouped per own sphere and sorted by far end; bonds to a sphere's own image apart.
+  const std::size_t spheres = sphere_of_dof_.size();
+  auto is_loaded = [&](const Bond& b) { return dof_of[b.i] != UINT32_MAX; };
   layout_.spheres = spheres;
   layout_.first.assign(spheres + 1, 0);
   std::size_t pair_bonds = 0;
   for (const Bond& b : bonds) {
     if (!is_loaded(b)) continue;  // a bond of an excluded cluster
     if (is_self(b)) {
-      BondData d = geometry(b);
-      d.i = d.j = final_of[d.i];
-      self_bonds_.push_back(d);
+      self_bonds_.push_back(bond_geometry(cell, x, radius, b, dof_of));
       continue;
     }
-    ++layout_.first[final_of[provisional[b.i]] + 1];
-    ++layout_.first[final_of[provisional[b.j]] + 1];
+    ++layout_.first[dof_of[b.i] + 1];
+    ++layout_.first[dof_of[b.j] + 1];
     ++pair_bonds;
   }
   if (2 * pair_bonds >= std::size_t{UINT32_MAX}) {
@@ -213,60 +304,43 @@ BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>&
   }
   for (std::size_t s = 0; s < spheres; ++s) layout_.first[s + 1] += layout_.first[s];
   layout_.half.resize(layout_.first[spheres]);
-  {
-    Buffer<std::uint32_t> fill(layout_.first.begin(), layout_.first.end() - 1);
-    for (const Bond& b : bonds) {
-      if (!is_loaded(b) || is_self(b)) continue;
-      BondData d = geometry(b);
-      d.i = final_of[d.i];
-      d.j = final_of[d.j];
-      for (int end = 0; end < 2; ++end) {
-        detail::HalfBond hb;
-        const double sign = end == 0 ? 1.0 : -1.0;
-        hb.other = end == 0 ? d.j : d.i;
-        for (int a = 0; a < 3; ++a) hb.n[a] = sign * d.n[a];
-        hb.lever_own = end == 0 ? d.lever_i : d.lever_j;
-        hb.lever_other = end == 0 ? d.lever_j : d.lever_i;
-        hb.shear = d.shear;
-        hb.normal_excess = d.normal - d.shear;
-        hb.bending = d.bending;
-        hb.twisting_excess = d.twisting - d.bending;
-        layout_.half[fill[end == 0 ? d.i : d.j]++] = hb;
-      }
-    }
+  Buffer<std::uint32_t> fill(layout_.first.begin(), layout_.first.end() - 1);
+  for (const Bond& b : bonds) {
+    if (!is_loaded(b) || is_self(b)) continue;
+    const BondData d = bond_geometry(cell, x, radius, b, dof_of);
+    for (int end = 0; end < 2; ++end)
+      layout_.half[fill[end == 0 ? d.i : d.j]++] = half_bond(d, end);
   }
   layout_.upper.resize(spheres);
   layout_.block.resize(detail::kBlockStride * spheres);
-  const detail::HalfBond* half = layout_.half.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < spheres; ++s) {
-    detail::HalfBond* begin = layout_.half.data() + layout_.first[s];
-    detail::HalfBond* end = layout_.half.data() + layout_.first[s + 1];
-    for (detail::HalfBond* a = begin + 1; a < end; ++a) {  // insertion sort: short and stable
-      const detail::HalfBond key = *a;
-      detail::HalfBond* b = a;
-      for (; b > begin && (b - 1)->other > key.other; --b) *b = *(b - 1);
-      *b = key;
-    }
-    std::uint32_t k = layout_.first[s];
-    while (k < layout_.first[s + 1] && half[k].other < s) ++k;
-    layout_.upper[s] = k;
-    double M[36] = {};
-    for (std::uint32_t q = layout_.first[s]; q < layout_.first[s + 1]; ++q)
-      add_own_block(half[q], M);
-    double* packed = &layout_.block[detail::kBlockStride * s];
-    std::fill(packed, packed + detail::kBlockStride, 0.0);
-    for (int r = 0; r < 6; ++r)
-      for (int c = r; c < 6; ++c)
-        packed[detail::packed_index(r, c)] = 0.5 * (M[6 * r + c] + M[6 * c + r]);
+    sort_half_bonds(layout_, s);
+    assemble_block(layout_, s);
   }
   // Bond b of the operator order: the half-bond of its lower-numbered end.
   bond_half_.reserve(pair_bonds);
   for (std::size_t s = 0; s < spheres; ++s)
     for (std::uint32_t k = layout_.upper[s]; k < layout_.first[s + 1]; ++k) bond_half_.push_back(k);
+}
 
-  // A bond to the sphere's own image: du = (a_i + a_j) n x theta, so its block is
-  // (a_i + a_j)^2 k_s (I - n n^T) on the rotations.
+detail::HalfBond BondOperator::half_bond(const BondData& d, int end) {
+  detail::HalfBond hb;
+  const double sign = end == 0 ? 1.0 : -1.0;
+  hb.other = end == 0 ? d.j : d.i;
+  for (int a = 0; a < 3; ++a) hb.n[a] = sign * d.n[a];
+  hb.lever_own = end == 0 ? d.lever_i : d.lever_j;
+  hb.lever_other = end == 0 ? d.lever_j : d.lever_i;
+  hb.shear = d.shear;
+  hb.normal_excess = d.normal - d.shear;
+  hb.bending = d.bending;
+  hb.twisting_excess = d.twisting - d.bending;
+  return hb;
+}
+
+// A bond to the sphere's own image: du = (a_i + a_j) n x theta, so its block is
+// (a_i + a_j)^2 k_s (I - n n^T) on the rotations.
+void BondOperator::add_self_bond_blocks() {
   for (const BondData& d : self_bonds_) {
     const double L = d.lever_i + d.lever_j;
     double* packed = &layout_.block[detail::kBlockStride * d.i];

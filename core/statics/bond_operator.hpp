@@ -6,15 +6,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/network/bond_network.hpp"
 #include "core/cell.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/network/topology.hpp"
 #include "core/statics/operator_layout.hpp"
 #include "core/types.hpp"
 
 namespace dem {
-
-
 
 /// Linearised bond network about its unstressed reference state. Each loaded sphere has six
 /// degrees of freedom: fluctuation displacement w [m] and rotation theta [rad]; the displacement
@@ -94,6 +92,22 @@ class BondOperator {
     double normal = 0.0, shear = 0.0, bending = 0.0, twisting = 0.0;  // [N/m], [N/m], [N m]
   };
   BondData bond(std::size_t b) const;  // bond b rebuilt from its half-bond
+
+  // Construction steps.
+  static void check_inputs(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius,
+                           const std::vector<Bond>& bonds, const NetworkTopology& topology);
+  // Bond b between loaded spheres dof_of[b.i] and dof_of[b.j], from the input positions.
+  static BondData bond_geometry(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+                                const std::vector<double>& radius, const Bond& b,
+                                const std::vector<std::uint32_t>& dof_of);
+  // The half-bond of d seen from its end i (end 0) or j (end 1).
+  static detail::HalfBond half_bond(const BondData& d, int end);
+  // Half-bonds, diagonal blocks and bond order of the loaded bonds (dof_of[p]: loaded-sphere
+  // number of sphere p, UINT32_MAX if unloaded); bonds to a sphere's own image go to self_bonds_.
+  void build_half_bonds(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+                        const std::vector<double>& radius, const std::vector<Bond>& bonds,
+                        const std::vector<std::uint32_t>& dof_of);
+  void add_self_bond_blocks();
   // Calls fn(d) for the bonds between spheres [begin, end) and a later sphere, in operator order.
   template <typename Fn>
   void for_each_pair_bond(std::size_t begin, std::size_t end, Fn fn) const;
