@@ -64,30 +64,11 @@ struct Pack6 {
   }
 };
 
-// Three load cases in a 256-bit register, the fourth lane zero: loads are masked (fast), stores
-// are a 128-bit and a 64-bit one (masked stores are slow on AMD).
-struct Pack3 {
-  static constexpr int kLanes = 3;
-  __m256d v;
-  static DEM_ALWAYS_INLINE Pack3 load(const double* p) {
-    return {_mm256_maskload_pd(p, _mm256_set_epi64x(0, -1, -1, -1))};
-  }
-  static DEM_ALWAYS_INLINE Pack3 set1(double x) { return {_mm256_set1_pd(x)}; }
-  static DEM_ALWAYS_INLINE Pack3 zero() { return {_mm256_setzero_pd()}; }
-  DEM_ALWAYS_INLINE void store(double* p) const {
-    _mm_storeu_pd(p, __builtin_shufflevector(v, v, 0, 1));
-    p[2] = v[2];
-  }
-  friend DEM_ALWAYS_INLINE Pack3 operator+(Pack3 a, Pack3 b) { return {_mm256_add_pd(a.v, b.v)}; }
-  friend DEM_ALWAYS_INLINE Pack3 operator-(Pack3 a, Pack3 b) { return {_mm256_sub_pd(a.v, b.v)}; }
-  friend DEM_ALWAYS_INLINE Pack3 operator*(Pack3 a, Pack3 b) { return {_mm256_mul_pd(a.v, b.v)}; }
-  static DEM_ALWAYS_INLINE Pack3 fma(Pack3 a, Pack3 b, Pack3 c) {
-    return {_mm256_fmadd_pd(a.v, b.v, c.v)};
-  }
-  static DEM_ALWAYS_INLINE Pack3 fms(Pack3 a, Pack3 b, Pack3 c) {
-    return {_mm256_fmsub_pd(a.v, b.v, c.v)};
-  }
-};
+// Pack3 loads three lanes, the fourth zero.
+DEM_ALWAYS_INLINE __m256d load3(const double* p) {
+  return _mm256_maskload_pd(p, _mm256_set_epi64x(0, -1, -1, -1));
+}
+#include "core/statics/solver_kernels_pack3.hpp"
 #include "core/statics/solver_kernels_body.hpp"
 }  // namespace avx2
 #pragma GCC pop_options
@@ -118,27 +99,9 @@ struct Pack6 {
   }
 };
 
-// Three load cases in a 256-bit register (AVX-512VL masked loads), the fourth lane zero.
-struct Pack3 {
-  static constexpr int kLanes = 3;
-  __m256d v;
-  static DEM_ALWAYS_INLINE Pack3 load(const double* p) { return {_mm256_maskz_loadu_pd(0x7, p)}; }
-  static DEM_ALWAYS_INLINE Pack3 set1(double x) { return {_mm256_set1_pd(x)}; }
-  static DEM_ALWAYS_INLINE Pack3 zero() { return {_mm256_setzero_pd()}; }
-  DEM_ALWAYS_INLINE void store(double* p) const {
-    _mm_storeu_pd(p, __builtin_shufflevector(v, v, 0, 1));
-    p[2] = v[2];
-  }
-  friend DEM_ALWAYS_INLINE Pack3 operator+(Pack3 a, Pack3 b) { return {_mm256_add_pd(a.v, b.v)}; }
-  friend DEM_ALWAYS_INLINE Pack3 operator-(Pack3 a, Pack3 b) { return {_mm256_sub_pd(a.v, b.v)}; }
-  friend DEM_ALWAYS_INLINE Pack3 operator*(Pack3 a, Pack3 b) { return {_mm256_mul_pd(a.v, b.v)}; }
-  static DEM_ALWAYS_INLINE Pack3 fma(Pack3 a, Pack3 b, Pack3 c) {
-    return {_mm256_fmadd_pd(a.v, b.v, c.v)};
-  }
-  static DEM_ALWAYS_INLINE Pack3 fms(Pack3 a, Pack3 b, Pack3 c) {
-    return {_mm256_fmsub_pd(a.v, b.v, c.v)};
-  }
-};
+// Pack3 loads three lanes with an AVX-512VL masked load, the fourth zero.
+DEM_ALWAYS_INLINE __m256d load3(const double* p) { return _mm256_maskz_loadu_pd(0x7, p); }
+#include "core/statics/solver_kernels_pack3.hpp"
 #include "core/statics/solver_kernels_body.hpp"
 }  // namespace avx512
 #pragma GCC pop_options

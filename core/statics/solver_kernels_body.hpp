@@ -61,6 +61,73 @@ DEM_ALWAYS_INLINE void prefetch_neighbours(const HalfBond* half, std::uint32_t k
   for (; k < end; ++k) prefetch_row<R>(v, half[k].other);
 }
 
+// The layout's arrays, read once per kernel call.
+struct LayoutView {
+  const std::uint32_t* first;
+  const std::uint32_t* upper;
+  const HalfBond* half;
+  const double* block;
+};
+
+DEM_ALWAYS_INLINE LayoutView view_of(const OperatorLayout& L) {
+  return {L.first.data(), L.upper.data(), L.half.data(), L.block.data()};
+}
+
+// Prefetches ahead of the backward step at sphere s (the sweep descends to `begin`).
+template <int R>
+DEM_ALWAYS_INLINE void prefetch_backward(const LayoutView& view, const BackwardArgs& args,
+                                         std::size_t begin, std::size_t s) {
+  if (s >= begin + 2 * kPrefetchDistance) {
+    const std::size_t a = s - 2 * kPrefetchDistance;
+    prefetch_bytes(view.half + view.upper[a],
+                   (view.first[a + 1] - view.upper[a]) * sizeof(HalfBond));
+  }
+  if (s >= begin + kPrefetchDistance) {
+    const std::size_t a = s - kPrefetchDistance;
+    prefetch_neighbours<R>(view.half, view.upper[a], view.first[a + 1], args.t);
+    prefetch_bytes(args.inverse + kBlockStride * a, 21 * sizeof(double));
+    prefetch_row<R>(args.v, a);
+    if (args.r) {
+      prefetch_bytes(view.block + kBlockStride * a, 21 * sizeof(double));
+      prefetch_row<R>(args.r, a);
+    }
+    if (args.alpha) {
+      prefetch_row<R>(args.p, a);
+      prefetch_row<R>(args.x, a);
+    }
+  }
+}
+
+// Prefetches ahead of the forward step at sphere s (the sweep ascends to `end`).
+template <int R>
+DEM_ALWAYS_INLINE void prefetch_forward(const LayoutView& view, const ForwardArgs& args,
+                                        std::size_t end, std::size_t s) {
+  if (s + 2 * kPrefetchDistance < end) {
+    const std::size_t a = s + 2 * kPrefetchDistance;
+    prefetch_bytes(view.half + view.first[a], (view.upper[a] - view.first[a]) * sizeof(HalfBond));
+  }
+  if (s + kPrefetchDistance < end) {
+    const std::size_t a = s + kPrefetchDistance;
+    prefetch_neighbours<R>(view.half, view.first[a], view.upper[a], args.y);
+    prefetch_bytes(args.inverse + kBlockStride * a, 21 * sizeof(double));
+    if (args.t) {
+      prefetch_bytes(view.block + kBlockStride * a, 21 * sizeof(double));
+      prefetch_row<R>(args.t, a);
+    }
+    prefetch_row<R>(args.v, a);
+    if (args.r) prefetch_row<R>(args.r, a);
+  }
+}
+
+// Whether the backward step's direction update reads the old direction (some beta is not 0).
+template <int R>
+DEM_ALWAYS_INLINE bool reads_old_direction(const BackwardArgs& args) {
+  bool has_beta = false;
+  if (args.r)
+    for (int k = 0; k < R; ++k) has_beta = has_beta || args.beta[k] != 0.0;
+  return has_beta;
+}
+
 // out = M in for a packed symmetric 6x6 block M.
 template <int R>
 DEM_ALWAYS_INLINE void block_multiply(const double* __restrict M, const double* __restrict in,
@@ -81,10 +148,7 @@ template <int R>
 DEM_ALWAYS_INLINE void apply_body(const OperatorLayout& L, std::size_t begin, std::size_t end,
                                   double diagonal_scale, bool upper_only,
                                   const double* __restrict in, double* __restrict out) {
-  const std::uint32_t* first = L.first.data();
-  const std::uint32_t* upper = L.upper.data();
-  const HalfBond* half = L.half.data();
-  const double* block = L.block.data();
+  const auto [first, upper, half, block] = view_of(L);
   for (std::size_t s = begin; s < end; ++s) {
     if (s + kPrefetchDistance < end) {
       const std::size_t a = s + kPrefetchDistance;
@@ -106,36 +170,15 @@ DEM_ALWAYS_INLINE void apply_body(const OperatorLayout& L, std::size_t begin, st
 template <int R>
 DEM_ALWAYS_INLINE void backward_body(const OperatorLayout& L, std::size_t begin, std::size_t end,
                                      const BackwardArgs& args) {
-  const std::uint32_t* first = L.first.data();
-  const std::uint32_t* upper = L.upper.data();
-  const HalfBond* half = L.half.data();
-  const double* block = L.block.data();
+  const LayoutView view = view_of(L);
+  const auto [first, upper, half, block] = view;
   const double* inverse = args.inverse;
   const double *alpha = args.alpha, *p = args.p, *beta = args.beta;
   double *x = args.x, *r = args.r, *v = args.v, *t = args.t;
-  bool has_beta = false;
-  if (r)
-    for (int k = 0; k < R; ++k) has_beta = has_beta || beta[k] != 0.0;
+  const bool has_beta = reads_old_direction<R>(args);
   alignas(64) double sum[R] = {};
   for (std::size_t s = end; s-- > begin;) {
-    if (s >= begin + 2 * kPrefetchDistance) {
-      const std::size_t a = s - 2 * kPrefetchDistance;
-      prefetch_bytes(half + upper[a], (first[a + 1] - upper[a]) * sizeof(HalfBond));
-    }
-    if (s >= begin + kPrefetchDistance) {
-      const std::size_t a = s - kPrefetchDistance;
-      prefetch_neighbours<R>(half, upper[a], first[a + 1], t);
-      prefetch_bytes(inverse + kBlockStride * a, 21 * sizeof(double));
-      prefetch_row<R>(v, a);
-      if (r) {
-        prefetch_bytes(block + kBlockStride * a, 21 * sizeof(double));
-        prefetch_row<R>(r, a);
-      }
-      if (alpha) {
-        prefetch_row<R>(p, a);
-        prefetch_row<R>(x, a);
-      }
-    }
+    prefetch_backward<R>(view, args, begin, s);
     alignas(64) double acc[6 * R];
     double* vs = v + s * 6 * R;
     if (alpha) {
@@ -174,31 +217,15 @@ DEM_ALWAYS_INLINE void backward_body(const OperatorLayout& L, std::size_t begin,
 template <int R>
 DEM_ALWAYS_INLINE void forward_body(const OperatorLayout& L, std::size_t begin, std::size_t end,
                                     const ForwardArgs& args) {
-  const std::uint32_t* first = L.first.data();
-  const std::uint32_t* upper = L.upper.data();
-  const HalfBond* half = L.half.data();
-  const double* block = L.block.data();
+  const LayoutView view = view_of(L);
+  const auto [first, upper, half, block] = view;
   const double* inverse = args.inverse;
   const double c = args.c;
   const double *v = args.v, *t = args.t, *r = args.r;
   double *y = args.y, *s_out = args.s;
   alignas(64) double sum[3 * R] = {};
   for (std::size_t s = begin; s < end; ++s) {
-    if (s + 2 * kPrefetchDistance < end) {
-      const std::size_t a = s + 2 * kPrefetchDistance;
-      prefetch_bytes(half + first[a], (upper[a] - first[a]) * sizeof(HalfBond));
-    }
-    if (s + kPrefetchDistance < end) {
-      const std::size_t a = s + kPrefetchDistance;
-      prefetch_neighbours<R>(half, first[a], upper[a], y);
-      prefetch_bytes(inverse + kBlockStride * a, 21 * sizeof(double));
-      if (t) {
-        prefetch_bytes(block + kBlockStride * a, 21 * sizeof(double));
-        prefetch_row<R>(t, a);
-      }
-      prefetch_row<R>(v, a);
-      if (r) prefetch_row<R>(r, a);
-    }
+    prefetch_forward<R>(view, args, end, s);
     alignas(64) double acc[6 * R], ts[6 * R], ys[6 * R];
     const double* vs = v + s * 6 * R;
     if (t) {
@@ -314,6 +341,14 @@ DEM_ALWAYS_INLINE void store_row(const Row6<P>& x, double* p) {
   for (int d = 0; d < 6; ++d) x.d[d].store(p + P::kLanes * d);
 }
 
+// dot[k] += lane k of sum, k < P::kLanes.
+template <class P>
+DEM_ALWAYS_INLINE void add_lanes(P sum, double* dot) {
+  alignas(64) double lanes[8];
+  sum.store(lanes);
+  for (int k = 0; k < P::kLanes; ++k) dot[k] += lanes[k];
+}
+
 // M x for a packed symmetric 6x6 block M.
 template <class P>
 DEM_ALWAYS_INLINE Row6<P> block_multiply6(const double* M, const Row6<P>& x) {
@@ -357,10 +392,7 @@ template <class P>
 DEM_ALWAYS_INLINE void apply6(const OperatorLayout& L, std::size_t begin, std::size_t end,
                               double diagonal_scale, bool upper_only, const double* in,
                               double* out) {
-  const std::uint32_t* first = L.first.data();
-  const std::uint32_t* upper = L.upper.data();
-  const HalfBond* half = L.half.data();
-  const double* block = L.block.data();
+  const auto [first, upper, half, block] = view_of(L);
   const P scale = P::set1(diagonal_scale);
   for (std::size_t s = begin; s < end; ++s) {
     if (s + 2 * kPrefetchDistance < end) {
@@ -384,38 +416,17 @@ DEM_ALWAYS_INLINE void apply6(const OperatorLayout& L, std::size_t begin, std::s
 template <class P>
 DEM_ALWAYS_INLINE void backward6(const OperatorLayout& L, std::size_t begin, std::size_t end,
                                  const BackwardArgs& args) {
-  const std::uint32_t* first = L.first.data();
-  const std::uint32_t* upper = L.upper.data();
-  const HalfBond* half = L.half.data();
-  const double* block = L.block.data();
+  const LayoutView view = view_of(L);
+  const auto [first, upper, half, block] = view;
   const double* inverse = args.inverse;
   const double* p = args.p;
   double *x = args.x, *r = args.r, *v = args.v, *t = args.t;
-  bool has_beta = false;
-  if (r)
-    for (int k = 0; k < P::kLanes; ++k) has_beta = has_beta || args.beta[k] != 0.0;
+  const bool has_beta = reads_old_direction<P::kLanes>(args);
   const P b = has_beta ? P::load(args.beta) : P::zero();
   const P a = args.alpha ? P::load(args.alpha) : P::zero();
   P sum = P::zero();
   for (std::size_t s = end; s-- > begin;) {
-    if (s >= begin + 2 * kPrefetchDistance) {
-      const std::size_t n = s - 2 * kPrefetchDistance;
-      prefetch_bytes(half + upper[n], (first[n + 1] - upper[n]) * sizeof(HalfBond));
-    }
-    if (s >= begin + kPrefetchDistance) {
-      const std::size_t n = s - kPrefetchDistance;
-      prefetch_neighbours<P::kLanes>(half, upper[n], first[n + 1], t);
-      prefetch_bytes(inverse + kBlockStride * n, 21 * sizeof(double));
-      prefetch_row<P::kLanes>(v, n);
-      if (r) {
-        prefetch_bytes(block + kBlockStride * n, 21 * sizeof(double));
-        prefetch_row<P::kLanes>(r, n);
-      }
-      if (args.alpha) {
-        prefetch_row<P::kLanes>(p, n);
-        prefetch_row<P::kLanes>(x, n);
-      }
-    }
+    prefetch_backward<P::kLanes>(view, args, begin, s);
     double* vs = v + s * 6 * P::kLanes;
     Row6<P> acc;
     if (r) {
@@ -442,41 +453,21 @@ DEM_ALWAYS_INLINE void backward6(const OperatorLayout& L, std::size_t begin, std
       pull6<P>(half[k], t + std::size_t{half[k].other} * 6 * P::kLanes, acc, -1.0);
     store_row(block_multiply6<P>(inverse + kBlockStride * s, acc), t + s * 6 * P::kLanes);
   }
-  if (r && args.dot) {
-    alignas(64) double lanes[8];
-    sum.store(lanes);
-    for (int k = 0; k < P::kLanes; ++k) args.dot[k] += lanes[k];
-  }
+  if (r && args.dot) add_lanes(sum, args.dot);
 }
 
 template <class P>
 DEM_ALWAYS_INLINE void forward6(const OperatorLayout& L, std::size_t begin, std::size_t end,
                                 const ForwardArgs& args) {
-  const std::uint32_t* first = L.first.data();
-  const std::uint32_t* upper = L.upper.data();
-  const HalfBond* half = L.half.data();
-  const double* block = L.block.data();
+  const LayoutView view = view_of(L);
+  const auto [first, upper, half, block] = view;
   const double* inverse = args.inverse;
   const double *v = args.v, *t = args.t, *r = args.r;
   double *y = args.y, *s_out = args.s;
   const P cc = P::set1(args.c);
   P sum = P::zero(), sum_rs = P::zero(), sum_ss = P::zero();
   for (std::size_t s = begin; s < end; ++s) {
-    if (s + 2 * kPrefetchDistance < end) {
-      const std::size_t a = s + 2 * kPrefetchDistance;
-      prefetch_bytes(half + first[a], (upper[a] - first[a]) * sizeof(HalfBond));
-    }
-    if (s + kPrefetchDistance < end) {
-      const std::size_t a = s + kPrefetchDistance;
-      prefetch_neighbours<P::kLanes>(half, first[a], upper[a], y);
-      prefetch_bytes(inverse + kBlockStride * a, 21 * sizeof(double));
-      if (t) {
-        prefetch_bytes(block + kBlockStride * a, 21 * sizeof(double));
-        prefetch_row<P::kLanes>(t, a);
-      }
-      prefetch_row<P::kLanes>(v, a);
-      if (r) prefetch_row<P::kLanes>(r, a);
-    }
+    prefetch_forward<P::kLanes>(view, args, end, s);
     const Row6<P> vs = load_row<P>(v + s * 6 * P::kLanes);
     Row6<P> acc = vs, ts;
     if (t) {
@@ -505,16 +496,11 @@ DEM_ALWAYS_INLINE void forward6(const OperatorLayout& L, std::size_t begin, std:
     }
   }
   if (args.dot) {
-    alignas(64) double lanes[3][8];
-    sum.store(lanes[0]);
-    sum_rs.store(lanes[1]);
-    sum_ss.store(lanes[2]);
-    for (int k = 0; k < P::kLanes; ++k) args.dot[k] += lanes[0][k];
-    if (r)
-      for (int k = 0; k < P::kLanes; ++k) {
-        args.dot[P::kLanes + k] += lanes[1][k];
-        args.dot[2 * P::kLanes + k] += lanes[2][k];
-      }
+    add_lanes(sum, args.dot);
+    if (r) {
+      add_lanes(sum_rs, args.dot + P::kLanes);
+      add_lanes(sum_ss, args.dot + 2 * P::kLanes);
+    }
   }
 }
 
@@ -569,9 +555,7 @@ DEM_ALWAYS_INLINE void update6(const OperatorLayout& L, std::size_t begin, std::
     const Row6<P> dr = block_multiply6<P>(block + kBlockStride * b, rb);
     for (int d = 0; d < 6; ++d) sum = P::fma(rb.d[d], dr.d[d], sum);
   }
-  alignas(64) double lanes[8];
-  sum.store(lanes);
-  for (int k = 0; k < P::kLanes; ++k) dot[k] += lanes[k];
+  add_lanes(sum, dot);
 }
 
 // Entry points: the pack bodies for R = 6 and R = 3 when this instruction set has packs for them.

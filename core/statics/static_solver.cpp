@@ -217,6 +217,32 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
   return iteration_result(iterations, monitor);
 }
 
+enum class Sweep { forward, backward };
+
+// Calls visit(tile) for the tiles of each colour in turn (0 to 7 forward, 7 to 0 backward) from
+// inside a parallel region; the tiles of one colour run in parallel, dynamically scheduled as
+// their costs vary. Colour 0 is mapped statically and ends a backward sweep without a barrier:
+// with the same static mapping in the next forward sweep's colour 0, each thread then only reads
+// the tiles it just wrote (colour 0 has no earlier neighbours).
+template <typename Visit>
+void for_each_tile_by_colour(const std::array<std::uint32_t, 9>& colour_first, Sweep sweep,
+                             Visit visit) {
+  for (int k = 0; k < 8; ++k) {
+    const int colour = sweep == Sweep::forward ? k : 7 - k;
+    const std::size_t begin = colour_first[colour], end = colour_first[colour + 1];
+    if (colour != 0) {
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t tile = begin; tile < end; ++tile) visit(tile);
+    } else if (sweep == Sweep::backward) {
+#pragma omp for schedule(static) nowait
+      for (std::size_t tile = begin; tile < end; ++tile) visit(tile);
+    } else {
+#pragma omp for schedule(static)
+      for (std::size_t tile = begin; tile < end; ++tile) visit(tile);
+    }
+  }
+}
+
 // SSOR-preconditioned CG with Eisenstat's trick. With D the block diagonal of K, L its strictly
 // lower block triangle in sweep order, Dw = D / omega, Lw = Dw + L and U = Dw + L^T = Lw^T,
 // CG runs on  Ah xh = bh,  Ah = Lw^-1 K U^-1 (symmetric: U^-T = Lw^-1),  bh = Lw^-1 b,
@@ -262,11 +288,9 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     args.c = c;
     args.v = s.data();
     args.y = rh.data();
-    for (int colour = 0; colour < 8; ++colour) {
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile)
-        kernel.forward(layout, tile_first[tile], tile_first[tile + 1], args);
-    }
+    for_each_tile_by_colour(colour_first, Sweep::forward, [&](std::size_t tile) {
+      kernel.forward(layout, tile_first[tile], tile_first[tile + 1], args);
+    });
 #pragma omp for schedule(static)
     for (std::size_t tile = 0; tile < tiles; ++tile) {
       if (has_guess) {
@@ -317,25 +341,11 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     back.beta = beta.data();
     back.v = ph.data();
     back.t = t.data();
-    for (int colour = 7; colour >= 0; --colour) {
-      if (colour == 0) {
-        // Static mapping here and in the first forward colour: each thread then only reads the
-        // tiles it just wrote (colour 0 has no earlier neighbours), so no barrier is needed.
-#pragma omp for schedule(static) nowait
-        for (std::size_t tile = colour_first[0]; tile < colour_first[1]; ++tile) {
-          back.dot = &gamma_partial[tile * R];
-          std::fill(back.dot, back.dot + R, 0.0);
-          kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
-        }
-      } else {
-#pragma omp for schedule(dynamic, 1)
-        for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile) {
-          back.dot = &gamma_partial[tile * R];
-          std::fill(back.dot, back.dot + R, 0.0);
-          kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
-        }
-      }
-    }
+    for_each_tile_by_colour(colour_first, Sweep::backward, [&](std::size_t tile) {
+      back.dot = &gamma_partial[tile * R];
+      std::fill(back.dot, back.dot + R, 0.0);
+      kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
+    });
     // s = t + Lw^-1 (ph - c D t) = Ah ph; per tile ph . s, rh . D s and s . D s.
     detail::ForwardArgs fwd;
     fwd.inverse = inverse.data();
@@ -345,23 +355,11 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     fwd.y = t.data();
     fwd.s = s.data();
     fwd.r = rh.data();
-    for (int colour = 0; colour < 8; ++colour) {
-      if (colour == 0) {
-#pragma omp for schedule(static)
-        for (std::size_t tile = colour_first[0]; tile < colour_first[1]; ++tile) {
-          fwd.dot = &forward_partial[tile * 3 * R];
-          std::fill(fwd.dot, fwd.dot + 3 * R, 0.0);
-          kernel.forward(layout, tile_first[tile], tile_first[tile + 1], fwd);
-        }
-      } else {
-#pragma omp for schedule(dynamic, 1)
-        for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile) {
-          fwd.dot = &forward_partial[tile * 3 * R];
-          std::fill(fwd.dot, fwd.dot + 3 * R, 0.0);
-          kernel.forward(layout, tile_first[tile], tile_first[tile + 1], fwd);
-        }
-      }
-    }
+    for_each_tile_by_colour(colour_first, Sweep::forward, [&](std::size_t tile) {
+      fwd.dot = &forward_partial[tile * 3 * R];
+      std::fill(fwd.dot, fwd.dot + 3 * R, 0.0);
+      kernel.forward(layout, tile_first[tile], tile_first[tile + 1], fwd);
+    });
 #pragma omp single
     {
       if (pending) gamma = sum_partials<R>(gamma_partial, tiles);
@@ -399,11 +397,9 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     back.inverse = inverse.data();
     back.v = xh.data();
     back.t = q.data();
-    for (int colour = 7; colour >= 0; --colour) {
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile)
-        kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
-    }
+    for_each_tile_by_colour(colour_first, Sweep::backward, [&](std::size_t tile) {
+      kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
+    });
   }
   return iteration_result(it, monitor);
 }
