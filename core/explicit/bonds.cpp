@@ -9,8 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/explicit/simd.hpp"
 #include "core/elasticity/voigt.hpp"
+#include "core/explicit/simd.hpp"
+#include "core/network/bond_material.hpp"
 
 namespace dem {
 
@@ -62,9 +63,9 @@ ExplicitBonds::ExplicitBonds(const Cell& cell, const std::vector<Eigen::Vector3d
     d.j = b.j;
     d.image = it->second;
     for (int a = 0; a < 3; ++a) d.n0[a] = l[a] / length;
-    const double half_gap = 0.5 * (length - radius[b.i] - radius[b.j]);
-    d.lever_i = (radius[b.i] + half_gap) / length;
-    d.lever_j = (radius[b.j] + half_gap) / length;
+    const ContactLevers levers = contact_levers(length, radius[b.i], radius[b.j]);
+    d.lever_i = levers.i / length;
+    d.lever_j = levers.j / length;
     d.rest = length;
     d.normal = b.normal;
     d.shear = b.shear;

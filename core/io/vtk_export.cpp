@@ -6,9 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/statics/bond_operator.hpp"
-#include "core/io/json_fields.hpp"
 #include "core/elasticity/voigt.hpp"
+#include "core/io/json_fields.hpp"
+#include "core/network/bond_material.hpp"
+#include "core/statics/bond_operator.hpp"
 
 namespace dem {
 namespace {
@@ -124,9 +125,8 @@ std::vector<std::string> write_vtk(const std::string& stem, const Packing& packi
     if (di >= 0 && dj >= 0) {
       const double length = l.norm();
       const Eigen::Vector3d nrm = l / length;
-      const double half_gap = 0.5 * (length - packing.radius[b.i] - packing.radius[b.j]);
-      const Eigen::Vector3d phi = (packing.radius[b.i] + half_gap) * theta[di] +
-                                  (packing.radius[b.j] + half_gap) * theta[dj];
+      const ContactLevers levers = contact_levers(length, packing.radius[b.i], packing.radius[b.j]);
+      const Eigen::Vector3d phi = levers.i * theta[di] + levers.j * theta[dj];
       const Eigen::Vector3d du = G * l + options.strain * (w[dj] - w[di] + nrm.cross(phi));
       f = b.shear * du + (b.normal - b.shear) * nrm.dot(du) * nrm;
       normal_force.push_back(f.dot(nrm));

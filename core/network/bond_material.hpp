@@ -12,6 +12,18 @@ struct BondMaterial {
   double radius_factor = 1.0;  ///< lambda: interface radius R_b = lambda * min(R_1, R_2) [-]
 };
 
+/// Lever arms of a bond's contact point, which sits mid-gap: a_i = r_i + g/2 and a_j = r_j + g/2
+/// from the two centres, g = length - r_i - r_j the surface gap [m].
+struct ContactLevers {
+  double i = 0.0, j = 0.0;
+};
+
+/// The contact levers of a bond of centre distance `length` between radii r_i and r_j [m].
+inline ContactLevers contact_levers(double length, double r_i, double r_j) {
+  const double half_gap = 0.5 * (length - r_i - r_j);
+  return {r_i + half_gap, r_j + half_gap};
+}
+
 /// How a bond between spheres of two different phases gets its stiffness.
 enum class InterfaceRule {
   matrix,  ///< the paper's rule: an interface bond is a bond of the lower phase index (the matrix)

@@ -85,8 +85,7 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
           break;
         case PoreRule::contact: {
           const double length = l.norm();
-          const double gap = length - ri - rj;
-          const Eigen::Vector3d contact = xi + (ri + 0.5 * gap) / length * l;
+          const Eigen::Vector3d contact = xi + contact_levers(length, ri, rj).i / length * l;
           area = inside_inclusion(packing.cell, inclusions, contact) ? 0.0 : 1.0;
           inertia = area;
           break;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/network/bond_material.hpp"
 #include "core/parallel.hpp"
 #include "core/statics/solver_kernels.hpp"
 
@@ -269,9 +270,9 @@ BondOperator::BondData BondOperator::bond_geometry(const Cell& cell,
   const double length = d.l.norm();
   if (!(length > 0.0)) throw NumericalError("bond between coincident sphere centres");
   d.n = d.l / length;
-  const double half_gap = 0.5 * (length - radius[b.i] - radius[b.j]);
-  d.lever_i = radius[b.i] + half_gap;
-  d.lever_j = radius[b.j] + half_gap;
+  const ContactLevers levers = contact_levers(length, radius[b.i], radius[b.j]);
+  d.lever_i = levers.i;
+  d.lever_j = levers.j;
   d.normal = b.normal;
   d.shear = b.shear;
   d.bending = b.bending;
