@@ -150,7 +150,8 @@ TilePlan plan_tiles(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
 // layout.colour_first.
 std::vector<std::uint32_t> rank_tiles(const std::array<int, 3>& tiles,
                                       detail::OperatorLayout& layout) {
-  std::vector<std::uint32_t> rank_of_tile(std::size_t(tiles[0]) * tiles[1] * tiles[2]);
+  const std::size_t tile_count = std::size_t(tiles[0]) * tiles[1] * tiles[2];
+  std::vector<std::uint32_t> rank_of_tile(tile_count);
   std::vector<std::uint32_t> per_colour(8, 0);
   auto colour_of = [](int tx, int ty, int tz) { return (tx & 1) | (ty & 1) << 1 | (tz & 1) << 2; };
   for (int tz = 0; tz < tiles[2]; ++tz)
