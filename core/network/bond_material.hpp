@@ -12,6 +12,18 @@ struct BondMaterial {
   double radius_factor = 1.0;  ///< lambda: interface radius R_b = lambda * min(R_1, R_2) [-]
 };
 
+/// Lever arms of a bond's contact point, which sits mid-gap: a_i = r_i + g/2 and a_j = r_j + g/2
+/// from the two centres, g = length - r_i - r_j the surface gap [m].
+struct ContactLevers {
+  double i = 0.0, j = 0.0;
+};
+
+/// The contact levers of a bond of centre distance `length` between radii r_i and r_j [m].
+inline ContactLevers contact_levers(double length, double r_i, double r_j) {
+  const double half_gap = 0.5 * (length - r_i - r_j);
+  return {r_i + half_gap, r_j + half_gap};
+}
+
 /// How a bond between spheres of two different phases gets its stiffness.
 enum class InterfaceRule {
   matrix,  ///< the paper's rule: an interface bond is a bond of the lower phase index (the matrix)
@@ -19,7 +31,7 @@ enum class InterfaceRule {
   /// The bond is cut where its centre-to-centre segment crosses an inclusion surface and the parts
   /// act in series, each with the compliance of the phase it lies in per unit length:
   /// 1/k = (R_1 + R_2) (s_m / E*_m + s_i / E*_i), s the fractions of the segment in each phase.
-  /// Needs the inclusion geometry: only the RVE builder (core/rve_builder.hpp) installs it.
+  /// Needs the inclusion geometry: only the RVE builder (core/rve/builder.hpp) installs it.
   split,
   /// `series` with each sphere in the phase that holds the larger part of its own volume (the
   /// exact lens volume of the sphere inside the inclusions) instead of the phase at its centre:

@@ -60,8 +60,8 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
       std::any_of(phase.begin(), phase.end(), [](int k) { return k != 0; })) {
     throw InputError(
         "bonding.interface_rule \"" + to_string(options.interface_rule) +
-        "\" needs the inclusion geometry: build the sample as an RVE (core/rve_builder.hpp) or "
-        "use \"matrix\" or \"series\"");
+        "\" needs the inclusion geometry: give the scene \"inclusions\" (an RVE) or use "
+        "\"matrix\" or \"series\"");
   }
   const double max_gap = options.gap_ratio * mean_radius(packing);
   const std::vector<NeighbourPair> pairs =

@@ -55,7 +55,8 @@ Bond bond_from_moduli(double normal_per_area, double shear_per_area, double inte
 /// the lower phase index).
 /// @throws InputError for a negative or non-finite gap ratio, a phase without material, a
 /// network with no bond at all ("<gap_ratio_name> = ... bonds nothing"), or the `split` rule on
-/// more than one phase (it needs inclusion geometry: see build_rve_bonds in core/rve_builder.hpp).
+/// more than one phase (it needs the inclusion geometry: build_rve_network in core/rve/builder.hpp
+/// installs it).
 std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
                               const std::vector<BondMaterial>& materials,
                               const BondingOptions& options);

@@ -75,8 +75,7 @@ KeptFraction kept_fraction(PoreRule rule, const Packing& packing, const Inclusio
       break;
     case PoreRule::contact: {
       const double length = l.norm();
-      const double gap = length - ri - rj;
-      const Eigen::Vector3d contact = xi + (ri + 0.5 * gap) / length * l;
+      const Eigen::Vector3d contact = xi + contact_levers(length, ri, rj).i / length * l;
       kept.area = inside_inclusion(packing.cell, inclusions, contact) ? 0.0 : 1.0;
       kept.inertia = kept.area;
       break;

@@ -7,12 +7,13 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/statics/block_inverse.hpp"
+#include "core/elasticity/voigt.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "core/statics/block_inverse.hpp"
+#include "core/statics/lockstep_pcg.hpp"
 #include "core/statics/solver_buffer.hpp"
 #include "core/statics/solver_kernels.hpp"
-#include "core/elasticity/voigt.hpp"
 
 namespace dem {
 namespace {
@@ -25,7 +26,6 @@ Matrix6d unpack(const double* packed) {
     for (int c = 0; c < 6; ++c) M(r, c) = packed[detail::packed_index(r, c)];
   return M;
 }
-
 
 // Inverse of a symmetric positive definite 6x6 block (packed, detail::packed_index) by Cholesky
 // factorisation, scaled by `scale`, written packed. Returns false if a pivot is not positive
@@ -67,20 +67,6 @@ bool invert_definite_block(const double* packed, double scale, double* out) {
       out[detail::packed_index(i, j)] = scale * v;
     }
   return true;
-}
-
-// Per-case dot products a_r . b_r of two R-wide vectors, in a fixed summation order.
-template <int R>
-std::array<double, R> dots(const double* a, const double* b, std::size_t spheres) {
-  const std::vector<double> s = deterministic_sum(spheres, R, [&](std::size_t p, double* acc) {
-    const double* x = a + p * 6 * R;
-    const double* y = b + p * 6 * R;
-    for (int d = 0; d < 6; ++d)
-      for (int r = 0; r < R; ++r) acc[r] += x[d * R + r] * y[d * R + r];
-  });
-  std::array<double, R> out;
-  std::copy(s.begin(), s.end(), out.begin());
-  return out;
 }
 
 // Per-tile partial sums added in tile order: the same rounding for any thread count.
@@ -126,10 +112,13 @@ int persistence_for_contrast(double contrast) {
   return 2 + static_cast<int>(std::ceil(2.0 * std::log10(std::min(contrast, 1e12))));
 }
 
-// Convergence bookkeeping shared by the preconditioned CG variants. Each CG step lowers the
-// energy by alpha gamma / 2, i.e. the diagonal C_rr by alpha gamma / V.
+// Convergence bookkeeping shared by the preconditioned CG variants (the Control of
+// detail::lockstep_pcg). Each CG step lowers the energy by alpha gamma / 2, i.e. the diagonal
+// C_rr by alpha gamma / V.
 template <int R>
 struct Monitor {
+  double tolerance = 0.0;         // of the error estimate, relative to the largest C_rr [-]
+  double volume = 0.0;            // cell volume [m^3]
   std::array<double, R> start{};  // diagonal of C at the initial guess [Pa]
   std::array<ErrorEstimate, R> estimate;
   std::array<bool, R> done{};
@@ -140,7 +129,7 @@ struct Monitor {
   bool met() const { return below >= persistence; }
 
   // Errors are relative to the largest diagonal entry of the current C estimate.
-  bool converged(const std::array<double, R>& gamma, double tolerance) {
+  bool converged(const std::array<double, R>& gamma) {
     double scale = 0.0;
     for (int r = 0; r < R; ++r) {
       double relaxed = start[r];
@@ -161,7 +150,7 @@ struct Monitor {
 
   // Step lengths for the active cases (0 for the others), recording the energy decreases.
   std::array<double, R> step(const std::array<double, R>& gamma,
-                             const std::array<double, R>& curvature, double volume) {
+                             const std::array<double, R>& curvature) {
     std::array<double, R> alpha{};
     for (int r = 0; r < R; ++r) {
       if (done[r] || !(curvature[r] > 0.0)) continue;
@@ -186,6 +175,15 @@ struct IterationResult {
   double estimated_error = 0.0;
 };
 
+template <int R>
+IterationResult iteration_result(int iterations, const Monitor<R>& monitor) {
+  IterationResult out;
+  out.iterations = iterations;
+  out.converged = monitor.met();
+  out.estimated_error = monitor.worst;
+  return out;
+}
+
 // Block-Jacobi PCG on K q = b (b = -load), q holding the initial guess on entry and kq = K q then.
 template <int R>
 IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& options,
@@ -193,7 +191,6 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
                              const Buffer<double>& kq, bool has_guess, Monitor<R>& monitor) {
   const std::size_t spheres = op.sphere_count();
   const std::size_t entries = spheres * 6 * R;
-  const double volume = op.volume();
   const detail::OperatorLayout& layout = op.layout();
   Buffer<double> res(entries), z(entries), p(entries), s(entries), inverse(36 * spheres);
 #pragma omp parallel for schedule(static)
@@ -208,48 +205,42 @@ IterationResult block_jacobi(const BondOperator& op, const StaticSolverOptions& 
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < entries; ++k) res[k] = -load[k];
   }
+  auto apply = [&](const double* in, double* out) { op.apply<R>(in, out); };
   auto precondition_block = [&](std::size_t b) {
     Eigen::Map<const Eigen::Matrix<double, 6, R, Eigen::RowMajor>> rb(&res[b * 6 * R]);
     Eigen::Map<Eigen::Matrix<double, 6, R, Eigen::RowMajor>> zb(&z[b * 6 * R]);
     zb.noalias() = Eigen::Map<const RowBlock>(&inverse[36 * b]) * rb;
   };
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < spheres; ++b) precondition_block(b);
-  std::copy(z.begin(), z.end(), p.begin());
-  std::array<double, R> rz = dots<R>(res.data(), z.data(), spheres);
+  const int iterations = detail::lockstep_pcg<R>(
+      spheres, options.max_iterations, {q.data(), res.data(), z.data(), p.data(), s.data()}, apply,
+      precondition_block, monitor);
+  return iteration_result(iterations, monitor);
+}
 
-  IterationResult out;
-  int it = 0;
-  for (; it < options.max_iterations; ++it) {
-    if (monitor.converged(rz, options.tolerance)) break;
-    op.apply<R>(p.data(), s.data());
-    const std::array<double, R> alpha =
-        monitor.step(rz, dots<R>(p.data(), s.data(), spheres), volume);
-    // One fused pass: update q and the residual, precondition, and form r.z per case.
-    const std::vector<double> rz_sum =
-        deterministic_sum(spheres, R, [&](std::size_t b, double* acc) {
-          const std::size_t row = b * 6 * R;
-          for (int d = 0; d < 6; ++d)
-            for (int r = 0; r < R; ++r) {
-              q[row + d * R + r] += alpha[r] * p[row + d * R + r];
-              res[row + d * R + r] -= alpha[r] * s[row + d * R + r];
-            }
-          precondition_block(b);
-          for (int d = 0; d < 6; ++d)
-            for (int r = 0; r < R; ++r) acc[r] += res[row + d * R + r] * z[row + d * R + r];
-        });
-    std::array<double, R> rz_new;
-    std::copy(rz_sum.begin(), rz_sum.end(), rz_new.begin());
-    const std::array<double, R> beta = monitor.direction_weights(rz_new, rz);
-    rz = rz_new;
-#pragma omp parallel for schedule(static)
-    for (std::size_t b = 0; b < spheres * 6; ++b)
-      for (int r = 0; r < R; ++r) p[b * R + r] = z[b * R + r] + beta[r] * p[b * R + r];
+enum class Sweep { forward, backward };
+
+// Calls visit(tile) for the tiles of each colour in turn (0 to 7 forward, 7 to 0 backward) from
+// inside a parallel region; the tiles of one colour run in parallel, dynamically scheduled as
+// their costs vary. Colour 0 is mapped statically and ends a backward sweep without a barrier:
+// with the same static mapping in the next forward sweep's colour 0, each thread then only reads
+// the tiles it just wrote (colour 0 has no earlier neighbours).
+template <typename Visit>
+void for_each_tile_by_colour(const std::array<std::uint32_t, 9>& colour_first, Sweep sweep,
+                             Visit visit) {
+  for (int k = 0; k < 8; ++k) {
+    const int colour = sweep == Sweep::forward ? k : 7 - k;
+    const std::size_t begin = colour_first[colour], end = colour_first[colour + 1];
+    if (colour != 0) {
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t tile = begin; tile < end; ++tile) visit(tile);
+    } else if (sweep == Sweep::backward) {
+#pragma omp for schedule(static) nowait
+      for (std::size_t tile = begin; tile < end; ++tile) visit(tile);
+    } else {
+#pragma omp for schedule(static)
+      for (std::size_t tile = begin; tile < end; ++tile) visit(tile);
+    }
   }
-  out.iterations = it;
-  out.converged = monitor.met();
-  out.estimated_error = monitor.worst;
-  return out;
 }
 
 // SSOR-preconditioned CG with Eisenstat's trick. With D the block diagonal of K, L its strictly
@@ -272,7 +263,6 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
                      Monitor<R>& monitor, const Buffer<double>& inverse) {
   const std::size_t spheres = op.sphere_count();
   const std::size_t entries = spheres * 6 * R;
-  const double volume = op.volume();
   const double omega = options.relaxation, c = (2.0 - omega) / omega;
   const detail::OperatorLayout& layout = op.layout();
   const detail::SweepKernels<R>& kernel = detail::sweep_kernels<R>();
@@ -298,11 +288,9 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     args.c = c;
     args.v = s.data();
     args.y = rh.data();
-    for (int colour = 0; colour < 8; ++colour) {
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile)
-        kernel.forward(layout, tile_first[tile], tile_first[tile + 1], args);
-    }
+    for_each_tile_by_colour(colour_first, Sweep::forward, [&](std::size_t tile) {
+      kernel.forward(layout, tile_first[tile], tile_first[tile + 1], args);
+    });
 #pragma omp for schedule(static)
     for (std::size_t tile = 0; tile < tiles; ++tile) {
       if (has_guess) {
@@ -339,7 +327,7 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
 #pragma omp parallel
   for (;;) {
 #pragma omp single
-    stop = it >= options.max_iterations || monitor.converged(gamma, options.tolerance);
+    stop = it >= options.max_iterations || monitor.converged(gamma);
     if (stop) break;
     // [xh += alpha ph, rh -= alpha s], ph = D rh + beta ph, t = U^-1 ph.
     detail::BackwardArgs back;
@@ -353,25 +341,11 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     back.beta = beta.data();
     back.v = ph.data();
     back.t = t.data();
-    for (int colour = 7; colour >= 0; --colour) {
-      if (colour == 0) {
-        // Static mapping here and in the first forward colour: each thread then only reads the
-        // tiles it just wrote (colour 0 has no earlier neighbours), so no barrier is needed.
-#pragma omp for schedule(static) nowait
-        for (std::size_t tile = colour_first[0]; tile < colour_first[1]; ++tile) {
-          back.dot = &gamma_partial[tile * R];
-          std::fill(back.dot, back.dot + R, 0.0);
-          kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
-        }
-      } else {
-#pragma omp for schedule(dynamic, 1)
-        for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile) {
-          back.dot = &gamma_partial[tile * R];
-          std::fill(back.dot, back.dot + R, 0.0);
-          kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
-        }
-      }
-    }
+    for_each_tile_by_colour(colour_first, Sweep::backward, [&](std::size_t tile) {
+      back.dot = &gamma_partial[tile * R];
+      std::fill(back.dot, back.dot + R, 0.0);
+      kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
+    });
     // s = t + Lw^-1 (ph - c D t) = Ah ph; per tile ph . s, rh . D s and s . D s.
     detail::ForwardArgs fwd;
     fwd.inverse = inverse.data();
@@ -381,23 +355,11 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     fwd.y = t.data();
     fwd.s = s.data();
     fwd.r = rh.data();
-    for (int colour = 0; colour < 8; ++colour) {
-      if (colour == 0) {
-#pragma omp for schedule(static)
-        for (std::size_t tile = colour_first[0]; tile < colour_first[1]; ++tile) {
-          fwd.dot = &forward_partial[tile * 3 * R];
-          std::fill(fwd.dot, fwd.dot + 3 * R, 0.0);
-          kernel.forward(layout, tile_first[tile], tile_first[tile + 1], fwd);
-        }
-      } else {
-#pragma omp for schedule(dynamic, 1)
-        for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile) {
-          fwd.dot = &forward_partial[tile * 3 * R];
-          std::fill(fwd.dot, fwd.dot + 3 * R, 0.0);
-          kernel.forward(layout, tile_first[tile], tile_first[tile + 1], fwd);
-        }
-      }
-    }
+    for_each_tile_by_colour(colour_first, Sweep::forward, [&](std::size_t tile) {
+      fwd.dot = &forward_partial[tile * 3 * R];
+      std::fill(fwd.dot, fwd.dot + 3 * R, 0.0);
+      kernel.forward(layout, tile_first[tile], tile_first[tile + 1], fwd);
+    });
 #pragma omp single
     {
       if (pending) gamma = sum_partials<R>(gamma_partial, tiles);
@@ -406,7 +368,7 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
         for (int k = 0; k < 3 * R; ++k) sums[k] += forward_partial[tile * 3 * R + k];
       std::array<double, R> curvature, gamma_next;
       for (int r = 0; r < R; ++r) curvature[r] = sums[r];
-      alpha = monitor.step(gamma, curvature, volume);
+      alpha = monitor.step(gamma, curvature);
       for (int r = 0; r < R; ++r) {
         gamma_next[r] =
             gamma[r] - 2.0 * alpha[r] * sums[R + r] + alpha[r] * alpha[r] * sums[2 * R + r];
@@ -435,17 +397,11 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     back.inverse = inverse.data();
     back.v = xh.data();
     back.t = q.data();
-    for (int colour = 7; colour >= 0; --colour) {
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t tile = colour_first[colour]; tile < colour_first[colour + 1]; ++tile)
-        kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
-    }
+    for_each_tile_by_colour(colour_first, Sweep::backward, [&](std::size_t tile) {
+      kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
+    });
   }
-  IterationResult out;
-  out.iterations = it;
-  out.converged = monitor.met();
-  out.estimated_error = monitor.worst;
-  return out;
+  return iteration_result(it, monitor);
 }
 
 template <int R>
@@ -486,6 +442,8 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
   }
 
   Monitor<R> monitor;
+  monitor.tolerance = options.tolerance;
+  monitor.volume = volume;
   for (int r = 0; r < R; ++r) monitor.start[r] = affine(r, r);
   {
     std::vector<double> trace(spheres);
@@ -503,8 +461,8 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
   if (guess) {
     // C_rr at the guess: affine + (2 f.q + q.K q) / V.
     op.apply<R>(q.data(), s.data());
-    const std::array<double, R> fq = dots<R>(load.data(), q.data(), spheres);
-    const std::array<double, R> qkq = dots<R>(q.data(), s.data(), spheres);
+    const std::array<double, R> fq = detail::case_dots<R>(load.data(), q.data(), spheres);
+    const std::array<double, R> qkq = detail::case_dots<R>(q.data(), s.data(), spheres);
     for (int r = 0; r < R; ++r) monitor.start[r] += (2.0 * fq[r] + qkq[r]) / volume;
   }
 
