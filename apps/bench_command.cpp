@@ -16,10 +16,8 @@
 #include "core/packing/generator.hpp"
 #include "core/statics/homogenization.hpp"
 #include "core/timing.hpp"
+#include "core/parallel.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace dem::app {
 namespace {
@@ -198,10 +196,7 @@ void bench(BenchOptions options) {
   if (!options.explicit_only) {
     for (std::size_t n : options.sizes) rows.push_back(bench_size(n, options));
   }
-  int threads = 1;
-#ifdef _OPENMP
-  threads = omp_get_max_threads();
-#endif
+  const int threads = max_threads();
   nlohmann::json doc = {
       {"format", "dempc-bench"},
       {"version", 1},

@@ -29,10 +29,8 @@
 #include "core/packing/generator.hpp"
 #include "core/rve/analysis.hpp"
 #include "core/timing.hpp"
+#include "core/parallel.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
@@ -689,21 +687,13 @@ nlohmann::json key_points(const ErrorBenchTable& table, const std::vector<Interf
   return points;
 }
 
-int openmp_threads() {
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
-  return 1;
-#endif
-}
-
 std::string machine_description(const std::string& load_start) {
   char machine[400];
   std::snprintf(machine, sizeof machine,
                 "%u cores (%s), %d OpenMP threads, load average %s at "
                 "the start and %s at the end (shared machine)",
                 std::thread::hardware_concurrency(),
-                first_line_of("/proc/cpuinfo", "model name").c_str(), openmp_threads(),
+                first_line_of("/proc/cpuinfo", "model name").c_str(), max_threads(),
                 load_start.c_str(), load_average().c_str());
   return machine;
 }
@@ -800,7 +790,7 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
           {"machine",
            {{"description", machine_description(load_start)},
             {"cores", std::thread::hardware_concurrency()},
-            {"threads", openmp_threads()}}},
+            {"threads", max_threads()}}},
           {"wall_seconds", seconds_since(bench_start)},
           {"options",
            {{"sizes", grid.sizes},

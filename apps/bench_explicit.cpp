@@ -13,10 +13,8 @@
 #include "core/packing/generator.hpp"
 #include "core/statics/homogenization.hpp"
 #include "core/timing.hpp"
+#include "core/parallel.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace dem::app {
 namespace {
@@ -120,10 +118,7 @@ long settled_within(const std::vector<double>& error, double level) {
 }
 
 nlohmann::json bench_explicit(const ExplicitBenchOptions& options) {
-  int threads = 1;
-#ifdef _OPENMP
-  threads = omp_get_max_threads();
-#endif
+  const int threads = max_threads();
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t n : options.sizes) {
     PackingSpec spec;

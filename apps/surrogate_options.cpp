@@ -1,13 +1,11 @@
 // Surrogate design and file options, and the fit report.
 // SPDX-License-Identifier: MIT
 #include "apps/surrogate_options.hpp"
+#include "core/parallel.hpp"
 
 #include <cmath>
 #include <cstdio>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace dem::app {
 
@@ -38,11 +36,7 @@ std::string surrogate_path(const SurrogateChoice& choice, const std::string& fol
 
 int job_count(const SurrogateChoice& choice) {
   if (choice.jobs > 0) return choice.jobs;
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
-  return 1;
-#endif
+  return max_threads();
 }
 
 void print_surrogate_report(const calibrate::PhaseSurrogate& surrogate, std::ostream& os) {

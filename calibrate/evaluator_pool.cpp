@@ -8,22 +8,15 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace dem::calibrate {
 namespace {
 
 int solver_threads_per_job(int jobs) {
-#ifdef _OPENMP
-  const int total = omp_get_max_threads();
+  const int total = max_threads();
   return total / jobs > 1 ? total / jobs : 1;
-#else
-  (void)jobs;
-  return 1;
-#endif
 }
 
 }  // namespace
@@ -63,11 +56,7 @@ void EvaluatorPool::for_each(std::size_t count,
   std::size_t error_index = count;
   const int threads = solver_threads_per_job(static_cast<int>(workers));
   auto work = [&](std::size_t w) {
-#ifdef _OPENMP
-    omp_set_num_threads(threads);
-#else
-    (void)threads;
-#endif
+    set_max_threads(threads);
     for (std::size_t i = next++; i < count; i = next++) {
       try {
         task(*evaluators_[w], i);

@@ -3,8 +3,29 @@
 #pragma once
 #include <cstddef>
 #include <vector>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace dem {
+
+/// Threads a parallel region may use: OpenMP's current limit, or 1 in a build without OpenMP.
+inline int max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+/// Limits the parallel regions this thread starts to `threads` (no-op without OpenMP).
+inline void set_max_threads(int threads) {
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
+}
 
 /// Rows per chunk of a deterministic reduction: partial sums are formed per fixed chunk and then
 /// added in chunk order, so the rounding is the same for any number of threads.

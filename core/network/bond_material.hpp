@@ -41,6 +41,10 @@ enum class InterfaceRule {
   majority,
 };
 
+/// Every interface rule, in the order of the enum (to iterate, e.g. `--all-rules`).
+inline constexpr InterfaceRule kAllInterfaceRules[] = {
+    InterfaceRule::matrix, InterfaceRule::series, InterfaceRule::split, InterfaceRule::majority};
+
 /// True for the rules that need the inclusion geometry (`split`, `majority`).
 bool needs_geometry(InterfaceRule rule);
 

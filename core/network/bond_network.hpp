@@ -35,10 +35,6 @@ struct BondingOptions {
   InterfaceRule interface_rule = InterfaceRule::matrix;
 };
 
-/// Every interface rule, in the order of the enum (to iterate, e.g. `--all-rules`).
-inline constexpr InterfaceRule kAllInterfaceRules[] = {
-    InterfaceRule::matrix, InterfaceRule::series, InterfaceRule::split, InterfaceRule::majority};
-
 /// Flat-joint stiffness of a bond between radii r1 (material m1) and r2 (material m2) [m].
 /// Each half-bond of length r_k has k_n,k = E*_k / r_k and k_s,k = k_n,k / K*_k per area, and the
 /// halves act in series: 1/k_n = r1/E*_1 + r2/E*_2. For one material this is the flat-joint law

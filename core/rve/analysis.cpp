@@ -158,12 +158,9 @@ void compare_with_bounds(const RvePhases& phases, RveResult& r) {
   const bool pores = r.spec.kind == InclusionKind::pore;
   const IsotropicModuli inclusion = pores ? IsotropicModuli{} : phases.inclusion_moduli;
   r.reference_is_upper = pores || inclusion.G < phases.matrix_moduli.G;
-  const FractionDefinition definitions[3] = {FractionDefinition::geometric,
-                                             FractionDefinition::sphere_volume,
-                                             FractionDefinition::bond_count};
   for (int k = 0; k < 3; ++k) {
     FractionComparison& c = r.comparisons[k];
-    c.fraction = fraction_of(r.fractions, definitions[k]);
+    c.fraction = fraction_of(r.fractions, kAllFractionDefinitions[k]);
     c.bounds = hashin_shtrikman_bounds(phases.matrix_moduli, inclusion, c.fraction);
     const IsotropicModuli& ref = r.reference_is_upper ? c.bounds.upper : c.bounds.lower;
     c.E_deviation = relative_deviation(r.periodic.isotropic.E, ref.E);
