@@ -9,6 +9,7 @@
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/io/scene.hpp"
+#include "core/timing.hpp"
 
 namespace dem::app {
 namespace {
@@ -42,37 +43,37 @@ void print_summary(const Homogenization& h, std::ostream& os) {
   os << line;
 }
 
+// The keys every run result carries besides its solver's, then the result itself.
+void emit_run_report(nlohmann::json report, const RunOptions& options, double seconds_packing,
+                     std::chrono::steady_clock::time_point start) {
+  report["scene"] = options.scene;
+  report["timings"]["packing"] = seconds_packing;
+  report["timings"]["total"] = seconds_since(start);
+  report["peak_memory_bytes"] = peak_memory_bytes();
+  emit_json(report, options.out);
+}
+
 void run(const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Scene scene = load_scene(options.scene);
   resolve_calibrated_materials(scene);
   Packing packing = scene_packing(scene);
-  const double seconds_packing =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds_packing = seconds_since(start);
+  std::ostream& summary = options.out.empty() || options.out == "-" ? std::cerr : std::cout;
   const SolverPath path = choose_solver_path(scene.solver_type, scene.explicit_solver);
   if (path.is_explicit) {
     const ExplicitHomogenization e =
         explicit_homogenize(scene_sample(scene, std::move(packing)), scene.explicit_solver);
-    nlohmann::json report = explicit_report(e, scene.explicit_solver, path.why);
-    report["scene"] = options.scene;
-    report["timings"]["packing"] = seconds_packing;
-    report["timings"]["total"] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    report["peak_memory_bytes"] = peak_memory_bytes();
-    emit_json(report, options.out);
-    print_explicit_summary(e, options.out.empty() || options.out == "-" ? std::cerr : std::cout);
+    emit_run_report(explicit_report(e, scene.explicit_solver, path.why), options, seconds_packing,
+                    start);
+    print_explicit_summary(e, summary);
     return;
   }
   const Homogenization h = homogenize(scene_sample(scene, std::move(packing)), scene.solver);
   nlohmann::json report = homogenization_report(h);
   if (scene.solver_type != SolverType::static_equilibrium) report["solver"]["why"] = path.why;
-  report["scene"] = options.scene;
-  report["timings"]["packing"] = seconds_packing;
-  report["timings"]["total"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report["peak_memory_bytes"] = peak_memory_bytes();
-  emit_json(report, options.out);
-  print_summary(h, options.out.empty() || options.out == "-" ? std::cerr : std::cout);
+  emit_run_report(report, options, seconds_packing, start);
+  print_summary(h, summary);
 }
 
 }  // namespace
