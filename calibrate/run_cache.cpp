@@ -6,6 +6,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -102,6 +103,27 @@ struct RunCache::Impl {
       const std::string what = message ? message : "unknown error";
       sqlite3_free(message);
       throw InputError("cache " + path + ": \"" + sql + "\" failed: " + what);
+    }
+  }
+
+  // Switching a file to WAL rewrites its header: SQLite takes a read lock, then upgrades it to
+  // the write lock, and that upgrade fails with SQLITE_BUSY at once, without the busy handler,
+  // while another connection holds the write lock (waiting with a lock held could deadlock). So
+  // connections opening a new file together fail here despite busy_timeout; retry up to the same
+  // timeout. WAL mode is stored in the file: once one connection has switched, the others'
+  // pragma changes nothing.
+  void enable_wal() {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+    auto pause = std::chrono::milliseconds(1);
+    for (;;) {
+      const int rc = sqlite3_exec(db, "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
+      if (rc == SQLITE_OK) return;
+      if ((rc & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() > deadline) {
+        fail("\"PRAGMA journal_mode = WAL\" failed");
+      }
+      std::this_thread::sleep_for(pause);
+      pause = std::min(pause * 2, std::chrono::milliseconds(50));
     }
   }
 
@@ -242,7 +264,7 @@ RunCache::RunCache(const std::string& path, int value_format) : impl_(std::make_
     sqlite3_busy_timeout(m.db, kBusyTimeoutMs);
     // WAL: readers see a snapshot and never block the single writer; synchronous=NORMAL keeps
     // every commit atomic (a crash loses at most the last commits, never corrupts the file).
-    m.exec("PRAGMA journal_mode = WAL");
+    m.enable_wal();
     m.exec("PRAGMA synchronous = NORMAL");
     Impl::Transaction t(&m);
     m.exec(

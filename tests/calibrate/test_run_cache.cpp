@@ -201,6 +201,35 @@ TEST_CASE("Two threads with their own connections compute each key once",
   CHECK(RunCache(path, 1).size() == 12);
 }
 
+TEST_CASE("Opening a cache waits for a writer that blocks the switch to WAL",
+          "[calibrate][cache][concurrency]") {
+  // The switch to WAL takes a read lock and then upgrades it to a write lock; SQLite fails that
+  // upgrade at once (no busy handler) while another connection holds the write lock, which is
+  // what connections opening a new cache together run into. Hold the write lock of a
+  // rollback-journal cache for a while.
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  { RunCache create(path, 1); }
+  tamper(path, "PRAGMA journal_mode = DELETE");
+  sqlite3* writer = nullptr;
+  REQUIRE(sqlite3_open(path.c_str(), &writer) == SQLITE_OK);
+  REQUIRE(sqlite3_exec(writer, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) == SQLITE_OK);
+  std::thread release([writer] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    sqlite3_exec(writer, "COMMIT", nullptr, nullptr, nullptr);
+  });
+  std::string error;
+  try {
+    RunCache cache(path, 1);
+    CHECK(cache.get_or_compute(key(1), [] { return std::string("one"); }) == "one");
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  release.join();
+  sqlite3_close(writer);
+  CHECK(error == "");
+}
+
 TEST_CASE("Two processes writing one cache compute each key once",
           "[calibrate][cache][concurrency]") {
   // fork(): the children use only the cache (no OpenMP), each logs the keys it computed to its
