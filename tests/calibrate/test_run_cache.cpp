@@ -9,6 +9,7 @@
 #include <chrono>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include "calibrate/fnv_hash.hpp"
 #include "calibrate/run_cache.hpp"
@@ -178,25 +179,41 @@ TEST_CASE("A file that is not a run cache is refused with its path", "[calibrate
 
 TEST_CASE("Two threads with their own connections compute each key once",
           "[calibrate][cache][concurrency]") {
+  // Catch2 v2 assertions are not thread-safe and an exception escaping a thread terminates the
+  // process, so the workers only record what they saw; the main thread asserts.
   ScratchFolder dir;
   const std::string path = dir.file("runs.sqlite");
   std::atomic<int> computed{0};
-  auto worker = [&](int offset) {
-    RunCache cache(path, 1);
-    for (int k = 0; k < 12; ++k) {
-      const int id = (k + offset) % 12;  // the two threads meet on every key
-      const std::string v = cache.get_or_compute(key(id), [&] {
-        ++computed;
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        return "value " + std::to_string(id);
-      });
-      CHECK(v == "value " + std::to_string(id));
+  constexpr int kThreads = 3;
+  std::vector<std::string> wrong[kThreads];  // "key: value" of each value that did not match
+  std::string error[kThreads];               // what() of an exception, if any
+  auto worker = [&](int t, int offset) {
+    try {
+      RunCache cache(path, 1);
+      for (int k = 0; k < 12; ++k) {
+        const int id = (k + offset) % 12;  // the threads meet on every key
+        const std::string v = cache.get_or_compute(key(id), [&] {
+          ++computed;
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+          return "value " + std::to_string(id);
+        });
+        if (v != "value " + std::to_string(id)) wrong[t].push_back(std::to_string(id) + ": " + v);
+      }
+    } catch (const std::exception& e) {
+      error[t] = e.what();
+    } catch (...) {
+      error[t] = "unknown exception";
     }
   };
-  std::thread a(worker, 0), b(worker, 0), c(worker, 6);
+  std::thread a(worker, 0, 0), b(worker, 1, 0), c(worker, 2, 6);
   a.join();
   b.join();
   c.join();
+  for (int t = 0; t < kThreads; ++t) {
+    INFO("thread " << t);
+    CHECK(error[t].empty());
+    CHECK(wrong[t].empty());
+  }
   CHECK(computed == 12);
   CHECK(RunCache(path, 1).size() == 12);
 }
