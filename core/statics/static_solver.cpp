@@ -257,20 +257,136 @@ void for_each_tile_by_colour(const std::array<std::uint32_t, 9>& colour_first, S
 // is a guess, and is scratch. `load` is
 // released once the residual is formed (the caller forms it again): fresh memory is expensive
 // (first touch of a page costs more than a pass over it on virtual machines).
+// What every step of ssor() reads: the operator's layout and kernels, the block inverses and the
+// relaxation.
+template <int R>
+struct SsorSweeps {
+  const detail::OperatorLayout& layout;
+  const detail::SweepKernels<R>& kernel;
+  const double* inverse;
+  double omega, c;  // c = (2 - omega) / omega
+  const std::uint32_t* tile_first() const { return layout.tile_first.data(); }
+  std::size_t tiles() const { return layout.tile_count(); }
+};
+
+// rh = Lw^-1 s and xh = U q0 (xh = 0 without a guess), s holding b - K q0.
+template <int R>
+void ssor_transformed_start(const SsorSweeps<R>& w, const Buffer<double>& s,
+                            const Buffer<double>& q, bool has_guess, Buffer<double>& rh,
+                            Buffer<double>& xh) {
+  const std::uint32_t* tile_first = w.tile_first();
+#pragma omp parallel
+  {
+    detail::ForwardArgs args;
+    args.inverse = w.inverse;
+    args.c = w.c;
+    args.v = s.data();
+    args.y = rh.data();
+    for_each_tile_by_colour(w.layout.colour_first, Sweep::forward, [&](std::size_t tile) {
+      w.kernel.forward(w.layout, tile_first[tile], tile_first[tile + 1], args);
+    });
+#pragma omp for schedule(static)
+    for (std::size_t tile = 0; tile < w.tiles(); ++tile) {
+      if (has_guess) {
+        w.kernel.apply(w.layout, tile_first[tile], tile_first[tile + 1], 1.0 / w.omega, true,
+                       q.data(), xh.data());
+      } else {
+        std::fill(xh.begin() + std::size_t{tile_first[tile]} * 6 * R,
+                  xh.begin() + std::size_t{tile_first[tile + 1]} * 6 * R, 0.0);
+      }
+    }
+  }
+}
+
+// gamma = rh . D rh per case (the preconditioned residual is D rh).
+template <int R>
+std::array<double, R> block_weighted_norms(const detail::OperatorLayout& layout,
+                                           std::size_t spheres, const Buffer<double>& rh) {
+  const std::vector<double> sum = deterministic_sum(spheres, R, [&](std::size_t b, double* acc) {
+    Eigen::Map<const Eigen::Matrix<double, 6, R, Eigen::RowMajor>> rb(&rh[b * 6 * R]);
+    const Eigen::Matrix<double, 6, R, Eigen::RowMajor> zb =
+        unpack(&layout.block[detail::kBlockStride * b]) * rb;
+    for (int r = 0; r < R; ++r) acc[r] += rb.col(r).dot(zb.col(r));
+  });
+  std::array<double, R> gamma{};
+  std::copy(sum.begin(), sum.end(), gamma.begin());
+  return gamma;
+}
+
+// The CG scalars of one iteration from the forward sweep's per-tile sums (ph . s, rh . D s,
+// s . D s): the step alpha, then gamma_{k+1} = gamma_k - 2 alpha (s . D rh) + alpha^2 (s . D s)
+// and the direction weight beta.
+template <int R>
+void ssor_scalars(const Buffer<double>& forward_partial, std::size_t tiles, Monitor<R>& monitor,
+                  std::array<double, R>& gamma, std::array<double, R>& alpha,
+                  std::array<double, R>& beta) {
+  std::array<double, 3 * R> sums{};
+  for (std::size_t tile = 0; tile < tiles; ++tile)
+    for (int k = 0; k < 3 * R; ++k) sums[k] += forward_partial[tile * 3 * R + k];
+  std::array<double, R> curvature, gamma_next;
+  for (int r = 0; r < R; ++r) curvature[r] = sums[r];
+  alpha = monitor.step(gamma, curvature);
+  for (int r = 0; r < R; ++r) {
+    gamma_next[r] = gamma[r] - 2.0 * alpha[r] * sums[R + r] + alpha[r] * alpha[r] * sums[2 * R + r];
+    // Cancellation can only matter at the rounding level; never let it flip the sign.
+    if (!(gamma_next[r] > 0.0)) gamma_next[r] = 0.0;
+  }
+  beta = monitor.direction_weights(gamma_next, gamma);
+  gamma = gamma_next;
+}
+
+// The last pending step (xh += alpha ph, rh -= alpha s), then q = U^-1 xh.
+template <int R>
+void ssor_finish(const SsorSweeps<R>& w, bool pending, const std::array<double, R>& alpha,
+                 const Buffer<double>& ph, const Buffer<double>& s, Buffer<double>& xh,
+                 Buffer<double>& rh, Buffer<double>& q) {
+  const std::uint32_t* tile_first = w.tile_first();
+#pragma omp parallel
+  {
+    if (pending) {
+#pragma omp for schedule(static)
+      for (std::size_t tile = 0; tile < w.tiles(); ++tile) {
+        double dot[R] = {};
+        w.kernel.update(w.layout, tile_first[tile], tile_first[tile + 1], alpha.data(), ph.data(),
+                        s.data(), xh.data(), rh.data(), dot);
+      }
+    }
+    detail::BackwardArgs back;
+    back.inverse = w.inverse;
+    back.v = xh.data();
+    back.t = q.data();
+    for_each_tile_by_colour(w.layout.colour_first, Sweep::backward, [&](std::size_t tile) {
+      w.kernel.backward(w.layout, tile_first[tile], tile_first[tile + 1], back);
+    });
+  }
+}
+
+// SSOR-preconditioned CG with Eisenstat's trick. With D the block diagonal of K, L its strictly
+// lower block triangle in sweep order, Dw = D / omega, Lw = Dw + L and U = Dw + L^T = Lw^T,
+// CG runs on  Ah xh = bh,  Ah = Lw^-1 K U^-1 (symmetric: U^-T = Lw^-1),  bh = Lw^-1 b,
+// q = U^-1 xh, with the block preconditioner D: this is PCG on K with the SSOR preconditioner
+// M = Lw Dw^-1 U omega/(2 - omega) up to a constant, and has the same energy. Since
+// K = Lw + U - c D with c = (2 - omega)/omega,
+//   Ah v = t + Lw^-1 (v - c D t),  t = U^-1 v,
+// one backward and one forward Gauss-Seidel sweep: each bond is visited twice, as in a product.
+// The sweeps run colour by colour over the tiles (OperatorLayout); the CG update of xh and rh
+// and the direction update p = D r + beta p are folded into the backward sweep.
+// `q` holds the initial guess on entry and the solution on exit; `s` holds K q on entry if there
+// is a guess, and is scratch. `load` is
+// released once the residual is formed (the caller forms it again): fresh memory is expensive
+// (first touch of a page costs more than a pass over it on virtual machines).
 template <int R>
 IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
                      Buffer<double>& load, Buffer<double>& q, Buffer<double>& s, bool has_guess,
                      Monitor<R>& monitor, const Buffer<double>& inverse) {
-  const std::size_t spheres = op.sphere_count();
-  const std::size_t entries = spheres * 6 * R;
-  const double omega = options.relaxation, c = (2.0 - omega) / omega;
-  const detail::OperatorLayout& layout = op.layout();
-  const detail::SweepKernels<R>& kernel = detail::sweep_kernels<R>();
-  const std::size_t tiles = layout.tile_count();
-  const std::uint32_t* tile_first = layout.tile_first.data();
-  const std::array<std::uint32_t, 9> colour_first = layout.colour_first;
+  const std::size_t entries = op.sphere_count() * 6 * R;
+  const double omega = options.relaxation;
+  const SsorSweeps<R> w{op.layout(), detail::sweep_kernels<R>(), inverse.data(), omega,
+                        (2.0 - omega) / omega};
+  const std::size_t tiles = w.tiles();
+  const std::uint32_t* tile_first = w.tile_first();
 
-  // rh = Lw^-1 (b - K q0), xh = U q0 (xh = 0 without a guess); s holds K q0 (the caller's).
+  // s = b - K q0 (s holds the caller's K q0 with a guess).
   if (has_guess) {
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < entries; ++k) s[k] = -load[k] - s[k];
@@ -280,39 +396,9 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
   }
   Buffer<double>().swap(load);
   Buffer<double> rh(entries), xh(entries), ph(entries);
+  ssor_transformed_start(w, s, q, has_guess, rh, xh);
   Buffer<double>& t = q;  // q is free once rh and xh are formed
-#pragma omp parallel
-  {
-    detail::ForwardArgs args;
-    args.inverse = inverse.data();
-    args.c = c;
-    args.v = s.data();
-    args.y = rh.data();
-    for_each_tile_by_colour(colour_first, Sweep::forward, [&](std::size_t tile) {
-      kernel.forward(layout, tile_first[tile], tile_first[tile + 1], args);
-    });
-#pragma omp for schedule(static)
-    for (std::size_t tile = 0; tile < tiles; ++tile) {
-      if (has_guess) {
-        kernel.apply(layout, tile_first[tile], tile_first[tile + 1], 1.0 / omega, true, q.data(),
-                     xh.data());
-      } else {
-        std::fill(xh.begin() + std::size_t{tile_first[tile]} * 6 * R,
-                  xh.begin() + std::size_t{tile_first[tile + 1]} * 6 * R, 0.0);
-      }
-    }
-  }
-  // gamma = rh . D rh (the preconditioned residual is D rh).
-  std::array<double, R> gamma{};
-  {
-    const std::vector<double> sum = deterministic_sum(spheres, R, [&](std::size_t b, double* acc) {
-      Eigen::Map<const Eigen::Matrix<double, 6, R, Eigen::RowMajor>> rb(&rh[b * 6 * R]);
-      const Eigen::Matrix<double, 6, R, Eigen::RowMajor> zb =
-          unpack(&layout.block[detail::kBlockStride * b]) * rb;
-      for (int r = 0; r < R; ++r) acc[r] += rb.col(r).dot(zb.col(r));
-    });
-    std::copy(sum.begin(), sum.end(), gamma.begin());
-  }
+  std::array<double, R> gamma = block_weighted_norms<R>(w.layout, op.sphere_count(), rh);
 
   // Iteration k: the backward sweep first completes step k-1 (xh += alpha ph, rh -= alpha s, both
   // per sphere) and forms the exact gamma_k = rh . D rh per tile; beta_k must be known before that
@@ -331,7 +417,7 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     if (stop) break;
     // [xh += alpha ph, rh -= alpha s], ph = D rh + beta ph, t = U^-1 ph.
     detail::BackwardArgs back;
-    back.inverse = inverse.data();
+    back.inverse = w.inverse;
     if (pending) {
       back.alpha = alpha.data();
       back.p = s.data();
@@ -341,66 +427,34 @@ IterationResult ssor(const BondOperator& op, const StaticSolverOptions& options,
     back.beta = beta.data();
     back.v = ph.data();
     back.t = t.data();
-    for_each_tile_by_colour(colour_first, Sweep::backward, [&](std::size_t tile) {
+    for_each_tile_by_colour(w.layout.colour_first, Sweep::backward, [&](std::size_t tile) {
       back.dot = &gamma_partial[tile * R];
       std::fill(back.dot, back.dot + R, 0.0);
-      kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
+      w.kernel.backward(w.layout, tile_first[tile], tile_first[tile + 1], back);
     });
     // s = t + Lw^-1 (ph - c D t) = Ah ph; per tile ph . s, rh . D s and s . D s.
     detail::ForwardArgs fwd;
-    fwd.inverse = inverse.data();
-    fwd.c = c;
+    fwd.inverse = w.inverse;
+    fwd.c = w.c;
     fwd.v = ph.data();
     fwd.t = t.data();
     fwd.y = t.data();
     fwd.s = s.data();
     fwd.r = rh.data();
-    for_each_tile_by_colour(colour_first, Sweep::forward, [&](std::size_t tile) {
+    for_each_tile_by_colour(w.layout.colour_first, Sweep::forward, [&](std::size_t tile) {
       fwd.dot = &forward_partial[tile * 3 * R];
       std::fill(fwd.dot, fwd.dot + 3 * R, 0.0);
-      kernel.forward(layout, tile_first[tile], tile_first[tile + 1], fwd);
+      w.kernel.forward(w.layout, tile_first[tile], tile_first[tile + 1], fwd);
     });
 #pragma omp single
     {
       if (pending) gamma = sum_partials<R>(gamma_partial, tiles);
-      std::array<double, 3 * R> sums{};
-      for (std::size_t tile = 0; tile < tiles; ++tile)
-        for (int k = 0; k < 3 * R; ++k) sums[k] += forward_partial[tile * 3 * R + k];
-      std::array<double, R> curvature, gamma_next;
-      for (int r = 0; r < R; ++r) curvature[r] = sums[r];
-      alpha = monitor.step(gamma, curvature);
-      for (int r = 0; r < R; ++r) {
-        gamma_next[r] =
-            gamma[r] - 2.0 * alpha[r] * sums[R + r] + alpha[r] * alpha[r] * sums[2 * R + r];
-        // Cancellation can only matter at the rounding level; never let it flip the sign.
-        if (!(gamma_next[r] > 0.0)) gamma_next[r] = 0.0;
-      }
-      beta = monitor.direction_weights(gamma_next, gamma);
-      gamma = gamma_next;
+      ssor_scalars<R>(forward_partial, tiles, monitor, gamma, alpha, beta);
       pending = true;
       ++it;
     }
   }
-
-  // The last step, then q = U^-1 xh.
-#pragma omp parallel
-  {
-    if (pending) {
-#pragma omp for schedule(static)
-      for (std::size_t tile = 0; tile < tiles; ++tile) {
-        double dot[R] = {};
-        kernel.update(layout, tile_first[tile], tile_first[tile + 1], alpha.data(), ph.data(),
-                      s.data(), xh.data(), rh.data(), dot);
-      }
-    }
-    detail::BackwardArgs back;
-    back.inverse = inverse.data();
-    back.v = xh.data();
-    back.t = q.data();
-    for_each_tile_by_colour(colour_first, Sweep::backward, [&](std::size_t tile) {
-      kernel.backward(layout, tile_first[tile], tile_first[tile + 1], back);
-    });
-  }
+  ssor_finish<R>(w, pending, alpha, ph, s, xh, rh, q);
   return iteration_result(it, monitor);
 }
 
