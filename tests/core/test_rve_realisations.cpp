@@ -1,8 +1,9 @@
 // Ensemble averaging of an RVE over placements of its inclusions in one packing.
 #include <catch2/catch.hpp>
+#include <cmath>
 
-#include "core/network/bond_network.hpp"
 #include "core/error.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/packing/generator.hpp"
 #include "core/rve/analysis.hpp"
 
@@ -99,4 +100,22 @@ TEST_CASE("Realisations: the mean of the placements, its standard error, derived
 
   CHECK_THROWS_AS(dem::analyse_rve_realisations(r.packing, r.bonds, r.spec, r.phases, r.options, 0),
                   dem::InputError);
+}
+
+TEST_CASE("Phase moduli are measured to the user's solver tolerance", "[rve]") {
+  const SmallRve& rve = small_rve();
+  const dem::BondMaterial& glass = rve.phases.matrix;
+  dem::StaticSolverOptions loose, tight;
+  loose.tolerance = 1e-2;
+  tight.tolerance = 1e-10;
+  const dem::IsotropicModuli coarse =
+      dem::measured_phase_moduli(rve.packing, rve.bonds, glass, loose);
+  const dem::IsotropicModuli fine =
+      dem::measured_phase_moduli(rve.packing, rve.bonds, glass, tight);
+  // The loose solve stops early: its E differs from the converged one by more than the tight
+  // tolerance, and by no more than a few times the loose one.
+  const double difference = std::abs(coarse.E / fine.E - 1.0);
+  CHECK(difference > 1e-8);
+  CHECK(difference < 5e-2);
+  CHECK_THAT(coarse.nu, WithinRel(fine.nu, 5e-2));
 }
