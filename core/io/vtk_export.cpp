@@ -2,13 +2,11 @@
 // SPDX-License-Identifier: MIT
 #include "core/io/vtk_export.hpp"
 
-#include <Eigen/Geometry>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/elasticity/voigt.hpp"
 #include "core/io/json_fields.hpp"
-#include "core/network/bond_material.hpp"
 #include "core/statics/bond_operator.hpp"
 
 namespace dem {
@@ -54,6 +52,29 @@ void scalar_array(std::ostringstream& os, const char* type, const char* name,
   os << "\n        </DataArray>\n";
 }
 
+std::vector<Eigen::Vector3d> scaled(double factor, const std::vector<Eigen::Vector3d>& v) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(v.size());
+  for (const Eigen::Vector3d& a : v) out.push_back(factor * a);
+  return out;
+}
+
+// The force on sphere i of each input bond in the state (G, w, theta), zero for the bonds of
+// unloaded clusters: BondOperator::bond_forces in input order.
+std::vector<Eigen::Vector3d> forces_by_input_bond(const BondOperator& op, std::size_t bond_count,
+                                                  const Eigen::Matrix3d& G,
+                                                  const std::vector<Eigen::Vector3d>& w,
+                                                  const std::vector<Eigen::Vector3d>& theta) {
+  std::vector<Eigen::Vector3d> f, m;
+  op.bond_forces(G, w, theta, f, m);
+  std::vector<Eigen::Vector3d> force(bond_count, Eigen::Vector3d::Zero());
+  for (std::size_t b = 0; b < f.size(); ++b) {
+    const BondOperator::InputBond input = op.input_bond(b);
+    force[input.index] = input.reversed ? Eigen::Vector3d(-f[b]) : f[b];
+  }
+  return force;
+}
+
 }  // namespace
 
 std::vector<std::string> write_vtk(const std::string& stem, const Packing& packing,
@@ -76,11 +97,13 @@ std::vector<std::string> write_vtk(const std::string& stem, const Packing& packi
   std::vector<int> dof(n, -1);
   for (std::size_t s = 0; s < op.sphere_count(); ++s) dof[op.sphere_of(s)] = static_cast<int>(s);
   const Eigen::Matrix3d G = options.strain * voigt_unit_strain(options.load_case);
-  const std::vector<Eigen::Vector3d>& w = solution.w[options.load_case];
-  const std::vector<Eigen::Vector3d>& theta = solution.theta[options.load_case];
-  if (w.size() != op.sphere_count()) {
+  if (solution.w[options.load_case].size() != op.sphere_count()) {
     throw std::invalid_argument("write_vtk: the solution does not belong to these bonds");
   }
+  // The solution is for unit strain.
+  const std::vector<Eigen::Vector3d> w = scaled(options.strain, solution.w[options.load_case]);
+  const std::vector<Eigen::Vector3d> theta =
+      scaled(options.strain, solution.theta[options.load_case]);
 
   std::vector<std::size_t> shown;
   for (std::size_t p = 0; p < n; ++p)
@@ -93,9 +116,7 @@ std::vector<std::string> write_vtk(const std::string& stem, const Packing& packi
     radius.push_back(packing.radius[p]);
     phases.push_back(phase[p]);
     loaded.push_back(dof[p] >= 0 ? 1 : 0);
-    displacement.push_back(G * packing.x[p] + (dof[p] >= 0
-                                                   ? Eigen::Vector3d(options.strain * w[dof[p]])
-                                                   : Eigen::Vector3d::Zero()));
+    displacement.push_back(G * packing.x[p] + (dof[p] >= 0 ? w[dof[p]] : Eigen::Vector3d::Zero()));
   }
   std::ostringstream sp;
   sp.precision(9);
@@ -111,30 +132,16 @@ std::vector<std::string> write_vtk(const std::string& stem, const Packing& packi
   cells_block(sp, shown.size(), 1, 1);
   close_grid(sp);
 
-  // Bond forces of the state, from the same law as BondOperator::bond_forces.
-  std::vector<Eigen::Vector3d> ends, force;
+  const std::vector<Eigen::Vector3d> force = forces_by_input_bond(op, bonds.size(), G, w, theta);
+  std::vector<Eigen::Vector3d> ends;
   std::vector<double> normal_force;
-  std::vector<int> classes;
   for (std::size_t k = 0; k < bonds.size(); ++k) {
     const Bond& b = bonds[k];
     const Eigen::Vector3d l = packing.cell.branch(packing.x[b.i], packing.x[b.j], b.image);
     ends.push_back(packing.x[b.i]);
     ends.push_back(packing.x[b.i] + l);
-    Eigen::Vector3d f = Eigen::Vector3d::Zero();
-    const int di = dof[b.i], dj = dof[b.j];
-    if (di >= 0 && dj >= 0) {
-      const double length = l.norm();
-      const Eigen::Vector3d nrm = l / length;
-      const ContactLevers levers = contact_levers(length, packing.radius[b.i], packing.radius[b.j]);
-      const Eigen::Vector3d phi = levers.i * theta[di] + levers.j * theta[dj];
-      const Eigen::Vector3d du = G * l + options.strain * (w[dj] - w[di] + nrm.cross(phi));
-      f = b.shear * du + (b.normal - b.shear) * nrm.dot(du) * nrm;
-      normal_force.push_back(f.dot(nrm));
-    } else {
-      normal_force.push_back(0.0);
-    }
-    force.push_back(f);
-    if (!bond_class.empty()) classes.push_back(bond_class[k]);
+    const bool loaded_bond = dof[b.i] >= 0 && dof[b.j] >= 0;
+    normal_force.push_back(loaded_bond ? force[k].dot(l / l.norm()) : 0.0);
   }
   std::ostringstream bo;
   bo.precision(9);
@@ -142,7 +149,7 @@ std::vector<std::string> write_vtk(const std::string& stem, const Packing& packi
   bo << "      <CellData Scalars=\"normal_force\" Vectors=\"force\">\n";
   scalar_array(bo, "Float64", "normal_force", normal_force);
   vector_array(bo, "force", force);
-  if (!classes.empty()) scalar_array(bo, "Int32", "bond_class", classes);
+  if (!bond_class.empty()) scalar_array(bo, "Int32", "bond_class", bond_class);
   bo << "      </CellData>\n      <Points>\n";
   vector_array(bo, "position", ends);
   bo << "      </Points>\n";

@@ -253,6 +253,9 @@ void BondOperator::check_inputs(const std::vector<Eigen::Vector3d>& x,
         "bond network does not span the periodic cell: no bonded cluster connects to its own "
         "images in three independent directions (raise the gap ratio or densify the packing)");
   }
+  if (bonds.size() >= std::size_t{UINT32_MAX}) {
+    throw std::invalid_argument("BondOperator: 2^32 - 1 bonds or more");
+  }
   for (const Bond& b : bonds) {
     if (b.i >= x.size() || b.j >= x.size()) {
       throw std::invalid_argument("BondOperator: a bond names a sphere beyond the packing");
@@ -260,11 +263,12 @@ void BondOperator::check_inputs(const std::vector<Eigen::Vector3d>& x,
   }
 }
 
-BondOperator::BondData BondOperator::bond_geometry(const Cell& cell,
-                                                   const std::vector<Eigen::Vector3d>& x,
-                                                   const std::vector<double>& radius, const Bond& b,
-                                                   const std::vector<std::uint32_t>& dof_of) {
+BondOperator::BondData BondOperator::bond_geometry(
+    const Cell& cell, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius,
+    const std::vector<Bond>& bonds, std::uint32_t input, const std::vector<std::uint32_t>& dof_of) {
+  const Bond& b = bonds[input];
   BondData d;
+  d.input = input;
   d.i = dof_of[b.i];
   d.j = dof_of[b.j];
   d.l = cell.branch(x[b.i], x[b.j], b.image);
@@ -291,10 +295,11 @@ void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::V
   layout_.spheres = spheres;
   layout_.first.assign(spheres + 1, 0);
   std::size_t pair_bonds = 0;
-  for (const Bond& b : bonds) {
+  for (std::uint32_t k = 0; k < bonds.size(); ++k) {
+    const Bond& b = bonds[k];
     if (!is_loaded(b)) continue;  // a bond of an excluded cluster
     if (is_self(b)) {
-      self_bonds_.push_back(bond_geometry(cell, x, radius, b, dof_of));
+      self_bonds_.push_back(bond_geometry(cell, x, radius, bonds, k, dof_of));
       continue;
     }
     ++layout_.first[dof_of[b.i] + 1];
@@ -307,9 +312,9 @@ void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::V
   for (std::size_t s = 0; s < spheres; ++s) layout_.first[s + 1] += layout_.first[s];
   layout_.half.resize(layout_.first[spheres]);
   Buffer<std::uint32_t> fill(layout_.first.begin(), layout_.first.end() - 1);
-  for (const Bond& b : bonds) {
-    if (!is_loaded(b) || is_self(b)) continue;
-    const BondData d = bond_geometry(cell, x, radius, b, dof_of);
+  for (std::uint32_t k = 0; k < bonds.size(); ++k) {
+    if (!is_loaded(bonds[k]) || is_self(bonds[k])) continue;
+    const BondData d = bond_geometry(cell, x, radius, bonds, k, dof_of);
     for (int end = 0; end < 2; ++end)
       layout_.half[fill[end == 0 ? d.i : d.j]++] = half_bond(d, end);
   }
@@ -322,14 +327,19 @@ void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::V
   }
   // Bond b of the operator order: the half-bond of its lower-numbered end.
   bond_half_.reserve(pair_bonds);
+  reversed_.reserve(pair_bonds);
   for (std::size_t s = 0; s < spheres; ++s)
-    for (std::uint32_t k = layout_.upper[s]; k < layout_.first[s + 1]; ++k) bond_half_.push_back(k);
+    for (std::uint32_t k = layout_.upper[s]; k < layout_.first[s + 1]; ++k) {
+      bond_half_.push_back(k);
+      reversed_.push_back(bonds[layout_.half[k].bond].i != sphere_of_dof_[s]);
+    }
 }
 
 detail::HalfBond BondOperator::half_bond(const BondData& d, int end) {
   detail::HalfBond hb;
   const double sign = end == 0 ? 1.0 : -1.0;
   hb.other = end == 0 ? d.j : d.i;
+  hb.bond = d.input;
   for (int a = 0; a < 3; ++a) hb.n[a] = sign * d.n[a];
   hb.lever_own = end == 0 ? d.lever_i : d.lever_j;
   hb.lever_other = end == 0 ? d.lever_j : d.lever_i;
@@ -394,6 +404,7 @@ void BondOperator::for_each_pair_bond(std::size_t begin, std::size_t end, Fn fn)
       BondData d;
       d.i = static_cast<std::uint32_t>(s);
       d.j = h.other;
+      d.input = h.bond;
       d.n = Eigen::Vector3d(h.n[0], h.n[1], h.n[2]);
       d.l = (h.lever_own + h.lever_other) * d.n;
       d.lever_i = h.lever_own;
@@ -419,6 +430,11 @@ BondOperator::BondData BondOperator::bond(std::size_t b) const {
     if (offset-- == 0) d = e;
   });
   return d;
+}
+
+BondOperator::InputBond BondOperator::input_bond(std::size_t b) const {
+  if (b >= bond_half_.size()) return {self_bonds_.at(b - bond_half_.size()).input, false};
+  return {layout_.half[bond_half_[b]].bond, reversed_[b]};
 }
 
 Matrix6d BondOperator::affine_stiffness() const {

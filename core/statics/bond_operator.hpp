@@ -79,6 +79,14 @@ class BondOperator {
   /// Branch vector l of bond b in operator order [m]. Operator order: by lower-numbered loaded
   /// sphere and then far end, bonds to a sphere's own image last.
   Eigen::Vector3d branch(std::size_t b) const { return bond(b).l; }
+  /// Bond b of the operator order as given to the constructor: its index in the bond list, and
+  /// whether the operator runs it from the input's sphere j to its sphere i (it runs from the
+  /// lower-numbered loaded sphere), which negates its f, m and l against those seen from i.
+  struct InputBond {
+    std::uint32_t index = 0;
+    bool reversed = false;
+  };
+  InputBond input_bond(std::size_t b) const;
 
   /// Internal arrangement for the solver kernels.
   const detail::OperatorLayout& layout() const { return layout_; }
@@ -86,6 +94,7 @@ class BondOperator {
  private:
   struct BondData {
     std::uint32_t i = 0, j = 0;                                       // loaded-sphere indices
+    std::uint32_t input = 0;                                          // input bond index
     Eigen::Vector3d n = Eigen::Vector3d::Zero();                      // unit normal from i to j
     Eigen::Vector3d l = Eigen::Vector3d::Zero();                      // branch vector [m]
     double lever_i = 0.0, lever_j = 0.0;                              // [m]
@@ -96,10 +105,11 @@ class BondOperator {
   // Construction steps.
   static void check_inputs(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius,
                            const std::vector<Bond>& bonds, const NetworkTopology& topology);
-  // Bond b between loaded spheres dof_of[b.i] and dof_of[b.j], from the input positions.
+  // Bond b = bonds[input] between loaded spheres dof_of[b.i] and dof_of[b.j], from the input
+  // positions.
   static BondData bond_geometry(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
-                                const std::vector<double>& radius, const Bond& b,
-                                const std::vector<std::uint32_t>& dof_of);
+                                const std::vector<double>& radius, const std::vector<Bond>& bonds,
+                                std::uint32_t input, const std::vector<std::uint32_t>& dof_of);
   // The half-bond of d seen from its end i (end 0) or j (end 1).
   static detail::HalfBond half_bond(const BondData& d, int end);
   // Half-bonds, diagonal blocks and bond order of the loaded bonds (dof_of[p]: loaded-sphere
@@ -113,6 +123,7 @@ class BondOperator {
   void for_each_pair_bond(std::size_t begin, std::size_t end, Fn fn) const;
 
   Buffer<std::uint32_t> bond_half_;   // bond b < bond_half_.size(): half-bond of its lower end
+  std::vector<bool> reversed_;        // bond b < bond_half_.size() runs from the input's j to i
   std::vector<BondData> self_bonds_;  // bonds from a sphere to its own image (tiny cells only)
   detail::OperatorLayout layout_;
   std::vector<std::uint32_t> sphere_of_dof_;

@@ -16,7 +16,7 @@ namespace detail {
 /// own sphere s of the bond energy due to the far end o alone is K_so q_o (see BondOperator).
 struct HalfBond {
   std::uint32_t other = 0;  ///< loaded-sphere index of the far end
-  std::uint32_t reserved = 0;
+  std::uint32_t bond = 0;   ///< index in the input bond list (for output; kernels do not read it)
   double n[3] = {0.0, 0.0, 0.0};  ///< unit normal from the own sphere to the far end [-]
   double lever_own = 0.0, lever_other = 0.0;  ///< contact-point lever arms [m]
   double shear = 0.0;                         ///< k_s A [N/m]

@@ -1,15 +1,20 @@
-// VTK export of an RVE: the .vtu files are well-formed XML with the right counts.
+// VTK export of an RVE: the .vtu files are well-formed XML with the right counts, and the bond
+// forces are those of the bond operator.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 
+#include "core/elasticity/voigt.hpp"
+#include "core/io/vtk_export.hpp"
 #include "core/network/bond_network.hpp"
-#include "core/statics/homogenization.hpp"
+#include "core/network/topology.hpp"
 #include "core/packing/generator.hpp"
 #include "core/rve/builder.hpp"
-#include "core/io/vtk_export.hpp"
+#include "core/statics/bond_operator.hpp"
+#include "core/statics/homogenization.hpp"
 
 namespace {
 
@@ -43,15 +48,20 @@ std::string xml_problem(const std::string& text) {
   return open.empty() ? "" : "unclosed <" + open.back() + ">";
 }
 
-std::size_t tokens_in(const std::string& text, const std::string& name) {
+// The values of data array `name` (empty if there is none).
+std::vector<double> values_in(const std::string& text, const std::string& name) {
   const std::size_t at = text.find("Name=\"" + name + "\"");
-  if (at == std::string::npos) return 0;
+  if (at == std::string::npos) return {};
   const std::size_t begin = text.find('>', at) + 1, end = text.find("</DataArray>", begin);
   std::istringstream body(text.substr(begin, end - begin));
-  std::size_t count = 0;
+  std::vector<double> values;
   std::string token;
-  while (body >> token) ++count;
-  return count;
+  while (body >> token) values.push_back(std::stod(token));
+  return values;
+}
+
+std::size_t tokens_in(const std::string& text, const std::string& name) {
+  return values_in(text, name).size();
 }
 
 std::size_t attribute(const std::string& text, const std::string& name) {
@@ -108,4 +118,51 @@ TEST_CASE("VTK files of a porous RVE parse and hold every sphere and bond", "[co
   CHECK_THROWS_AS(dem::write_vtk(dir + "/bad", p, std::vector<int>(3, 0), rve.removed, rve.bonds,
                                  classes, h.topology, h.solution),
                   std::invalid_argument);
+}
+
+TEST_CASE("VTK bond forces are those of BondOperator::bond_forces in input order", "[core][vtk]") {
+  dem::PackingSpec spec;
+  spec.particles = 400;
+  spec.seed = 7;
+  const dem::Packing p = dem::generate_packing(spec);
+  const dem::BondMaterial glass{1e11, 5.7, 1.0};
+  std::vector<dem::Bond> bonds =
+      dem::build_bonds(p, std::vector<int>(p.x.size(), 0), {glass}, dem::BondingOptions{});
+  // Cut the first bond's spheres from the rest: an unloaded dimer, whose force must be zero.
+  const dem::Bond dimer = bonds.front();
+  auto touches_dimer = [&](const dem::Bond& b) {
+    return b.i == dimer.i || b.i == dimer.j || b.j == dimer.i || b.j == dimer.j;
+  };
+  bonds.erase(std::remove_if(bonds.begin() + 1, bonds.end(), touches_dimer), bonds.end());
+  dem::Sample sample;
+  sample.packing = p;
+  sample.phase.assign(p.x.size(), 0);
+  sample.materials = {glass};
+  const dem::Homogenization h = dem::homogenize(sample, bonds, dem::StaticSolverOptions{});
+  REQUIRE(h.topology.component[dimer.i] < 0);
+  const std::string dir = (std::filesystem::temp_directory_path() / "dempc_test_vtk").string();
+  std::filesystem::create_directories(dir);
+  dem::VtkExportOptions options;
+  options.load_case = 3;
+  options.strain = 2e-3;
+  const std::vector<std::string> files = dem::write_vtk(dir + "/forces", p, sample.phase, {}, bonds,
+                                                        {}, h.topology, h.solution, options);
+  const std::vector<double> written = values_in(slurp(files[1]), "force");
+  REQUIRE(written.size() == 3 * bonds.size());
+
+  const dem::BondOperator op(p.cell, p.x, p.radius, bonds, h.topology);
+  std::vector<Eigen::Vector3d> w, theta, f, m;
+  for (const Eigen::Vector3d& v : h.solution.w[options.load_case]) w.push_back(options.strain * v);
+  for (const Eigen::Vector3d& v : h.solution.theta[options.load_case])
+    theta.push_back(options.strain * v);
+  op.bond_forces(options.strain * dem::voigt_unit_strain(options.load_case), w, theta, f, m);
+  std::vector<Eigen::Vector3d> expected(bonds.size(), Eigen::Vector3d::Zero());
+  for (std::size_t b = 0; b < op.bond_count(); ++b) {
+    const dem::BondOperator::InputBond input = op.input_bond(b);
+    expected[input.index] = input.reversed ? Eigen::Vector3d(-f[b]) : f[b];
+  }
+  // The file holds 9 significant digits; the dimer's (unloaded) force must be exactly zero.
+  for (std::size_t k = 0; k < bonds.size(); ++k)
+    for (int a = 0; a < 3; ++a)
+      CHECK(std::abs(written[3 * k + a] - expected[k][a]) <= 1e-8 * std::abs(expected[k][a]));
 }

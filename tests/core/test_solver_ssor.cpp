@@ -8,8 +8,8 @@
 #endif
 
 #include "core/network/bond_network.hpp"
-#include "core/statics/bond_operator.hpp"
 #include "core/network/topology.hpp"
+#include "core/statics/bond_operator.hpp"
 #include "core/statics/solver_kernels.hpp"
 #include "core/statics/static_solver.hpp"
 #include "lattices.hpp"
@@ -90,6 +90,21 @@ TEST_CASE("Tiles of one colour never share a bond and the numbering is a permuta
   const Eigen::Matrix3d sigma = op.love_weber_stress(unit) * op.volume();
   CHECK((sigma.row(0).transpose() - sum).norm() <= 1e-14 * scale);
   CHECK(op.bond_count() == n.bonds.size());
+
+  // input_bond(b) names each input bond once, with bond b's branch vector (negated if reversed).
+  std::set<std::uint32_t> inputs;
+  std::size_t reversed = 0;
+  for (std::size_t b = 0; b < op.bond_count(); ++b) {
+    const dem::BondOperator::InputBond input = op.input_bond(b);
+    const dem::Bond& bond = n.bonds.at(input.index);
+    const Eigen::Vector3d l =
+        n.packing.cell.branch(n.packing.x[bond.i], n.packing.x[bond.j], bond.image);
+    CHECK((op.branch(b) - (input.reversed ? -l : l)).norm() <= 1e-14 * l.norm());
+    inputs.insert(input.index);
+    reversed += input.reversed;
+  }
+  CHECK(inputs.size() == op.bond_count());
+  CHECK(reversed > 0);
 }
 
 TEST_CASE("The per-sphere product is symmetric and agrees across kernel variants",
