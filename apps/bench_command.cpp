@@ -14,10 +14,9 @@
 #include "apps/report.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/packing/generator.hpp"
+#include "core/parallel.hpp"
 #include "core/statics/homogenization.hpp"
 #include "core/timing.hpp"
-#include "core/parallel.hpp"
-
 
 namespace dem::app {
 namespace {

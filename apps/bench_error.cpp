@@ -27,9 +27,9 @@
 #include "core/io/json_fields.hpp"
 #include "core/io/scene.hpp"
 #include "core/packing/generator.hpp"
+#include "core/parallel.hpp"
 #include "core/rve/analysis.hpp"
 #include "core/timing.hpp"
-#include "core/parallel.hpp"
 
 #ifdef __GLIBC__
 #include <malloc.h>

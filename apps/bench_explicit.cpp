@@ -11,10 +11,9 @@
 
 #include "core/explicit/lab_test.hpp"
 #include "core/packing/generator.hpp"
+#include "core/parallel.hpp"
 #include "core/statics/homogenization.hpp"
 #include "core/timing.hpp"
-#include "core/parallel.hpp"
-
 
 namespace dem::app {
 namespace {

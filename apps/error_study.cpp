@@ -51,14 +51,15 @@ std::string find_data_file(const std::string& relative) {
   // a build run from another folder still finds the bundled data.
   const fs::path bundled = fs::path(DEM_SOURCE_DIR) / relative;
   if (fs::exists(bundled)) return bundled.string();
-  throw InputError("cannot find " + relative + " in the working directory nor in the bundled data (" +
-                   bundled.string() + "); give the file explicitly");
+  throw InputError("cannot find " + relative +
+                   " in the working directory nor in the bundled data (" + bundled.string() +
+                   "); give the file explicitly");
 }
 
 void add_error_bench_option(CLI::App* cmd, std::string& path) {
-  cmd->add_option("--error-bench", path,
-                  std::string("Saved error bench for --target-error (default ") +
-                      kDefaultErrorBench + ")")
+  cmd->add_option(
+         "--error-bench", path,
+         std::string("Saved error bench for --target-error (default ") + kDefaultErrorBench + ")")
       ->check(CLI::ExistingFile);
 }
 
@@ -111,15 +112,15 @@ ErrorBenchTable error_bench_table(const nlohmann::json& doc, const std::string& 
     s.seconds = row.number("seconds", 0.0, inf);
     s.seeds = static_cast<int>(row.integer("seeds", 1, 1000));
     s.is_reference = row.flag_or("is_reference", false);
-    skip_recorded(row, {"errors", "iterations", "packing_seconds", "peak_rss_bytes", "quantities",
-                        "seconds_max", "seconds_min", "seed_list", "solver_error", "steps",
-                        "values"});
+    skip_recorded(row,
+                  {"errors", "iterations", "packing_seconds", "peak_rss_bytes", "quantities",
+                   "seconds_max", "seconds_min", "seed_list", "solver_error", "steps", "values"});
     row.finish();
     table.settings.push_back(s);
   }
-  skip_recorded(top, {"cells", "date", "definitions", "explicit_not_reached", "key_points",
-                      "options", "packing_scaling", "references", "scaling", "units",
-                      "wall_seconds"});
+  skip_recorded(top,
+                {"cells", "date", "definitions", "explicit_not_reached", "key_points", "options",
+                 "packing_scaling", "references", "scaling", "units", "wall_seconds"});
   top.finish();
   return table;
 }

@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "apps/commands.hpp"
-#include "core/packing/generator.hpp"
 #include "core/io/packing_io.hpp"
+#include "core/packing/generator.hpp"
 
 namespace dem::app {
 
@@ -19,14 +19,13 @@ void add_pack_command(CLI::App& app) {
   cmd->add_option("--seed", spec->seed, "Random seed");
   cmd->add_option("--out,-o", *out, "Packing file to write")->required();
   cmd->callback([spec, out]() {
-    const Packing p = generate_packing(*spec, [](const std::string& line) {
-      std::cerr << "packing: " << line << "\n";
-    });
+    const Packing p = generate_packing(
+        *spec, [](const std::string& line) { std::cerr << "packing: " << line << "\n"; });
     save_packing(p, *out);
     const PackingStats stats = packing_stats(p);
-    std::cout << "{\"particles\": " << p.x.size() << ", \"packing_fraction\": "
-              << stats.packing_fraction << ", \"max_overlap\": " << stats.max_overlap
-              << ", \"file\": \"" << *out << "\"}\n";
+    std::cout << "{\"particles\": " << p.x.size()
+              << ", \"packing_fraction\": " << stats.packing_fraction
+              << ", \"max_overlap\": " << stats.max_overlap << ", \"file\": \"" << *out << "\"}\n";
   });
 }
 

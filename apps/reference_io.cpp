@@ -46,9 +46,9 @@ ReferenceFile load_reference_file(const std::string& path) {
       JsonFields(tensors, item.path("tensors"));
       for (const auto& t : tensors.items()) {
         JsonFields C(t.value(), item.path("tensors") + "." + t.key());
-        c.tensors.push_back({t.key(), Eigen::Vector3d(C.number("C11", 1e-9, 1e4),
-                                                      C.number("C12", -1e4, 1e4),
-                                                      C.number("C44", 1e-9, 1e4))});
+        c.tensors.push_back(
+            {t.key(), Eigen::Vector3d(C.number("C11", 1e-9, 1e4), C.number("C12", -1e4, 1e4),
+                                      C.number("C44", 1e-9, 1e4))});
         C.finish();
       }
       file.cases.emplace(entry.key(), std::move(c));

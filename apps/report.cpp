@@ -45,9 +45,10 @@ nlohmann::json homogenization_report(const Homogenization& h) {
                         {"cubic", matrix_json(h.cubic)},
                         {"orthotropic", matrix_json(h.orthotropic)}};
   } else {
-    doc["stiffness"] = {{"voigt_normal_block", {{s.C(0, 0), s.C(0, 1), s.C(0, 2)},
-                                                {s.C(1, 0), s.C(1, 1), s.C(1, 2)},
-                                                {s.C(2, 0), s.C(2, 1), s.C(2, 2)}}}};
+    doc["stiffness"] = {{"voigt_normal_block",
+                         {{s.C(0, 0), s.C(0, 1), s.C(0, 2)},
+                          {s.C(1, 0), s.C(1, 1), s.C(1, 2)},
+                          {s.C(2, 0), s.C(2, 1), s.C(2, 2)}}}};
   }
   nlohmann::json nu = {{"12", h.tests.nu(0, 1)}, {"13", h.tests.nu(0, 2)},
                        {"21", h.tests.nu(1, 0)}, {"23", h.tests.nu(1, 2)},
@@ -73,17 +74,17 @@ nlohmann::json homogenization_report(const Homogenization& h) {
                     {"floating_spheres", t.floating_spheres},
                     {"spanning_components", t.spanning_components}};
   doc["solver"] = {{"path", "static"},
-                   {"why", "undamaged linear elastic bonded network at small strain: its "
-                           "equilibrium is solved directly, no time stepping"},
+                   {"why",
+                    "undamaged linear elastic bonded network at small strain: its "
+                    "equilibrium is solved directly, no time stepping"},
                    {"load_cases", s.cases},
                    {"converged", s.converged},
                    {"iterations", s.iterations},
                    {"estimated_error", s.estimated_error},
                    {"relative_residual", s.relative_residual},
                    {"asymmetry", s.asymmetry}};
-  doc["timings"] = {{"bonding", h.seconds_bonding},
-                    {"setup", h.seconds_setup},
-                    {"solve", h.seconds_solve}};
+  doc["timings"] = {
+      {"bonding", h.seconds_bonding}, {"setup", h.seconds_setup}, {"solve", h.seconds_solve}};
   return doc;
 }
 

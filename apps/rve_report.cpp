@@ -18,7 +18,6 @@ nlohmann::json moduli_json(const IsotropicModuli& m) {
   return {{"E", m.E}, {"nu", m.nu}, {"G", m.G}, {"K", m.K}};
 }
 
-
 }  // namespace
 
 nlohmann::json rve_result_json(const RveResult& r, const RvePhases& phases) {
@@ -64,12 +63,12 @@ nlohmann::json rve_result_json(const RveResult& r, const RvePhases& phases) {
     const FractionComparison& c = r.comparisons[k];
     nlohmann::json& entry = hs[to_string(kAllFractionDefinitions[k])];
     entry = {{"fraction", c.fraction},
-                           {"lower", moduli_json(c.bounds.lower)},
-                           {"upper", moduli_json(c.bounds.upper)},
-                           {"E_deviation", c.E_deviation},
-                           {"nu_deviation", c.nu_deviation},
-                           {"E_deviation_hill", c.E_deviation_hill},
-                           {"nu_deviation_hill", c.nu_deviation_hill}};
+             {"lower", moduli_json(c.bounds.lower)},
+             {"upper", moduli_json(c.bounds.upper)},
+             {"E_deviation", c.E_deviation},
+             {"nu_deviation", c.nu_deviation},
+             {"E_deviation_hill", c.E_deviation_hill},
+             {"nu_deviation_hill", c.nu_deviation_hill}};
     if (r.free_boundary) {
       entry["E_deviation_fbc"] = c.E_deviation_fbc;
       entry["nu_deviation_fbc"] = c.nu_deviation_fbc;
@@ -174,8 +173,8 @@ void print_rve(const RveResult& r, const RvePhases& phases, std::ostream& os) {
   for (int k = 0; k < 3; ++k) {
     const FractionComparison& c = r.comparisons[k];
     std::snprintf(line, sizeof line, "%-20s %7.4f %8.2f %8.4f %8.2f %8.4f %7.2f%% %7.2f%%",
-                  to_string(kAllFractionDefinitions[k]).c_str(), c.fraction, c.bounds.lower.E / 1e9, c.bounds.lower.nu,
-                  c.bounds.upper.E / 1e9, c.bounds.upper.nu, 100 * c.E_deviation,
+                  to_string(kAllFractionDefinitions[k]).c_str(), c.fraction, c.bounds.lower.E / 1e9,
+                  c.bounds.lower.nu, c.bounds.upper.E / 1e9, c.bounds.upper.nu, 100 * c.E_deviation,
                   100 * c.nu_deviation);
     os << line;
     std::snprintf(line, sizeof line, " %7.2f%% %7.2f%%", 100 * c.E_deviation_hill,

@@ -1,11 +1,11 @@
 // Surrogate design and file options, and the fit report.
 // SPDX-License-Identifier: MIT
 #include "apps/surrogate_options.hpp"
-#include "core/parallel.hpp"
 
 #include <cmath>
 #include <cstdio>
 
+#include "core/parallel.hpp"
 
 namespace dem::app {
 

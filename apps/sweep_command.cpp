@@ -35,7 +35,6 @@ struct SweepOptions {
   RuleOptions rules;
 };
 
-
 // Series that share a packing description and gap share one packing and base network.
 std::string packing_key(const Scene& scene) {
   const nlohmann::json key = {
@@ -131,8 +130,9 @@ std::string deviation_rows(const std::vector<RveResult>& results, bool fbc, nloh
         dnu.push_back(b == 0 ? c.nu_deviation : b == 1 ? c.nu_deviation_hill : c.nu_deviation_fbc);
       }
       const char* method[3] = {"PBC", "PBC Hill", "FBC"};
-      rows += summarised_row(std::string("DEM ") + method[b] + ", f " + to_string(kAllFractionDefinitions[k]), dE, dnu,
-                             table);
+      rows += summarised_row(
+          std::string("DEM ") + method[b] + ", f " + to_string(kAllFractionDefinitions[k]), dE, dnu,
+          table);
     }
   }
   return rows;
@@ -157,7 +157,8 @@ std::string calibrated_fbc_rows(const std::vector<RveResult>& results, const Rve
       dE.push_back(relative_deviation(scale_E * r.free_boundary->isotropic.E, ref.E));
       dnu.push_back(relative_deviation(scale_nu * r.free_boundary->isotropic.nu, ref.nu));
     }
-    const std::string name = std::string("DEM FBC calibrated, f ") + to_string(kAllFractionDefinitions[k]);
+    const std::string name =
+        std::string("DEM FBC calibrated, f ") + to_string(kAllFractionDefinitions[k]);
     rows += summarised_row(name, dE, dnu, table);
     table[name]["scale_E"] = scale_E;
     table[name]["scale_nu"] = scale_nu;

@@ -31,10 +31,11 @@ void list_table(const std::string& path, const calibrate::CalibrationTable& tabl
   std::printf("%s: %zu phase%s\n", path.c_str(), table.phases.size(),
               table.phases.size() == 1 ? "" : "s");
   for (const calibrate::PhaseCalibration& p : table.phases) {
-    std::printf("  %-16s E = %8.3f GPa, nu = %.4f (targets) | E* = %8.3f GPa, K* = %7.4f, "
-                "gap %.3f%s\n",
-                p.name.c_str(), p.E_target / 1e9, p.nu_target, p.material.E_star / 1e9,
-                p.material.K_star, p.gap_ratio, p.is_converged ? "" : "  NOT converged");
+    std::printf(
+        "  %-16s E = %8.3f GPa, nu = %.4f (targets) | E* = %8.3f GPa, K* = %7.4f, "
+        "gap %.3f%s\n",
+        p.name.c_str(), p.E_target / 1e9, p.nu_target, p.material.E_star / 1e9, p.material.K_star,
+        p.gap_ratio, p.is_converged ? "" : "  NOT converged");
   }
 }
 

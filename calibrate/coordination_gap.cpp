@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "calibrate/fnv_hash.hpp"
-#include "core/network/bond_network.hpp"
 #include "core/error.hpp"
-#include "core/packing/neighbour_search.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/network/topology.hpp"
+#include "core/packing/neighbour_search.hpp"
 
 namespace dem::calibrate {
 namespace {

@@ -10,7 +10,6 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 
-
 namespace dem::calibrate {
 namespace {
 

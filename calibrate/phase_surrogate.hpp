@@ -18,7 +18,7 @@ struct SurrogateDesign {
   /// (point 0 of Sobol' is a corner) [-], >= 16.
   std::size_t samples = 256;
   int max_degree = 10;  ///< highest total degree cross-validation may choose [-]
-  int folds = 8;       ///< k of the k-fold cross-validation [-]
+  int folds = 8;        ///< k of the k-fold cross-validation [-]
 };
 
 /// Output names of the surrogate. E/E* and G/E* are fitted as logarithms so that the fit's

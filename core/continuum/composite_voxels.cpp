@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/error.hpp"
 #include "core/elasticity/voigt.hpp"
+#include "core/error.hpp"
 
 namespace dem {
 namespace {

@@ -2,10 +2,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <Eigen/Core>
+
 #include "core/types.hpp"
 
 namespace dem {
-
 
 /// Results of the virtual laboratory tests of the paper (section 3.7), computed exactly from C
 /// (Voigt order 11, 22, 33, 23, 13, 12; engineering shear strains).

@@ -6,13 +6,12 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/network/bond_network.hpp"
 #include "core/cell.hpp"
 #include "core/explicit/simd.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/types.hpp"
 
 namespace dem {
-
 
 /// Centre and orientation of one sphere, packed together for the bond loop.
 struct SphereFrame {

@@ -13,7 +13,6 @@
 namespace dem {
 namespace {
 
-
 // Key of an unordered pair with its image, in the orientation find_neighbour_pairs uses: i < j,
 // or i == j with the image lexicographically positive.
 std::array<std::int64_t, 2> pair_key(std::uint32_t i, std::uint32_t j, Eigen::Vector3i image) {

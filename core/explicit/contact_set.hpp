@@ -7,13 +7,12 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/network/bond_network.hpp"
 #include "core/cell.hpp"
 #include "core/explicit/bonds.hpp"
 #include "core/explicit/options.hpp"
+#include "core/network/bond_network.hpp"
 
 namespace dem {
-
 
 /// The candidate pairs of unbonded contacts and their shear springs. A candidate is a pair of
 /// spheres (j at image n of i, as in NeighbourPair) with surface gap <= skin that is not bonded.

@@ -1,13 +1,14 @@
 // Strain paths and the stress servo of the periodic frame.
 // SPDX-License-Identifier: MIT
 #include "core/explicit/frame_control.hpp"
-#include "core/elasticity/voigt.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
+
+#include "core/elasticity/voigt.hpp"
 
 namespace dem {
 

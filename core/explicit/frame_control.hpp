@@ -4,10 +4,10 @@
 #pragma once
 #include <Eigen/Core>
 #include <array>
+
 #include "core/types.hpp"
 
 namespace dem {
-
 
 /// How one Voigt component of the frame is driven.
 enum class FrameDrive {

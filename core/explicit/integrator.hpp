@@ -6,15 +6,14 @@
 #include <memory>
 #include <vector>
 
-#include "core/network/bond_network.hpp"
 #include "core/cell.hpp"
-#include "core/explicit/contact_set.hpp"
 #include "core/explicit/bonds.hpp"
-#include "core/explicit/time_step.hpp"
+#include "core/explicit/contact_set.hpp"
 #include "core/explicit/options.hpp"
+#include "core/explicit/time_step.hpp"
+#include "core/network/bond_network.hpp"
 
 namespace dem {
-
 
 /// One measurement of the state (Love-Weber stress and balances), tension positive.
 struct ExplicitMeasurement {

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/error.hpp"
 #include "core/elasticity/voigt.hpp"
+#include "core/error.hpp"
 #include "core/timing.hpp"
 
 namespace dem {

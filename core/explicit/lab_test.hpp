@@ -8,21 +8,16 @@
 #include <string>
 #include <vector>
 
-#include "core/explicit/contact_set.hpp"
 #include "core/elasticity/elastic_tensor.hpp"
+#include "core/explicit/contact_set.hpp"
 #include "core/explicit/frame_control.hpp"
 #include "core/explicit/integrator.hpp"
+#include "core/explicit/options.hpp"
 #include "core/explicit/time_step.hpp"
 #include "core/network/sample.hpp"
 #include "core/network/topology.hpp"
-#include "core/explicit/options.hpp"
 
 namespace dem {
-
-
-
-
-
 
 enum class ExplicitTestKind { uniaxial_tension, simple_shear, pure_strain };
 

@@ -15,7 +15,6 @@
 namespace dem {
 namespace {
 
-
 double max_eigenvalue(const Eigen::Matrix3d& A) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(A, Eigen::EigenvaluesOnly);

@@ -4,10 +4,10 @@
 #include <Eigen/Core>
 #include <string>
 #include <vector>
+
 #include "core/types.hpp"
 
 namespace dem {
-
 
 /// Translational mass and rotational inertia of each sphere.
 struct SphereInertia {

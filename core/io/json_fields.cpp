@@ -51,8 +51,8 @@ std::int64_t JsonFields::integer(const std::string& key, std::int64_t min, std::
   // An unsigned value above INT64_MAX would wrap to a negative one in get<std::int64_t>().
   if (v.is_number_unsigned() &&
       (max < 0 || v.get<std::uint64_t>() > static_cast<std::uint64_t>(max))) {
-    fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
-                  shown(v));
+    fail(key,
+         "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + shown(v));
   }
   const std::int64_t x = v.get<std::int64_t>();
   if (x < min || x > max) {
@@ -62,8 +62,8 @@ std::int64_t JsonFields::integer(const std::string& key, std::int64_t min, std::
   return x;
 }
 
-std::int64_t JsonFields::integer_or(const std::string& key, std::int64_t fallback,
-                                    std::int64_t min, std::int64_t max) {
+std::int64_t JsonFields::integer_or(const std::string& key, std::int64_t fallback, std::int64_t min,
+                                    std::int64_t max) {
   return has(key) ? integer(key, min, max) : fallback;
 }
 
@@ -112,10 +112,9 @@ nlohmann::json read_json_file(const std::string& path) {
 std::string shown(const nlohmann::json& value) {
   if (value.is_array()) {
     // A short array of scalars is shown as it is (one level deep, so still non-recursive).
-    const bool is_flat = value.size() <= 8 && std::all_of(value.begin(), value.end(),
-                                                          [](const nlohmann::json& v) {
-                                                            return v.is_primitive();
-                                                          });
+    const bool is_flat =
+        value.size() <= 8 && std::all_of(value.begin(), value.end(),
+                                         [](const nlohmann::json& v) { return v.is_primitive(); });
     std::string text = is_flat ? value.dump() : std::string();
     if (!is_flat || text.size() > 60) {
       return "an array of " + std::to_string(value.size()) + " values";

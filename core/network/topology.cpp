@@ -84,7 +84,8 @@ NetworkTopology analyse_topology(std::size_t sphere_count, const std::vector<Bon
       }
     }
     if (winding.rank() == 3) {
-      for (std::uint32_t p : members) topo.component[p] = static_cast<int>(topo.spanning_components);
+      for (std::uint32_t p : members)
+        topo.component[p] = static_cast<int>(topo.spanning_components);
       ++topo.spanning_components;
       topo.loaded_spheres += members.size();
     } else {

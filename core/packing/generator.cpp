@@ -22,7 +22,6 @@
 namespace dem {
 namespace {
 
-
 // Uniform double in [0, 1) from the top 53 bits of one draw. std::uniform_real_distribution is
 // implementation-defined; this mapping gives the same packing with every standard library.
 double uniform01(std::mt19937_64& rng) {

@@ -44,8 +44,7 @@ bool image_is_positive(const Eigen::Vector3i& n) {
 
 std::vector<NeighbourPair> find_neighbour_pairs(const Cell& cell,
                                                 const std::vector<Eigen::Vector3d>& x,
-                                                const std::vector<double>& radius,
-                                                double max_gap) {
+                                                const std::vector<double>& radius, double max_gap) {
   if (x.size() != radius.size()) {
     throw std::invalid_argument("find_neighbour_pairs: positions and radii differ in count");
   }

@@ -1,5 +1,5 @@
-// Periodic neighbour search: every pair of spheres (with its image shift) closer than a surface gap.
-// SPDX-License-Identifier: MIT
+// Periodic neighbour search: every pair of spheres (with its image shift) closer than a surface
+// gap. SPDX-License-Identifier: MIT
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
@@ -13,7 +13,7 @@ namespace dem {
 struct NeighbourPair {
   std::uint32_t i = 0, j = 0;
   Eigen::Vector3i image = Eigen::Vector3i::Zero();  ///< image shift of j [-]
-  double surface_gap = 0.0;                         ///< |l| - r_i - r_j, negative if overlapping [m]
+  double surface_gap = 0.0;  ///< |l| - r_i - r_j, negative if overlapping [m]
 };
 
 /// All pairs whose surface gap |l| - r_i - r_j is <= max_gap [m], each unordered pair once:
@@ -24,7 +24,6 @@ struct NeighbourPair {
 /// @throws std::invalid_argument if x and radius differ in size or max_gap is not finite.
 std::vector<NeighbourPair> find_neighbour_pairs(const Cell& cell,
                                                 const std::vector<Eigen::Vector3d>& x,
-                                                const std::vector<double>& radius,
-                                                double max_gap);
+                                                const std::vector<double>& radius, double max_gap);
 
 }  // namespace dem

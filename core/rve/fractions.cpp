@@ -1,6 +1,7 @@
 // Geometric, sphere-volume and bond-count fractions of an RVE.
 // SPDX-License-Identifier: MIT
 #include "core/rve/fractions.hpp"
+
 #include "core/types.hpp"
 
 namespace dem {

@@ -25,9 +25,9 @@ struct PhaseFractions {
 /// Which definition a comparison uses.
 enum class FractionDefinition { geometric, sphere_volume, bond_count };
 /// Every definition, in the order of the enum (the order of RveResult::comparisons).
-inline constexpr FractionDefinition kAllFractionDefinitions[] = {
-    FractionDefinition::geometric, FractionDefinition::sphere_volume,
-    FractionDefinition::bond_count};
+inline constexpr FractionDefinition kAllFractionDefinitions[] = {FractionDefinition::geometric,
+                                                                 FractionDefinition::sphere_volume,
+                                                                 FractionDefinition::bond_count};
 std::string to_string(FractionDefinition definition);
 /// The fraction of one definition.
 double fraction_of(const PhaseFractions& fractions, FractionDefinition definition);

@@ -6,8 +6,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/network/bond_network.hpp"
 #include "core/elasticity/elastic_tensor.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/packing/packing.hpp"
 
 namespace dem {

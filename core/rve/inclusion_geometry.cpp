@@ -15,7 +15,6 @@
 namespace dem {
 namespace {
 
-
 // Length fraction of the segment a + t l, t in [0, 1], inside the sphere (c, R).
 double chord_fraction(const Eigen::Vector3d& a, const Eigen::Vector3d& l, const Eigen::Vector3d& c,
                       double R) {

@@ -10,8 +10,8 @@
 namespace dem {
 Homogenization homogenize(const Sample& sample, const StaticSolverOptions& solver) {
   for (std::size_t k = 0; k < sample.materials.size(); ++k) {
-    const std::string name = k < sample.phase_names.size() ? sample.phase_names[k]
-                                                           : "phase " + std::to_string(k);
+    const std::string name =
+        k < sample.phase_names.size() ? sample.phase_names[k] : "phase " + std::to_string(k);
     validate(sample.materials[k], "materials." + name);
   }
   const auto start = std::chrono::steady_clock::now();

@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "core/elasticity/elastic_tensor.hpp"
 #include "core/network/bond_network.hpp"
 #include "core/network/sample.hpp"
-#include "core/elasticity/elastic_tensor.hpp"
 #include "core/network/topology.hpp"
 #include "core/packing/packing.hpp"
 #include "core/statics/static_solver.hpp"
@@ -16,15 +16,15 @@ namespace dem {
 /// Everything a run reports. Stresses tension positive, C in Voigt order with engineering shear.
 struct Homogenization {
   StaticSolution solution;
-  LabTests tests;                     ///< uniaxial (lateral stress free) and simple-shear tests
-  IsotropicModuli isotropic;          ///< lab-test averages (paper's E, nu, G)
-  IsotropicModuli voigt, reuss, hill; ///< isotropic projections of C (full C only)
-  Matrix6d cubic = Matrix6d::Zero();  ///< paper Eq. 3 from the lab averages
+  LabTests tests;                      ///< uniaxial (lateral stress free) and simple-shear tests
+  IsotropicModuli isotropic;           ///< lab-test averages (paper's E, nu, G)
+  IsotropicModuli voigt, reuss, hill;  ///< isotropic projections of C (full C only)
+  Matrix6d cubic = Matrix6d::Zero();   ///< paper Eq. 3 from the lab averages
   Matrix6d orthotropic = Matrix6d::Zero();  ///< paper Eq. 4 from the nine lab values
   double zener = 0.0, anisotropy_index = 0.0, isotropy_distance = 0.0;
-  std::size_t bonds = 0;             ///< bonds installed [-]
-  std::size_t loaded_bonds = 0;      ///< bonds in the load-carrying network [-]
-  double coordination = 0.0;         ///< 2 * loaded bonds / loaded spheres [-]
+  std::size_t bonds = 0;         ///< bonds installed [-]
+  std::size_t loaded_bonds = 0;  ///< bonds in the load-carrying network [-]
+  double coordination = 0.0;     ///< 2 * loaded bonds / loaded spheres [-]
   NetworkTopology topology;
   double seconds_bonding = 0.0, seconds_setup = 0.0, seconds_solve = 0.0;  ///< wall [s]
 };

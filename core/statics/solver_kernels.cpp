@@ -68,8 +68,11 @@ struct Pack6 {
 DEM_ALWAYS_INLINE __m256d load3(const double* p) {
   return _mm256_maskload_pd(p, _mm256_set_epi64x(0, -1, -1, -1));
 }
+// The body needs Pack3, which needs this block's load3: keep the order.
+// clang-format off
 #include "core/statics/solver_kernels_pack3.hpp"
 #include "core/statics/solver_kernels_body.hpp"
+// clang-format on
 }  // namespace avx2
 #pragma GCC pop_options
 
@@ -101,8 +104,11 @@ struct Pack6 {
 
 // Pack3 loads three lanes with an AVX-512VL masked load, the fourth zero.
 DEM_ALWAYS_INLINE __m256d load3(const double* p) { return _mm256_maskz_loadu_pd(0x7, p); }
+// The body needs Pack3, which needs this block's load3: keep the order.
+// clang-format off
 #include "core/statics/solver_kernels_pack3.hpp"
 #include "core/statics/solver_kernels_body.hpp"
+// clang-format on
 }  // namespace avx512
 #pragma GCC pop_options
 #endif

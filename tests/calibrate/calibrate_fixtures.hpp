@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <string>
 
-#include "core/statics/homogenization.hpp"
 #include "core/packing/generator.hpp"
+#include "core/statics/homogenization.hpp"
 
 namespace dem::calibrate::testing {
 

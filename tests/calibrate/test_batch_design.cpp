@@ -10,8 +10,8 @@
 #include "core/statics/homogenization.hpp"
 
 using namespace dem::calibrate;
-using dem::calibrate::testing::ScratchFolder;
 using dem::calibrate::testing::homogenize_test_packing;
+using dem::calibrate::testing::ScratchFolder;
 using dem::calibrate::testing::test_packing;
 
 namespace {
@@ -114,7 +114,7 @@ TEST_CASE("A batch refuses a surrogate of another packing", "[calibrate][batch]"
   dem::PackingSpec spec;
   spec.particles = 300;
   EvaluatorPool pool(PackingSource::generated(spec), EvaluatorOptions{}, 1);
-  CHECK_THROWS_WITH(design_phases({phase("glass", 78e9, 0.206)}, BatchOptions{},
-                                  batch_surrogate(), pool, ""),
-                    Catch::Contains("another packing") || Catch::Contains("not on this"));
+  CHECK_THROWS_WITH(
+      design_phases({phase("glass", 78e9, 0.206)}, BatchOptions{}, batch_surrogate(), pool, ""),
+      Catch::Contains("another packing") || Catch::Contains("not on this"));
 }

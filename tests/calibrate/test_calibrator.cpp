@@ -18,8 +18,8 @@
 using namespace dem::calibrate;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
-using dem::calibrate::testing::ScratchFolder;
 using dem::calibrate::testing::homogenize_test_packing;
+using dem::calibrate::testing::ScratchFolder;
 using dem::calibrate::testing::test_packing;
 
 namespace {

@@ -1,10 +1,10 @@
 // Files a user keeps are written atomically: a process killed mid-write leaves the old or the new
 // file, never a truncated one; an unwritable path is a clear error.
-#include <catch2/catch.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -34,8 +34,8 @@ std::string document(int generation) {
 
 TEST_CASE("SIGKILL during repeated atomic writes leaves a complete old or new file",
           "[core][io][kill]") {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("dempc_kill_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("dempc_kill_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "table.json").string();
   dem::write_file_atomically(path, document(0));

@@ -10,14 +10,14 @@
 #include <omp.h>
 #endif
 
-#include "core/statics/bond_operator.hpp"
 #include "core/error.hpp"
 #include "core/explicit/lab_test.hpp"
-#include "core/statics/homogenization.hpp"
-#include "core/packing/generator.hpp"
 #include "core/io/scene.hpp"
-#include "lattices.hpp"
+#include "core/packing/generator.hpp"
+#include "core/statics/bond_operator.hpp"
+#include "core/statics/homogenization.hpp"
 #include "core/types.hpp"
+#include "lattices.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
@@ -682,16 +682,16 @@ TEST_CASE("Extreme damping, time step and servo gain values are refused naming f
     double value;
   };
   const Case cases[] = {
-      {"local_damping", "[0, 0.999]", -0.1},  {"local_damping", "[0, 0.999]", 1.0},
-      {"local_damping", "[0, 0.999]", 1.5},   {"local_damping", "[0, 0.999]", nan},
-      {"local_damping", "[0, 0.999]", inf},   {"local_damping", "[0, 0.999]", -inf},
-      {"viscous_damping", "[0, 1]", -1e-3},   {"viscous_damping", "[0, 1]", 1.5},
-      {"viscous_damping", "[0, 1]", nan},     {"viscous_damping", "[0, 1]", inf},
-      {"time_step", ">= 0 s", -1e-9},         {"time_step", ">= 0 s", nan},
-      {"time_step", ">= 0 s", inf},           {"time_step_safety", "(0, 1]", 1.5},
-      {"time_step_safety", "(0, 1]", nan},    {"servo_gain", "(0, 1]", 0.0},
-      {"servo_gain", "(0, 1]", -0.5},         {"servo_gain", "(0, 1]", 1.5},
-      {"servo_gain", "(0, 1]", nan},          {"servo_gain", "(0, 1]", inf},
+      {"local_damping", "[0, 0.999]", -0.1}, {"local_damping", "[0, 0.999]", 1.0},
+      {"local_damping", "[0, 0.999]", 1.5},  {"local_damping", "[0, 0.999]", nan},
+      {"local_damping", "[0, 0.999]", inf},  {"local_damping", "[0, 0.999]", -inf},
+      {"viscous_damping", "[0, 1]", -1e-3},  {"viscous_damping", "[0, 1]", 1.5},
+      {"viscous_damping", "[0, 1]", nan},    {"viscous_damping", "[0, 1]", inf},
+      {"time_step", ">= 0 s", -1e-9},        {"time_step", ">= 0 s", nan},
+      {"time_step", ">= 0 s", inf},          {"time_step_safety", "(0, 1]", 1.5},
+      {"time_step_safety", "(0, 1]", nan},   {"servo_gain", "(0, 1]", 0.0},
+      {"servo_gain", "(0, 1]", -0.5},        {"servo_gain", "(0, 1]", 1.5},
+      {"servo_gain", "(0, 1]", nan},         {"servo_gain", "(0, 1]", inf},
   };
   int refused = 0;
   for (const Case& c : cases) {
@@ -746,9 +746,10 @@ TEST_CASE("A time step above the stable limit is stopped as a divergence before 
   }
 }
 
-TEST_CASE("A servo gain too high for the stiffness is stopped as a runaway, the largest allowed "
-          "one converges",
-          "[core][explicit][servo][stress]") {
+TEST_CASE(
+    "A servo gain too high for the stiffness is stopped as a runaway, the largest allowed "
+    "one converges",
+    "[core][explicit][servo][stress]") {
   const dem::Sample s = random_sample(300, 2);
   dem::ExplicitOptions o;
   o.servo_gain = 1.0;  // the largest allowed: stable by construction (A bounds the response)

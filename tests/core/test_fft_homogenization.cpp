@@ -4,10 +4,10 @@
 
 #include <catch2/catch.hpp>
 
-#include "core/continuum/reference.hpp"
-#include "core/error.hpp"
 #include "core/continuum/fft_homogenization.hpp"
+#include "core/continuum/reference.hpp"
 #include "core/elasticity/voigt.hpp"
+#include "core/error.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;

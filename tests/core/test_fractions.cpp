@@ -3,10 +3,10 @@
 #include <cmath>
 
 #include "core/network/bond_network.hpp"
-#include "core/rve/fractions.hpp"
 #include "core/rve/builder.hpp"
-#include "lattices.hpp"
+#include "core/rve/fractions.hpp"
 #include "core/types.hpp"
+#include "lattices.hpp"
 
 using Catch::Matchers::WithinRel;
 

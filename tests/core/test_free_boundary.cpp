@@ -2,9 +2,9 @@
 #include <catch2/catch.hpp>
 
 #include "core/network/bond_network.hpp"
+#include "core/packing/generator.hpp"
 #include "core/rve/free_boundary.hpp"
 #include "core/statics/homogenization.hpp"
-#include "core/packing/generator.hpp"
 #include "lattices.hpp"
 
 using Catch::Matchers::WithinAbs;

@@ -23,16 +23,15 @@
 #endif
 
 #include "core/error.hpp"
-#include "core/packing/neighbour_search.hpp"
-#include "core/packing/generator.hpp"
 #include "core/io/packing_io.hpp"
+#include "core/packing/generator.hpp"
+#include "core/packing/neighbour_search.hpp"
 #include "core/types.hpp"
 
 namespace {
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinRel;
-
 
 dem::PackingSpec small_spec(std::size_t particles = 1000, std::uint64_t seed = 1) {
   dem::PackingSpec spec;

@@ -1,8 +1,8 @@
 // A random bonded packing: near isotropy and the expected Poisson ratio range.
 #include <catch2/catch.hpp>
 
-#include "core/statics/homogenization.hpp"
 #include "core/packing/generator.hpp"
+#include "core/statics/homogenization.hpp"
 
 TEST_CASE("A random 2k-sphere cell is nearly isotropic with nu close to the 20k value",
           "[core][static][physics]") {

@@ -2,19 +2,18 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "core/network/bond_network.hpp"
 #include "core/error.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/network/topology.hpp"
 #include "core/packing/generator.hpp"
 #include "core/rve/builder.hpp"
-#include "lattices.hpp"
 #include "core/types.hpp"
+#include "lattices.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
 namespace {
-
 
 std::vector<dem::Bond> one_phase_bonds(const dem::Packing& p, double gap_ratio) {
   dem::BondingOptions options;

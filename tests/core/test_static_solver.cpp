@@ -5,19 +5,18 @@
 #include <omp.h>
 #endif
 
-#include "core/network/bond_network.hpp"
-#include "core/statics/bond_operator.hpp"
 #include "core/elasticity/elastic_tensor.hpp"
+#include "core/elasticity/voigt.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/network/topology.hpp"
+#include "core/statics/bond_operator.hpp"
 #include "core/statics/static_solver.hpp"
 #include "lattices.hpp"
-#include "core/elasticity/voigt.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
 namespace {
-
 
 struct Solved {
   std::vector<dem::Bond> bonds;
@@ -106,8 +105,8 @@ TEST_CASE("Rigid translation and rotation of the periodic assembly load no bond"
   // point moves rigidly, so every bond force and moment, every sphere force and the stress vanish.
   const dem::Packing p = dem::testing::jittered_fcc(1e-3, 2, 0.15, 0.2, 7);
   const dem::BondingOptions options;
-  const auto bonds = dem::build_bonds(p, std::vector<int>(p.x.size(), 0), {{80e9, 5.0, 1.0}},
-                                      options);
+  const auto bonds =
+      dem::build_bonds(p, std::vector<int>(p.x.size(), 0), {{80e9, 5.0, 1.0}}, options);
   const auto topo = dem::analyse_topology(p.x.size(), bonds);
   const dem::BondOperator op(p.cell, p.x, p.radius, bonds, topo);
   const Eigen::Vector3d omega(2e-3, -1e-3, 3e-3), shift(1e-6, 2e-6, -3e-6);
