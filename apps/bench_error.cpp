@@ -950,7 +950,10 @@ void print_error_bench_summary(const nlohmann::json& doc, std::ostream& os) {
   os << "\nScaling of the wall time with N (exponent b of a N^b):\n";
   for (const auto& s : doc.at("scaling")) {
     const double tol = s.at("tolerance");
-    if (s.at("path") == "static" && std::abs(tol - 1e-5) > 1e-12 && std::abs(tol - 1e-8) > 1e-12)
+    // The static rows at the default tolerance and at 1e-8 stand for the rest.
+    const double default_tolerance = StaticSolverOptions{}.tolerance;
+    if (s.at("path") == "static" && std::abs(tol - default_tolerance) > 1e-12 &&
+        std::abs(tol - 1e-8) > 1e-12)
       continue;
     char line[200];
     std::snprintf(line, sizeof line, "  %-6s %-8s %-7s tolerance %.0e: b = %.3f (%.3g s at 20k)\n",
