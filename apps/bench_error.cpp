@@ -22,6 +22,8 @@
 #include "apps/reference_io.hpp"
 #include "apps/report.hpp"
 #include "apps/rve_report.hpp"
+#include "apps/rve_setup.hpp"
+#include "apps/sample_builder.hpp"
 #include "core/error.hpp"
 #include "core/explicit/lab_test.hpp"
 #include "core/io/json_fields.hpp"

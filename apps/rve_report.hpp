@@ -8,9 +8,6 @@
 
 #include "core/io/scene.hpp"
 #include "core/rve/analysis.hpp"
-// apps/bench_error.cpp takes the RVE set-up through this header; it should include these itself.
-#include "apps/rve_setup.hpp"
-#include "apps/sample_builder.hpp"
 
 namespace dem::app {
 
