@@ -66,19 +66,22 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
   const double max_gap = options.gap_ratio * mean_radius(packing);
   const std::vector<NeighbourPair> pairs =
       find_neighbour_pairs(packing.cell, packing.x, packing.radius, max_gap);
-  std::vector<Bond> bonds;
-  bonds.reserve(pairs.size());
-  for (const NeighbourPair& pair : pairs) {
+  // One bond per pair, in pair order; each is independent of the others.
+  std::vector<Bond> bonds(pairs.size());
+  const bool as_matrix = options.interface_rule == InterfaceRule::matrix;
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(pairs.size());
+#pragma omp parallel for schedule(static) if (count > 16384)
+  for (std::ptrdiff_t k = 0; k < count; ++k) {
+    const NeighbourPair& pair = pairs[k];
     const int pi = phase[pair.i], pj = phase[pair.j];
     const double ri = packing.radius[pair.i], rj = packing.radius[pair.j];
-    const bool as_matrix = options.interface_rule == InterfaceRule::matrix;
     const BondMaterial& mi = materials[as_matrix ? std::min(pi, pj) : pi];
     const BondMaterial& mj = materials[as_matrix ? std::min(pi, pj) : pj];
-    Bond b = flat_joint_bond(ri, mi, rj, mj);
+    Bond& b = bonds[k];
+    b = flat_joint_bond(ri, mi, rj, mj);
     b.i = pair.i;
     b.j = pair.j;
     b.image = pair.image;
-    bonds.push_back(b);
   }
   if (bonds.empty()) {
     std::ostringstream msg;

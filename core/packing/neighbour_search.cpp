@@ -1,4 +1,5 @@
-// Periodic neighbour search on a grid of bins in fractional coordinates.
+// Periodic neighbour search on a sorted grid of bins in fractional coordinates: each pair of
+// neighbouring bins is visited once (half shell), in parallel over blocks of bins.
 // SPDX-License-Identifier: MIT
 #include "core/packing/neighbour_search.hpp"
 
@@ -40,6 +41,148 @@ bool image_is_positive(const Eigen::Vector3i& n) {
   return false;
 }
 
+// A sphere in bin order: wrapped centre and radius [m], and its index in the input.
+struct Binned {
+  double x, y, z, r;
+  std::uint32_t index;
+};
+
+// Bins per block of the parallel loop. Blocks are independent, and the pairs are put in their
+// final order by key afterwards, so the result does not depend on the thread count.
+constexpr int kBinsPerBlock = 256;
+
+// The grid, the wrapped spheres in bin order, and the image shifts h*n of every image in reach.
+class Grid {
+ public:
+  Grid(const Cell& cell, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius,
+       double max_gap)
+      : max_gap_(max_gap) {
+    const std::size_t count = x.size();
+    r_max_ = *std::max_element(radius.begin(), radius.end());
+    const double range = std::max(2.0 * r_max_ + max_gap, 1e-300);
+    for (int d = 0; d < 3; ++d) axis_[d] = make_axis(cell.width(d), range);
+    total_bins_ = axis_[0].bins * axis_[1].bins * axis_[2].bins;
+
+    shift_.resize(count);
+    std::vector<int> bin_of(count);
+    std::vector<Eigen::Vector3d> wrapped(count);
+#pragma omp parallel for schedule(static) if (count > 8192)
+    for (std::size_t p = 0; p < count; ++p) {
+      shift_[p] = cell.image_of(x[p]);
+      wrapped[p] = x[p] - cell.h() * shift_[p].cast<double>();
+      const Eigen::Vector3d s = cell.fractional(wrapped[p]);
+      std::array<int, 3> at;
+      for (int d = 0; d < 3; ++d) {
+        at[d] = std::clamp(static_cast<int>(s[d] * axis_[d].bins), 0, axis_[d].bins - 1);
+      }
+      bin_of[p] = flat(at[0], at[1], at[2]);
+    }
+    // Stable counting sort: the members of a bin are in input order.
+    bin_start_.assign(total_bins_ + 1, 0);
+    for (std::size_t p = 0; p < count; ++p) ++bin_start_[bin_of[p] + 1];
+    for (int b = 0; b < total_bins_; ++b) bin_start_[b + 1] += bin_start_[b];
+    binned_.resize(count);
+    std::vector<int> fill(bin_start_.begin(), bin_start_.end() - 1);
+    double extent = 0.0;  // largest wrapped coordinate [m]
+    for (std::size_t p = 0; p < count; ++p) {
+      const Eigen::Vector3d& w = wrapped[p];
+      binned_[fill[bin_of[p]]++] = {w[0], w[1], w[2], radius[p], static_cast<std::uint32_t>(p)};
+      extent = std::max(extent, w.cwiseAbs().maxCoeff());
+    }
+
+    // h*n with the expression Cell::branch uses, so that gaps are bitwise cell.branch()'s.
+    for (int d = 0; d < 3; ++d) side_[d] = 2 * axis_[d].reach + 1;
+    image_shift_.resize(static_cast<std::size_t>(side_[0]) * side_[1] * side_[2]);
+    for (int a = -axis_[0].reach; a <= axis_[0].reach; ++a)
+      for (int b = -axis_[1].reach; b <= axis_[1].reach; ++b)
+        for (int c = -axis_[2].reach; c <= axis_[2].reach; ++c) {
+          const Eigen::Vector3i n(a, b, c);
+          const Eigen::Vector3d o = cell.h() * n.cast<double>();
+          image_shift_[image_code(n)] = o;
+          extent = std::max(extent, o.cwiseAbs().maxCoeff());
+        }
+    // The pre-test works on l computed from the other end of the pair when that end has the
+    // lower bin; the two differ by a few units in the last place of the extent. This margin is
+    // far larger, so the pre-test never drops a pair the exact test keeps.
+    margin_ = 1e-10 * (extent + range);
+  }
+
+  int total_bins() const { return total_bins_; }
+
+  // Appends the pairs of bin `bin` with its own members and with the bins of the half shell.
+  void pairs_of_bin(int bin, std::vector<NeighbourPair>& out) const {
+    const int bz = bin % axis_[2].bins, by = (bin / axis_[2].bins) % axis_[1].bins,
+              bx = bin / (axis_[2].bins * axis_[1].bins);
+    const std::array<int, 3> at{bx, by, bz};
+    const int from = bin_start_[bin], to = bin_start_[bin + 1];
+    if (from == to) return;
+    for (int ox = 0; ox <= axis_[0].reach; ++ox)
+      for (int oy = ox > 0 ? -axis_[1].reach : 0; oy <= axis_[1].reach; ++oy)
+        for (int oz = (ox > 0 || oy > 0) ? -axis_[2].reach : 0; oz <= axis_[2].reach; ++oz) {
+          const std::array<int, 3> offset{ox, oy, oz};
+          std::array<int, 3> b;
+          Eigen::Vector3i image;
+          for (int d = 0; d < 3; ++d) {
+            const int raw = at[d] + offset[d], bins = axis_[d].bins;
+            image[d] = bins == 1 ? raw : floor_div(raw, bins);
+            b[d] = raw - image[d] * bins;
+          }
+          const int other = flat(b[0], b[1], b[2]);
+          const bool is_own_bin = ox == 0 && oy == 0 && oz == 0;
+          const Eigen::Vector3d& o = image_shift_[image_code(image)];
+          for (int m = from; m < to; ++m) {
+            const Binned& a = binned_[m];
+            const int first = is_own_bin ? m + 1 : bin_start_[other];
+            for (int k = first; k < bin_start_[other + 1]; ++k) {
+              const Binned& c = binned_[k];
+              const double lx = (c.x + o[0]) - a.x, ly = (c.y + o[1]) - a.y,
+                           lz = (c.z + o[2]) - a.z;
+              const double cut = a.r + c.r + max_gap_ + margin_;
+              if (!(lx * lx + ly * ly + lz * lz <= cut * cut) || cut < 0.0) continue;
+              add_pair(a, c, image, out);
+            }
+          }
+        }
+  }
+
+  // Image of sphere j relative to its wrapped position, as NeighbourPair::image wants it.
+  Eigen::Vector3i output_image(std::uint32_t i, std::uint32_t j, const Eigen::Vector3i& n) const {
+    return n - shift_[j] + shift_[i];
+  }
+
+ private:
+  int flat(int a, int b, int c) const { return (a * axis_[1].bins + b) * axis_[2].bins + c; }
+  int image_code(const Eigen::Vector3i& n) const {
+    return ((n[0] + axis_[0].reach) * side_[1] + (n[1] + axis_[1].reach)) * side_[2] +
+           (n[2] + axis_[2].reach);
+  }
+
+  // Sphere c at image n of sphere a passed the pre-test: the pair, oriented from the lower index
+  // as find_neighbour_pairs promises, with its exact gap |l| - r_i - r_j, l = (x_j + h n) - x_i.
+  void add_pair(const Binned& a, const Binned& c, const Eigen::Vector3i& n,
+                std::vector<NeighbourPair>& out) const {
+    const bool is_forward = a.index < c.index || (a.index == c.index && image_is_positive(n));
+    const Binned& bi = is_forward ? a : c;
+    const Binned& bj = is_forward ? c : a;
+    const Eigen::Vector3i image = is_forward ? n : Eigen::Vector3i(-n);
+    const Eigen::Vector3d& o = image_shift_[image_code(image)];
+    const Eigen::Vector3d l((bj.x + o[0]) - bi.x, (bj.y + o[1]) - bi.y, (bj.z + o[2]) - bi.z);
+    const double gap = l.norm() - bi.r - bj.r;
+    if (gap <= max_gap_) {
+      out.push_back({bi.index, bj.index, output_image(bi.index, bj.index, image), gap});
+    }
+  }
+
+  double max_gap_, r_max_ = 0.0, margin_ = 0.0;
+  std::array<Axis, 3> axis_;
+  std::array<int, 3> side_{};
+  int total_bins_ = 1;
+  std::vector<Eigen::Vector3i> shift_;  // wrapped = x - h*shift
+  std::vector<int> bin_start_;
+  std::vector<Binned> binned_;
+  std::vector<Eigen::Vector3d> image_shift_;
+};
+
 }  // namespace
 
 std::vector<NeighbourPair> find_neighbour_pairs(const Cell& cell,
@@ -53,73 +196,36 @@ std::vector<NeighbourPair> find_neighbour_pairs(const Cell& cell,
   }
   const std::size_t count = x.size();
   if (count == 0) return {};
-  const double r_max = *std::max_element(radius.begin(), radius.end());
-  const double range = std::max(2.0 * r_max + max_gap, 1e-300);
+  const Grid grid(cell, x, radius, max_gap);
 
-  std::array<Axis, 3> axis;
-  for (int d = 0; d < 3; ++d) axis[d] = make_axis(cell.width(d), range);
-
-  // Wrapped positions, their image shifts, and a counting sort into bins.
-  std::vector<Eigen::Vector3d> wrapped(count);
-  std::vector<Eigen::Vector3i> shift(count);
-  std::vector<std::array<int, 3>> bin_of(count);
-  const int total_bins = axis[0].bins * axis[1].bins * axis[2].bins;
-  std::vector<int> bin_start(total_bins + 1, 0);
-  auto flat = [&](const std::array<int, 3>& b) {
-    return (b[0] * axis[1].bins + b[1]) * axis[2].bins + b[2];
-  };
-  for (std::size_t p = 0; p < count; ++p) {
-    shift[p] = cell.image_of(x[p]);
-    wrapped[p] = x[p] - cell.h() * shift[p].cast<double>();
-    const Eigen::Vector3d s = cell.fractional(wrapped[p]);
-    for (int d = 0; d < 3; ++d) {
-      bin_of[p][d] = std::clamp(static_cast<int>(s[d] * axis[d].bins), 0, axis[d].bins - 1);
-    }
-    ++bin_start[flat(bin_of[p]) + 1];
+  const int blocks = (grid.total_bins() + kBinsPerBlock - 1) / kBinsPerBlock;
+  std::vector<std::vector<NeighbourPair>> found(blocks);
+#pragma omp parallel for schedule(dynamic, 1) if (blocks > 1)
+  for (int blk = 0; blk < blocks; ++blk) {
+    const int end = std::min(grid.total_bins(), (blk + 1) * kBinsPerBlock);
+    for (int bin = blk * kBinsPerBlock; bin < end; ++bin) grid.pairs_of_bin(bin, found[blk]);
   }
-  for (int b = 0; b < total_bins; ++b) bin_start[b + 1] += bin_start[b];
-  std::vector<std::uint32_t> members(count);
+
+  // Order by (i, j, image): a counting sort by i, then a small sort within each i.
+  std::vector<std::size_t> start(count + 1, 0);
+  for (const auto& f : found)
+    for (const NeighbourPair& p : f) ++start[p.i + 1];
+  for (std::size_t i = 0; i < count; ++i) start[i + 1] += start[i];
+  std::vector<NeighbourPair> pairs(start[count]);
   {
-    std::vector<int> fill(bin_start.begin(), bin_start.end() - 1);
-    for (std::size_t p = 0; p < count; ++p) members[fill[flat(bin_of[p])]++] = p;
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (const auto& f : found)
+      for (const NeighbourPair& p : f) pairs[fill[p.i]++] = p;
   }
-
-  std::vector<std::vector<NeighbourPair>> found(count);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < count; ++i) {
-    std::vector<NeighbourPair>& mine = found[i];
-    for (int ox = -axis[0].reach; ox <= axis[0].reach; ++ox)
-      for (int oy = -axis[1].reach; oy <= axis[1].reach; ++oy)
-        for (int oz = -axis[2].reach; oz <= axis[2].reach; ++oz) {
-          const std::array<int, 3> offset{ox, oy, oz};
-          std::array<int, 3> b;
-          Eigen::Vector3i image;
-          for (int d = 0; d < 3; ++d) {
-            const int raw = bin_of[i][d] + offset[d];
-            image[d] = floor_div(raw, axis[d].bins);
-            b[d] = raw - image[d] * axis[d].bins;
-          }
-          const int fb = flat(b);
-          for (int m = bin_start[fb]; m < bin_start[fb + 1]; ++m) {
-            const std::uint32_t j = members[m];
-            if (j < i || (j == i && !image_is_positive(image))) continue;
-            const Eigen::Vector3d l = cell.branch(wrapped[i], wrapped[j], image);
-            const double gap = l.norm() - radius[i] - radius[j];
-            if (gap <= max_gap) {
-              mine.push_back({static_cast<std::uint32_t>(i), j, image - shift[j] + shift[i], gap});
-            }
-          }
-        }
-    std::sort(mine.begin(), mine.end(), [](const NeighbourPair& a, const NeighbourPair& b) {
-      return std::tie(a.j, a.image[0], a.image[1], a.image[2]) <
-             std::tie(b.j, b.image[0], b.image[1], b.image[2]);
-    });
+  const auto order = [](const NeighbourPair& a, const NeighbourPair& b) {
+    return std::tie(a.j, a.image[0], a.image[1], a.image[2]) <
+           std::tie(b.j, b.image[0], b.image[1], b.image[2]);
+  };
+  const std::ptrdiff_t spheres = static_cast<std::ptrdiff_t>(count);
+#pragma omp parallel for schedule(static) if (count > 8192)
+  for (std::ptrdiff_t i = 0; i < spheres; ++i) {
+    std::sort(pairs.begin() + start[i], pairs.begin() + start[i + 1], order);
   }
-  std::vector<NeighbourPair> pairs;
-  std::size_t total = 0;
-  for (const auto& f : found) total += f.size();
-  pairs.reserve(total);
-  for (const auto& f : found) pairs.insert(pairs.end(), f.begin(), f.end());
   return pairs;
 }
 
