@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,8 @@
 
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
+#include "core/io/packing_binary.hpp"
+#include "core/packing/packing_checks.hpp"
 
 namespace dem {
 namespace {
@@ -221,7 +224,7 @@ class Reader {
 
 }  // namespace
 
-void save_packing(const Packing& packing, const std::string& path) {
+void save_packing(const Packing& packing, const std::string& path, PackingFormat format) {
   if (packing.x.size() != packing.radius.size()) {
     throw std::invalid_argument("save_packing: " + std::to_string(packing.x.size()) +
                                 " positions but " + std::to_string(packing.radius.size()) +
@@ -233,7 +236,8 @@ void save_packing(const Packing& packing, const std::string& path) {
                                   " has a non-finite position or radius");
     }
   }
-  const std::string text = packing_text(packing);
+  const std::string text =
+      format == PackingFormat::binary ? packing_to_binary(packing) : packing_text(packing);
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   auto give_up = [&](const std::string& why) {
     std::remove(temporary.c_str());
@@ -253,23 +257,45 @@ void save_packing(const Packing& packing, const std::string& path) {
   }
 }
 
+Packing parse_packing(std::string_view bytes, const std::string& source) {
+  Packing packing;
+  if (is_binary_packing(bytes)) {
+    packing = parse_binary_packing(bytes, source);
+  } else {
+    const Reader reader(source);
+    json root;
+    try {
+      root = json::parse(bytes.begin(), bytes.end());
+    } catch (const json::exception& e) {
+      reader.fail(std::string("not valid JSON: ") + e.what());
+    }
+    packing = reader.read(root);
+  }
+  check_loaded_packing(packing, source);
+  return packing;
+}
+
 Packing load_packing(const std::string& path) {
-  const Reader reader(path);
+  const Reader reader(path.empty() ? "\"\"" : path);
+  if (path.empty()) reader.fail("the path is empty; give a packing file");
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (error || !std::filesystem::exists(status)) {
+    reader.fail("cannot open: " + (error ? error.message() : std::string("no such file")));
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    reader.fail("not a regular file (a directory or device); give a packing file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) reader.fail(std::string("cannot open: ") + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  std::string text(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (size < 0 || !in) reader.fail(std::string("read failed: ") + std::strerror(errno));
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {
-    reader.fail(std::string("not valid JSON: ") + e.what());
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) reader.fail("cannot read its size: " + error.message());
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));  // one read of the whole file
+  if (!in || in.gcount() != static_cast<std::streamsize>(bytes.size())) {
+    reader.fail(std::string("read failed: ") + std::strerror(errno));
   }
-  return reader.read(root);
+  return parse_packing(bytes, path);
 }
 
 }  // namespace dem

@@ -574,11 +574,18 @@ Packing generate_packing(const PackingSpec& spec, const ProgressFn& progress) {
     }
     if (attempt >= attempts) {
       std::ostringstream msg;
-      msg << "generate_packing: the overlap relaxation " << relaxer.failure()
-          << (attempts > 1 ? " (in each of " + std::to_string(attempts) + " attempts)" : "")
-          << "; packing_fraction " << spec.packing_fraction
-          << " is above the jamming point of a random quench for these " << n
-          << " spheres (about 0.64 for radius_ratio 1.66 and large N): lower it";
+      if (attempts > 1) {  // few spheres: their count, not the fraction, is the cause
+        msg << "generate_packing: particles = " << n << " is too few for packing_fraction "
+            << spec.packing_fraction << ": the overlap relaxation " << relaxer.failure()
+            << " in each of " << attempts
+            << " attempts (the jamming point of a cell of fewer than 1000 spheres scatters far "
+               "below the large-N 0.64); use more particles or a lower packing_fraction";
+      } else {
+        msg << "generate_packing: the overlap relaxation " << relaxer.failure()
+            << "; packing_fraction " << spec.packing_fraction
+            << " is above the jamming point of a random quench for these " << n
+            << " spheres (about 0.64 for radius_ratio 1.66 and large N): lower it";
+      }
       throw NumericalError(msg.str());
     }
     if (progress) progress(relaxer.failure() + "; retrying from new random centres");
@@ -594,6 +601,10 @@ Packing generate_packing(const PackingSpec& spec, const ProgressFn& progress) {
   packing.radius = std::move(radius);
   sort_spatially(edge, bin_width, packing.x, packing.radius);
   return packing;
+}
+
+double packing_memory_estimate(std::size_t particles) {
+  return kPackingBytesPerSphere * static_cast<double>(particles) + 64.0e6;
 }
 
 PackingStats packing_stats(const Packing& packing) {

@@ -44,11 +44,21 @@ using ProgressFn = std::function<void(const std::string&)>;
 /// @param progress optional; called about once a second during a long relaxation and at the end.
 /// @throws InputError if particles is not in [1, 4294967295], mean_radius is not a finite value
 ///         > 0 m, radius_ratio is not in [1, 10] or packing_fraction is not in (0, 0.66].
-/// @throws NumericalError if the relaxation jams: packing_fraction above the random-quench jamming
+/// @throws NumericalError if the relaxation jams: for fewer than 1000 spheres, naming particles as
+///         too few for the fraction; otherwise packing_fraction above the random-quench jamming
 ///         point of the radius distribution (0.64 to 0.645 for radius_ratio 1.66, higher for wider
 ///         distributions; one sphere cannot exceed pi/6). Near that point the run slows down
 ///         (0.64 takes about 30 times longer than 0.62).
 Packing generate_packing(const PackingSpec& spec, const ProgressFn& progress = {});
+
+/// Bytes per sphere that generate_packing() and saving its result need at most (positions,
+/// radii, FIRE state, Verlet list and its per-block copies, the sort and the JSON text), rounded
+/// up from a peak resident size of 0.43 kB per sphere measured for `dempc pack` of 200000.
+constexpr double kPackingBytesPerSphere = 1000.0;
+
+/// Memory generate_packing() of `particles` spheres may take, with its result saved [bytes]:
+/// kPackingBytesPerSphere * N plus 64 MB for the program itself.
+double packing_memory_estimate(std::size_t particles);
 
 /// Geometric summary of a packing.
 struct PackingStats {

@@ -135,7 +135,8 @@ TEST_CASE("A packing file with an overflowing or deeply nested value is an Input
   const std::string path = "/tmp/dempc-test-packing-" + std::to_string(::getpid()) + ".json";
   const std::string good =
       R"({"format": "dempc-packing", "version": 1, "units": "SI",
-          "spec": {"particles": 1, "mean_radius": 1e-4, "radius_ratio": 1, "packing_fraction": 0.5,
+          "spec": {"particles": 1, "mean_radius": 1e-4, "radius_ratio": 1,
+                   "packing_fraction": 4.18879020478639e-3,
                    "seed": 1},
           "cell": {"edges": [[1e-3, 0, 0], [0, 1e-3, 0], [0, 0, 1e-3]]},
           "spheres": {"x": [[5e-4, 5e-4, 5e-4]], "radius": [1e-4]}})";

@@ -289,24 +289,43 @@ TEST_CASE("Progress lines reach the callback", "[core][packing]") {
   CHECK_THAT(lines.back(), Contains("200 spheres"));
 }
 
+// One sphere of radius r at `x` in the cell h, with the spec its data imply.
+dem::Packing one_sphere(const Eigen::Matrix3d& h, const Eigen::Vector3d& x, double r) {
+  dem::Packing p;
+  p.cell = dem::Cell(h);
+  p.x = {x};
+  p.radius = {r};
+  p.spec.particles = 1;
+  p.spec.mean_radius = r;
+  p.spec.radius_ratio = 1.0;
+  p.spec.packing_fraction = 4.0 / 3.0 * dem::kPi * r * r * r / p.cell.volume();
+  return p;
+}
+
 TEST_CASE("A saved packing loads back bit for bit", "[core][packing]") {
-  dem::Packing p = shared_packing();
-  p.spec.seed = std::numeric_limits<std::uint64_t>::max();  // needs all 64 bits
-  p.x[0] = {-0.0, 1e-300, 5e-324};                          // sign of zero, subnormals
-  p.radius[1] = 0.1 + 0.2;                                  // no short decimal form
+  // Sign of zero, subnormals, a radius without a short decimal form, a seed of all 64 bits.
+  dem::Packing p =
+      one_sphere(1e-3 * Eigen::Matrix3d::Identity(), {-0.0, 1e-300, 5e-324}, (0.1 + 0.2) * 1e-3);
+  p.spec.seed = std::numeric_limits<std::uint64_t>::max();
+  for (const dem::PackingFormat format : {dem::PackingFormat::json, dem::PackingFormat::binary}) {
+    TempFile file("roundtrip");
+    dem::save_packing(p, file.path, format);
+    const dem::Packing q = dem::load_packing(file.path);
+    CHECK(same_bits(p, q));
+    CHECK(std::signbit(q.x[0][0]));
+    CHECK(q.spec.particles == p.spec.particles);
+    CHECK(q.spec.seed == p.spec.seed);
+    CHECK(std::memcmp(&q.spec.mean_radius, &p.spec.mean_radius, sizeof(double)) == 0);
+    CHECK(std::memcmp(&q.spec.radius_ratio, &p.spec.radius_ratio, sizeof(double)) == 0);
+    CHECK(std::memcmp(&q.spec.packing_fraction, &p.spec.packing_fraction, sizeof(double)) == 0);
+  }
+  // A generated packing, saved again over the same path: replaced, no temporary left behind.
   TempFile file("roundtrip.json");
-  dem::save_packing(p, file.path);
+  dem::save_packing(shared_packing(), file.path);
   const dem::Packing q = dem::load_packing(file.path);
-  CHECK(same_bits(p, q));
-  CHECK(std::signbit(q.x[0][0]));
-  CHECK(q.spec.particles == p.spec.particles);
-  CHECK(q.spec.seed == p.spec.seed);
-  CHECK(std::memcmp(&q.spec.mean_radius, &p.spec.mean_radius, sizeof(double)) == 0);
-  CHECK(std::memcmp(&q.spec.radius_ratio, &p.spec.radius_ratio, sizeof(double)) == 0);
-  CHECK(std::memcmp(&q.spec.packing_fraction, &p.spec.packing_fraction, sizeof(double)) == 0);
-  // Saving again over the same path replaces the file and leaves no temporary behind.
+  CHECK(same_bits(shared_packing(), q));
   dem::save_packing(q, file.path);
-  CHECK(same_bits(dem::load_packing(file.path), p));
+  CHECK(same_bits(dem::load_packing(file.path), shared_packing()));
   const std::filesystem::path dir = std::filesystem::path(file.path).parent_path();
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     CHECK_THAT(entry.path().filename().string(),
@@ -314,20 +333,166 @@ TEST_CASE("A saved packing loads back bit for bit", "[core][packing]") {
   }
 }
 
-TEST_CASE("A non-cubic cell and an empty packing survive the round trip", "[core][packing]") {
+TEST_CASE("JSON and binary packing files convert into each other bit for bit", "[core][packing]") {
+  // JSON -> binary -> JSON gives the same text; binary -> JSON -> binary the same bytes.
+  TempFile json("convert.json"), binary("convert.dpk"), json_again("convert2.json"),
+      binary_again("convert2.dpk");
+  dem::save_packing(shared_packing(), json.path);
+  dem::save_packing(dem::load_packing(json.path), binary.path, dem::PackingFormat::binary);
+  dem::save_packing(dem::load_packing(binary.path), json_again.path);
+  dem::save_packing(dem::load_packing(json_again.path), binary_again.path,
+                    dem::PackingFormat::binary);
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  CHECK(bytes(json.path) == bytes(json_again.path));
+  CHECK(bytes(binary.path) == bytes(binary_again.path));
+  CHECK(same_bits(dem::load_packing(binary.path), shared_packing()));
+  // The binary form is 144 + 32 N bytes and starts with its magic, whatever the file is named.
+  const std::string b = bytes(binary.path);
+  CHECK(b.size() == 144 + 32 * shared_packing().x.size());
+  CHECK(b.compare(0, 4,
+                  "\x89"
+                  "DPK") == 0);
+  CHECK(bytes(json.path).front() == '{');
+}
+
+TEST_CASE("A corrupt binary packing file is an InputError naming the file and the defect",
+          "[core][packing][errors]") {
+  const std::string good = dem::packing_to_binary(shared_packing());
+  auto rejected = [](const std::string& bytes, const char* part) {
+    TempFile file("bad.dpk");
+    file.write(bytes);
+    CHECK_THROWS_AS(dem::load_packing(file.path), dem::InputError);
+    CHECK_THROWS_WITH(dem::load_packing(file.path), Contains(file.path) && Contains(part));
+  };
+  std::string flipped = good;
+  flipped[1000] ^= 0x10;  // one bit of a centre
+  rejected(flipped, "checksum");
+  rejected(good.substr(0, good.size() - 32), "truncated or corrupt");
+  rejected(good.substr(0, 100), "truncated");
+  rejected(good + std::string(32, '\0'), "truncated or corrupt");
+  std::string version = good;
+  version[8] = 2;
+  rejected(version, "version must be 1");
+  // A huge sphere count in the header is refused from the file size, before any allocation.
+  std::string count = good;
+  for (int k = 16; k < 24; ++k) count[k] = '\x7f';
+  rejected(count, "does not match");
+  // A negative radius sealed with a valid checksum: the value checks, not only the checksum.
+  dem::Packing p = shared_packing();
+  p.radius[7] = -1e-4;
+  rejected(dem::packing_to_binary(p), "spheres.radius[7]");
+}
+
+TEST_CASE("A packing without spheres is refused on loading, not later by the bonding",
+          "[core][packing][errors]") {
   dem::Packing p;
   Eigen::Matrix3d h;
   h << 1.0e-3, 2.0e-4, 0.0, 0.0, 9.0e-4, 1.0e-4, 0.0, 0.0, 1.1e-3;
   p.cell = dem::Cell(h);
+  p.spec.particles = 0;
   TempFile file("empty.json");
   dem::save_packing(p, file.path);
-  const dem::Packing q = dem::load_packing(file.path);
-  CHECK(same_bits(p, q));
-  CHECK(q.x.empty());
-  // edges[d] is column d of h.
+  CHECK_THROWS_WITH(dem::load_packing(file.path), Contains(file.path) &&
+                                                      Contains("spheres.x is empty") &&
+                                                      !Contains("gap_ratio"));
+  // edges[d] is column d of h, and a non-cubic cell with one sphere round-trips.
   const nlohmann::json doc = saved_json(p);
   CHECK(doc["cell"]["edges"][0][1].get<double>() == 0.0);
   CHECK(doc["cell"]["edges"][1][0].get<double>() == 2.0e-4);
+  const dem::Packing one = one_sphere(h, {5e-4, 4e-4, 6e-4}, 1e-4);
+  dem::save_packing(one, file.path);
+  CHECK(same_bits(dem::load_packing(file.path), one));
+}
+
+TEST_CASE("An implausible packing is refused naming the file, the field and the allowed range",
+          "[core][packing][errors]") {
+  const dem::Packing& good = shared_packing();
+  auto rejected = [](const dem::Packing& p, std::initializer_list<const char*> parts) {
+    for (const dem::PackingFormat format : {dem::PackingFormat::json, dem::PackingFormat::binary}) {
+      TempFile file("implausible");
+      dem::save_packing(p, file.path, format);
+      try {
+        dem::load_packing(file.path);
+        FAIL("accepted: " << *parts.begin());
+      } catch (const dem::InputError& e) {
+        CHECK_THAT(e.what(), Contains(file.path));
+        for (const char* part : parts) CHECK_THAT(e.what(), Contains(part));
+      }
+    }
+  };
+  const double a = good.cell.h()(0, 0);  // cube edge [m]
+  SECTION("spec against the data") {
+    dem::Packing p = good;
+    p.spec.particles = 1000000000;
+    rejected(p, {"spec.particles is 1000000000", "holds 1000 spheres"});
+    p = good;
+    p.spec.mean_radius *= 1.001;
+    rejected(p, {"spec.mean_radius", "1e-6"});
+    p = good;
+    p.spec.packing_fraction = 0.5;
+    rejected(p, {"spec.packing_fraction = 0.5", "1e-6"});
+    p = good;
+    p.spec.radius_ratio = 1.2;  // the data span about 1.66
+    rejected(p, {"spec.radius_ratio = 1.2", ">= that"});
+  }
+  SECTION("centres within one cell width of the cell") {
+    dem::Packing p = good;
+    p.x[17] = {1e300, 0.0, 0.0};
+    rejected(p, {"spheres.x[17]", "edge 0", "[-1, 2]"});
+    p.x[17] = {0.5 * a, -1.5 * a, 0.5 * a};
+    rejected(p, {"spheres.x[17]", "edge 1", "[-1, 2]"});
+    // Just inside the band is accepted: one cell width beyond the cell, as an image of itself.
+    p = good;
+    p.x[17][2] += a;
+    TempFile file("band.json");
+    dem::save_packing(p, file.path);
+    CHECK_NOTHROW(dem::load_packing(file.path));
+  }
+  SECTION("radii against the cell and each other") {
+    // r = 2a: larger than the cell; the spec is made to agree so the radius check speaks.
+    dem::Packing p =
+        one_sphere(a * Eigen::Matrix3d::Identity(), {0.5 * a, 0.5 * a, 0.5 * a}, 2 * a);
+    rejected(p, {"spheres.radius[0]", "smallest cell width", "<= that"});
+    // Two far apart spheres of radius ratio 200 (spec consistent, no overlap).
+    p = one_sphere(a * Eigen::Matrix3d::Identity(), {0.2 * a, 0.2 * a, 0.2 * a}, 0.1 * a);
+    p.x.push_back({0.7 * a, 0.7 * a, 0.7 * a});
+    p.radius.push_back(0.0005 * a);
+    p.spec.particles = 2;
+    p.spec.mean_radius = (p.radius[0] + p.radius[1]) / 2;
+    p.spec.radius_ratio = 200.0;
+    p.spec.packing_fraction =
+        4.0 / 3.0 * dem::kPi * (std::pow(p.radius[0], 3) + std::pow(p.radius[1], 3)) / (a * a * a);
+    rejected(p, {"spheres.radius[0] / spheres.radius[1]", "<= 100"});
+  }
+  SECTION("overlaps and coincident centres") {
+    // Sphere 5 moved onto sphere 9: coincident centres, both indices named.
+    dem::Packing p = good;
+    p.x[5] = p.x[9];
+    rejected(p, {"spheres 5 and 9", "coincident centres"});
+    // Two overlapping pairs, 0.2 and 0.3 of the smaller radius (radii 1e-4 and 0.8e-4 m, the
+    // larger pair along x, the other along y, far apart): the larger one is named.
+    const double r = 1e-4, s = 0.8e-4, edge = 2e-3;
+    p = one_sphere(edge * Eigen::Matrix3d::Identity(), {2e-4, 2e-4, 2e-4}, r);
+    p.x.push_back(p.x[0] + Eigen::Vector3d(r + s - 0.3 * s, 0.0, 0.0));
+    p.x.push_back({1.2e-3, 1.2e-3, 1.2e-3});
+    p.x.push_back(p.x[2] + Eigen::Vector3d(0.0, r + s - 0.2 * s, 0.0));
+    p.radius = {r, s, r, s};
+    p.spec.particles = 4;
+    p.spec.mean_radius = (r + s) / 2;
+    p.spec.radius_ratio = r / s;
+    p.spec.packing_fraction =
+        2 * 4.0 / 3.0 * dem::kPi * (r * r * r + s * s * s) / (edge * edge * edge);
+    rejected(p, {"spheres 0 and 1 overlap by 0.3", "largest", "<= 0.1"});
+    // An overlap of 0.05 of the smaller radius is within the tolerance.
+    p.x[1] = p.x[0] + Eigen::Vector3d(r + s - 0.05 * s, 0.0, 0.0);
+    p.x[3] = p.x[2] + Eigen::Vector3d(0.0, r + s - 0.05 * s, 0.0);
+    TempFile file("small_overlap.json");
+    dem::save_packing(p, file.path);
+    CHECK_NOTHROW(dem::load_packing(file.path));
+  }
 }
 
 TEST_CASE("Saving a packing to an unwritable path is an InputError naming the path",

@@ -1,0 +1,201 @@
+// The binary packing form: fixed little-endian header, raw centres and radii, FNV-1a checksum.
+// SPDX-License-Identifier: MIT
+#include "core/io/packing_binary.hpp"
+
+#include <Eigen/LU>  // Cell::Cell computes det(h)
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "core/io/packing_io.hpp"
+
+namespace dem {
+namespace {
+
+static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "centres must be packed triples");
+static_assert(sizeof(double) == 8 && sizeof(std::uint64_t) == 8, "64-bit words expected");
+
+constexpr std::uint32_t kBinaryVersion = 1;
+constexpr std::size_t kHeaderBytes = 136;  // magic .. cell edges
+
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+constexpr bool kIsBigEndian = true;
+#else
+constexpr bool kIsBigEndian = false;
+#endif
+
+std::uint64_t to_little(std::uint64_t v) { return kIsBigEndian ? __builtin_bswap64(v) : v; }
+std::uint32_t to_little(std::uint32_t v) { return kIsBigEndian ? __builtin_bswap32(v) : v; }
+
+// Copies `words` 8-byte values from `from` to `to`, swapping bytes on a big-endian host.
+void copy_words(void* to, const void* from, std::size_t words) {
+  std::memcpy(to, from, 8 * words);
+  if (kIsBigEndian) {
+    auto* w = static_cast<std::uint64_t*>(to);
+    for (std::size_t k = 0; k < words; ++k) w[k] = __builtin_bswap64(w[k]);
+  }
+}
+
+class BinaryWriter {
+ public:
+  explicit BinaryWriter(std::size_t bytes) { out_.reserve(bytes); }
+  void bytes(const void* data, std::size_t n) { out_.append(static_cast<const char*>(data), n); }
+  void u32(std::uint32_t v) {
+    v = to_little(v);
+    bytes(&v, 4);
+  }
+  void u64(std::uint64_t v) {
+    v = to_little(v);
+    bytes(&v, 8);
+  }
+  void f64(double v) {
+    std::uint64_t w;
+    std::memcpy(&w, &v, 8);
+    u64(w);
+  }
+  void words(const double* data, std::size_t n) {
+    const std::size_t at = out_.size();
+    out_.resize(at + 8 * n);
+    copy_words(out_.data() + at, data, n);
+  }
+  std::string& text() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class BinaryReader {
+ public:
+  BinaryReader(std::string_view bytes, const std::string& source)
+      : bytes_(bytes), source_(source) {}
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError("packing file " + source_ + " (binary): " + what);
+  }
+  std::uint32_t u32(std::size_t at) const {
+    std::uint32_t v;
+    std::memcpy(&v, bytes_.data() + at, 4);
+    return to_little(v);
+  }
+  std::uint64_t u64(std::size_t at) const {
+    std::uint64_t v;
+    std::memcpy(&v, bytes_.data() + at, 8);
+    return to_little(v);
+  }
+  double f64(std::size_t at) const {
+    const std::uint64_t w = u64(at);
+    double v;
+    std::memcpy(&v, &w, 8);
+    return v;
+  }
+  double finite(std::size_t at, const std::string& field) const {
+    const double v = f64(at);
+    if (!std::isfinite(v)) fail(field + " must be finite, got " + std::to_string(v));
+    return v;
+  }
+
+ private:
+  std::string_view bytes_;
+  std::string source_;
+};
+
+}  // namespace
+
+bool is_binary_packing(std::string_view bytes) {
+  return bytes.size() >= sizeof kPackingMagic &&
+         std::memcmp(bytes.data(), kPackingMagic, sizeof kPackingMagic) == 0;
+}
+
+std::uint64_t packing_checksum(std::string_view bytes) {
+  std::uint64_t h = 14695981039346656037ULL;
+  const std::size_t words = bytes.size() / 8;
+  for (std::size_t k = 0; k < words; ++k) {
+    std::uint64_t w;
+    std::memcpy(&w, bytes.data() + 8 * k, 8);
+    h = (h ^ to_little(w)) * 1099511628211ULL;
+  }
+  return h;
+}
+
+std::string packing_to_binary(const Packing& packing) {
+  const std::size_t n = packing.x.size();
+  if (packing.radius.size() != n) {
+    throw std::invalid_argument("packing_to_binary: " + std::to_string(n) + " positions but " +
+                                std::to_string(packing.radius.size()) + " radii");
+  }
+  BinaryWriter w(kHeaderBytes + 32 * n + 8);
+  w.bytes(kPackingMagic, sizeof kPackingMagic);
+  w.u32(kBinaryVersion);
+  w.u32(0);
+  w.u64(n);
+  const PackingSpec& spec = packing.spec;
+  w.u64(spec.particles);
+  w.f64(spec.mean_radius);
+  w.f64(spec.radius_ratio);
+  w.f64(spec.packing_fraction);
+  w.u64(spec.seed);
+  w.words(packing.cell.h().data(), 9);  // column-major: edge vector 0, 1, 2
+  if (n > 0) {
+    w.words(packing.x[0].data(), 3 * n);
+    w.words(packing.radius.data(), n);
+  }
+  w.u64(packing_checksum(w.text()));
+  return std::move(w.text());
+}
+
+Packing parse_binary_packing(std::string_view bytes, const std::string& source) {
+  const BinaryReader r(bytes, source);
+  if (bytes.size() < kHeaderBytes + 8) {
+    r.fail("truncated: " + std::to_string(bytes.size()) + " bytes, the header alone needs " +
+           std::to_string(kHeaderBytes + 8));
+  }
+  const std::uint32_t version = r.u32(8);
+  if (version != kBinaryVersion) {
+    r.fail("version must be 1, got " + std::to_string(version) +
+           " (a newer dempc may have written it)");
+  }
+  if (r.u32(12) != 0) r.fail("reserved header word must be 0");
+  const std::uint64_t n = r.u64(16);
+  // N from the size first: a corrupt N must not allocate.
+  if (n > (bytes.size() - kHeaderBytes - 8) / 32 || kHeaderBytes + 32 * n + 8 != bytes.size()) {
+    r.fail("size " + std::to_string(bytes.size()) + " bytes does not match the header's " +
+           std::to_string(n) + " spheres (144 + 32 N bytes); the file is truncated or corrupt");
+  }
+  const std::uint64_t stored = r.u64(bytes.size() - 8);
+  if (packing_checksum(bytes.substr(0, bytes.size() - 8)) != stored) {
+    r.fail("checksum mismatch; the file is corrupt");
+  }
+  Packing packing;
+  packing.spec.particles = r.u64(24);
+  packing.spec.mean_radius = r.finite(32, "spec.mean_radius");
+  packing.spec.radius_ratio = r.finite(40, "spec.radius_ratio");
+  packing.spec.packing_fraction = r.finite(48, "spec.packing_fraction");
+  packing.spec.seed = r.u64(56);
+  Eigen::Matrix3d h;
+  copy_words(h.data(), bytes.data() + 64, 9);
+  if (!h.allFinite()) r.fail("cell.edges must be finite numbers");
+  try {
+    packing.cell = Cell(h);
+  } catch (const InputError& e) {
+    r.fail(std::string("cell.edges: ") + e.what());
+  }
+  packing.x.resize(n);
+  packing.radius.resize(n);
+  if (n > 0) {
+    copy_words(packing.x[0].data(), bytes.data() + kHeaderBytes, 3 * n);
+    copy_words(packing.radius.data(), bytes.data() + kHeaderBytes + 24 * n, n);
+  }
+  for (std::size_t p = 0; p < n; ++p) {
+    if (!packing.x[p].allFinite()) {
+      r.fail("spheres.x[" + std::to_string(p) + "] must be 3 finite numbers [m]");
+    }
+    const double radius = packing.radius[p];
+    if (!(radius > 0.0) || !std::isfinite(radius)) {
+      r.fail("spheres.radius[" + std::to_string(p) + "] must be a finite length > 0 m, got " +
+             std::to_string(radius));
+    }
+  }
+  return packing;
+}
+
+}  // namespace dem
