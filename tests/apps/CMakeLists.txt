@@ -32,3 +32,10 @@ add_test(NAME apps_continuum
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/continuum
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_continuum.cmake)
 set_tests_properties(apps_continuum PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
+
+# dempc pack: JSON and binary packings run alike; sizes and jams refused with the right blame.
+add_test(NAME apps_pack
+         COMMAND ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc>
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pack
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pack.cmake)
+set_tests_properties(apps_pack PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)

@@ -1,4 +1,5 @@
-// libFuzzer target: every JSON loader of dempc must refuse malformed input with its documented
+// libFuzzer target: every JSON loader of dempc, and the binary packing reader, must refuse
+// malformed input with its documented
 // error type, never crash, hang, read out of bounds or throw anything else (an escaping exception
 // aborts, which libFuzzer reports as a crash). Built with ASan + UBSan (DEM_FUZZ=ON).
 // SPDX-License-Identifier: MIT
@@ -54,5 +55,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::fclose(f);
     refuses_only_with<InputError>([&] { dem::load_packing(path); });
   }
+  // The same bytes as the body of a binary packing file (magic, then the input, then a valid
+  // checksum), so that the header, size and value checks and the plausibility checks of
+  // check_loaded_packing() see arbitrary data rather than stopping at the checksum. Inputs that
+  // are a whole number of 8-byte words after the magic are sealed; others end in their checksum
+  // test.
+  std::string binary = std::string(
+                           "\x89"
+                           "DPK\r\n\x1a\n",
+                           8) +
+                       text;
+  if (binary.size() % 8 == 0) {
+    const std::uint64_t sum = dem::packing_checksum(binary);
+    binary.append(reinterpret_cast<const char*>(&sum), 8);  // little-endian hosts (CI)
+  }
+  refuses_only_with<InputError>([&] { dem::parse_packing(binary, "fuzz-binary-packing"); });
   return 0;
 }
