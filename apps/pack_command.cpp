@@ -1,8 +1,8 @@
 // dempc pack: generate a packing once and save it, so runs and calibrations reuse it.
 // SPDX-License-Identifier: MIT
+#include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 
 #include "apps/commands.hpp"
@@ -29,13 +29,14 @@ double available_memory_bytes() {
 void check_memory(std::size_t particles) {
   const double needed = packing_memory_estimate(particles), available = available_memory_bytes();
   if (available >= 0.0 && needed > available) {
-    std::ostringstream msg;
-    msg.precision(3);
-    msg << "--particles " << particles << " needs about " << needed / 1e9
-        << " GB to generate and save (" << kPackingBytesPerSphere << " bytes per sphere), but only "
-        << available / 1e9
-        << " GB are available (MemAvailable of /proc/meminfo); use fewer particles";
-    throw InputError(msg.str());
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "--particles %zu needs about %.1f GB to generate and save (%.0f bytes per "
+                  "sphere), but only %.1f GB are available (MemAvailable of /proc/meminfo); use "
+                  "fewer particles",
+                  particles, needed / 1e9, kPackingBytesPerSphere, available / 1e9);
+    const std::string msg = line;
+    throw InputError(msg);
   }
 }
 
