@@ -14,8 +14,10 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 #ifdef _OPENMP
@@ -194,6 +196,66 @@ TEST_CASE("Packing generation gives identical bits on one and on two OpenMP thre
 #else
   SUCCEED("built without OpenMP");
 #endif
+}
+
+TEST_CASE("The neighbour search finds exactly the pairs of a brute-force search, in its order",
+          "[core][packing]") {
+  // Brute force: every j >= i and every image n in [-3, 3]^3 (the cells below are at least a
+  // third of the search range wide), kept when |l| - r_i - r_j <= g with l computed as
+  // cell.branch() does from the wrapped centres; image positive when j == i. Sorted by
+  // (i, j, image), it must equal the search's list, gaps bitwise, for one and two threads.
+  std::mt19937_64 rng(3);
+  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  for (int trial = 0; trial < 6; ++trial) {
+    Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+    if (trial % 2 == 1) h(0, 1) = 0.3, h(1, 2) = -0.2, h(0, 2) = 0.25;  // sheared
+    const std::size_t n = trial < 4 ? 300 : 7;                          // 7: narrow cell
+    std::vector<Eigen::Vector3d> x(n);
+    std::vector<double> r(n);
+    for (std::size_t p = 0; p < n; ++p) {
+      x[p] = h * Eigen::Vector3d(u(), u(), u()) + Eigen::Vector3d(u() - 0.5, 0.0, 2.0 * u());
+      r[p] = (trial < 4 ? 0.03 : 0.2) * (0.6 + 0.8 * u());
+    }
+    const dem::Cell cell(h);
+    const double gap = trial < 4 ? 0.02 : 0.1;
+    std::vector<dem::NeighbourPair> expected;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (std::uint32_t j = i; j < n; ++j) {
+        const Eigen::Vector3i si = cell.image_of(x[i]), sj = cell.image_of(x[j]);
+        const Eigen::Vector3d wi = x[i] - cell.h() * si.cast<double>();
+        const Eigen::Vector3d wj = x[j] - cell.h() * sj.cast<double>();
+        for (int a = -3; a <= 3; ++a)
+          for (int b = -3; b <= 3; ++b)
+            for (int c = -3; c <= 3; ++c) {
+              const Eigen::Vector3i m(a, b, c);  // image of wrapped j
+              if (j == i && !(a > 0 || (a == 0 && (b > 0 || (b == 0 && c > 0))))) continue;
+              const double g = cell.branch(wi, wj, m).norm() - r[i] - r[j];
+              if (g <= gap) expected.push_back({i, j, m - sj + si, g});
+            }
+      }
+    }
+    std::sort(expected.begin(), expected.end(), [](const auto& p, const auto& q) {
+      return std::tie(p.i, p.j, p.image[0], p.image[1], p.image[2]) <
+             std::tie(q.i, q.j, q.image[0], q.image[1], q.image[2]);
+    });
+#ifdef _OPENMP
+    const int threads = omp_get_max_threads();
+    for (const int t : {1, 2}) {
+      omp_set_num_threads(t);
+#endif
+      const auto found = dem::find_neighbour_pairs(cell, x, r, gap);
+      REQUIRE(found.size() == expected.size());
+      for (std::size_t k = 0; k < found.size(); ++k) {
+        CHECK(found[k].i == expected[k].i);
+        CHECK(found[k].j == expected[k].j);
+        CHECK(found[k].image == expected[k].image);
+        CHECK(std::memcmp(&found[k].surface_gap, &expected[k].surface_gap, sizeof(double)) == 0);
+      }
+#ifdef _OPENMP
+    }
+    omp_set_num_threads(threads);
+#endif
+  }
 }
 
 TEST_CASE("Tiny packings, whose cell is narrower than the search range, are still overlap-free",
