@@ -10,6 +10,8 @@
 #include "apps/commands.hpp"
 #include "apps/evaluation_options.hpp"
 #include "apps/phase_report.hpp"
+#include "apps/preflight.hpp"
+#include "apps/range_check.hpp"
 #include "apps/surrogate_options.hpp"
 #include "calibrate/batch_design.hpp"
 #include "calibrate/calibration_table_io.hpp"
@@ -57,6 +59,10 @@ ordered surrogate_summary(const calibrate::PhaseSurrogate& s, const std::string&
 void run(const BatchCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<calibrate::PhaseTarget> phases = calibrate::load_phase_targets(o.phases);
+  // Every input and output checked before the surrogate or any DEM run (a corrupt table used to
+  // be found at the final merge, after the surrogate file had been written).
+  require_valid_table(o.table, "--table");
+  require_writable_file(o.out, "--out");
   const calibrate::EvaluatorOptions eval_options = evaluator_options(o.evaluation);
   calibrate::EvaluatorPool pool(packing_source(o.evaluation), eval_options, job_count(o.surrogate));
   const std::string folder = o.table.empty()
@@ -152,7 +158,7 @@ void add_batch_command(CLI::App& app) {
   cmd->add_option("--gap", o->gap,
                   "Bonding gap / MEAN sphere radius for phases that choose none [-]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(in_range(ranges::kGapRatio));
   cmd->add_option("--max-dem-runs", o->max_dem_runs,
                   "Surrogate-guided DEM runs per phase before the calibrator takes over")
       ->capture_default_str()

@@ -9,6 +9,8 @@
 #include "apps/error_study.hpp"
 #include "apps/evaluation_options.hpp"
 #include "apps/phase_report.hpp"
+#include "apps/preflight.hpp"
+#include "apps/range_check.hpp"
 #include "calibrate/calibration_run.hpp"
 #include "calibrate/calibration_table_io.hpp"
 #include "core/error.hpp"
@@ -59,6 +61,9 @@ void run(const CalibrateOptions& o, CLI::App* cmd) {
     }
     phases.push_back({{o.name, o.E, o.nu}, {}, {}, false, {}});
   }
+  // Every input and output checked before the first DEM run.
+  require_valid_table(o.table, "--table");
+  require_writable_file(o.out, "--out");
 
   calibrate::CalibrationOptions base;
   base.gap_ratio = o.gap;
@@ -158,8 +163,10 @@ void add_calibrate_command(CLI::App& app) {
       "calibrate",
       "Find the local bond parameters (E*, K*, gap) that give a phase its apparent E and nu");
   cmd->add_option("--name", o->name, "Phase name");
-  cmd->add_option("--E", o->E, "Target apparent Young's modulus [Pa], e.g. 78e9");
-  cmd->add_option("--nu", o->nu, "Target apparent Poisson ratio [-]");
+  cmd->add_option("--E", o->E, "Target apparent Young's modulus [Pa], e.g. 78e9")
+      ->check(in_range(ranges::kYoungModulus));
+  cmd->add_option("--nu", o->nu, "Target apparent Poisson ratio [-]")
+      ->check(in_range(ranges::kPoissonRatio));
   cmd->add_option("--phases", o->phases,
                   "Phases file (dempc-phases JSON) instead of --name/--E/--nu")
       ->check(CLI::ExistingFile);
@@ -173,16 +180,19 @@ void add_calibrate_command(CLI::App& app) {
       ->excludes("--packing");
   add_error_bench_option(cmd, o->error_bench);
   auto* gap = cmd->add_option("--gap", o->gap, "Bonding gap / MEAN sphere radius [-]")
-                  ->capture_default_str();
+                  ->capture_default_str()
+                  ->check(in_range(ranges::kGapRatio));
   auto* free_gap =
       cmd->add_flag("--free-gap", o->is_free_gap,
                     "Fit the gap too, with E* = (modulus ratio) * E as the extra condition");
   auto* coordination = cmd->add_option("--coordination", o->coordination,
-                                       "Choose the gap that gives this coordination number");
+                                       "Choose the gap that gives this coordination number")
+                          ->check(in_range(ranges::kCoordination));
   gap->excludes(free_gap)->excludes(coordination);
   free_gap->excludes(coordination);
   cmd->add_option("--modulus-ratio", o->modulus_ratio, "E* / E imposed with --free-gap [-]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(ranges::kModulusRatio));
   cmd->add_flag("--keep-gap", o->is_gap_kept,
                 "Refuse a target out of reach at the given gap instead of moving the gap");
   cmd->add_option("--table", o->table, "Calibration table to add the phases to (JSON)");

@@ -1,13 +1,12 @@
 // dempc continuum SCENE.json | --sweep SWEEP.json: the continuum (FFT) answer of an RVE's
 // geometry, the reference its DEM result is measured against.
 // SPDX-License-Identifier: MIT
-#include <unistd.h>
 
 #include <cstdio>
-#include <sstream>
 
 #include "apps/commands.hpp"
 #include "apps/continuum_io.hpp"
+#include "apps/preflight.hpp"
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/elasticity/hashin_shtrikman.hpp"
@@ -53,18 +52,11 @@ ContinuumProblem problem_of(const std::string& path) {
   return p;
 }
 
-// About 300 bytes per voxel (fft_homogenize): refuse a grid this machine cannot hold before
-// allocating it.
+// Refuse a grid this machine cannot hold before allocating it.
 void check_memory(const std::vector<int>& resolutions) {
-  const double available = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
   for (int n : resolutions) {
-    const double needed = 300.0 * n * n * static_cast<double>(n);
-    if (available > 0.0 && needed > 0.8 * available) {
-      std::ostringstream msg;
-      msg << "--resolution " << n << " needs about " << needed / 1e9 << " GB, more than 80 % of "
-          << "this machine's " << available / 1e9 << " GB";
-      throw InputError(msg.str());
-    }
+    require_memory(kBytesPerVoxel * n * n * static_cast<double>(n),
+                   "--resolution " + std::to_string(n));
   }
 }
 

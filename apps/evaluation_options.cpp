@@ -5,12 +5,18 @@
 #include <filesystem>
 #include <iostream>
 
+#include "apps/preflight.hpp"
+#include "apps/range_check.hpp"
+#include "core/io/value_range.hpp"
+
 namespace dem::app {
 
 void add_evaluation_options(CLI::App* cmd, EvaluationChoice& choice) {
   auto* particles = cmd->add_option("--particles", choice.particles,
                                     "Spheres of the generated packing")
-                        ->capture_default_str();
+                        ->capture_default_str()
+                        ->check(CLI::Range(std::size_t{1},
+                                           static_cast<std::size_t>(ranges::kMaxParticles)));
   auto* seed =
       cmd->add_option("--seed", choice.seed, "Seed of the generated packing")->capture_default_str();
   cmd->add_option("--packing", choice.packing, "Packing file to use instead of generating one")
@@ -23,11 +29,12 @@ void add_evaluation_options(CLI::App* cmd, EvaluationChoice& choice) {
       ->excludes(cache);
   cmd->add_option("--solver-tolerance", choice.solver_tolerance, "Static solver tolerance [-]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(in_range(ranges::kSolverTolerance));
 }
 
 calibrate::PackingSource packing_source(const EvaluationChoice& choice) {
   if (!choice.packing.empty()) return calibrate::PackingSource::file(choice.packing);
+  require_memory_for_spheres(choice.particles, "--particles");
   PackingSpec spec;
   spec.particles = choice.particles;
   spec.seed = choice.seed;

@@ -7,6 +7,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/error_study.hpp"
+#include "apps/preflight.hpp"
 #include "apps/report.hpp"
 #include "apps/rule_options.hpp"
 #include "apps/rve_report.hpp"
@@ -111,6 +112,7 @@ void homogenize(const HomogenizeOptions& o) {
   Scene scene = load_scene(o.scene);
   resolve_calibrated_materials(scene);
   if (!o.target_error.empty()) apply_target_error(o, scene);
+  require_writable_file(o.out, "--out");
   RveSetup setup = rve_setup(scene);
   if (o.fraction >= 0.0) setup.spec.fraction = o.fraction;
   setup.options.rules = with_rule_options(o.rules, setup.options.rules);

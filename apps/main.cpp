@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "apps/commands.hpp"
+#include "apps/range_check.hpp"
 #include "core/error.hpp"
 
 namespace {
@@ -41,6 +42,16 @@ int main(int argc, char** argv) {
   dem::app::add_surrogate_command(app);
   dem::app::add_table_command(app);
   dem::app::add_continuum_command(app);
+  // CLI11 reads an unknown first word as a stray argument and says only that a subcommand is
+  // required: name the word and the subcommand it was probably meant to be.
+  const std::string word = argc > 1 ? argv[1] : "";
+  const std::string near = dem::app::closest_subcommand(app, word);
+  if (!word.empty() && word[0] != '-' && near != word) {
+    std::cerr << "error: \"" << word << "\" is not a dempc subcommand"
+              << (near.empty() ? std::string() : "; did you mean \"" + near + "\"?")
+              << " (dempc --help lists them)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/explicit_report.hpp"
+#include "apps/preflight.hpp"
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/io/scene.hpp"
@@ -57,6 +58,7 @@ void run(const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Scene scene = load_scene(options.scene);
   resolve_calibrated_materials(scene);
+  require_writable_file(options.out, "--out");
   Packing packing = scene_packing(scene);
   const double seconds_packing = seconds_since(start);
   std::ostream& summary = options.out.empty() || options.out == "-" ? std::cerr : std::cout;

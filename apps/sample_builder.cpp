@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "apps/preflight.hpp"
 #include "calibrate/scene_calibration.hpp"
 #include "core/io/packing_io.hpp"
 #include "core/packing/generator.hpp"
@@ -12,6 +13,7 @@ namespace dem::app {
 
 Packing scene_packing(const Scene& scene) {
   if (!scene.generate) return load_packing(scene.packing_file);
+  require_memory_for_spheres(scene.generate->particles, scene.source + ": packing.particles");
   return generate_packing(
       *scene.generate, [](const std::string& line) { std::cerr << "packing: " << line << "\n"; });
 }

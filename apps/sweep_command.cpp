@@ -12,6 +12,7 @@
 #include "apps/commands.hpp"
 #include "apps/continuum_comparison.hpp"
 #include "apps/plot_sweep.hpp"
+#include "apps/preflight.hpp"
 #include "apps/reference_io.hpp"
 #include "apps/report.hpp"
 #include "apps/rule_options.hpp"
@@ -20,6 +21,7 @@
 #include "apps/sample_builder.hpp"
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
+#include "core/io/packing_io.hpp"
 #include "core/io/sweep_file.hpp"
 #include "core/timing.hpp"
 
@@ -233,11 +235,34 @@ nlohmann::json plots(const SweepOptions& o, const SweepSeries& s,
   return svgs;
 }
 
-SeriesOutput run_series(const SweepOptions& o, const SweepSeries& s, bool fbc,
-                        const SweepReferences& refs, std::map<std::string, RveSetup>& setups) {
+// A series' scene with its calibrated materials, refused if it has no inclusions.
+Scene series_scene(const SweepSeries& s) {
   Scene scene = load_scene(s.scene);
   resolve_calibrated_materials(scene);
   if (!scene.rve) throw InputError(s.scene + ": a sweep scene needs \"inclusions\"");
+  return scene;
+}
+
+// Before the out-dir or any RVE: every scene, its packing file and every fraction of every series
+// is checked, so a bad series late in the file cannot leave earlier results half-written.
+void check_series(const SweepFile& file, const SweepOptions& o) {
+  for (const SweepSeries& s : file.series) {
+    const Scene scene = series_scene(s);
+    (void)with_rule_options(o.rules, scene.rve->rules);
+    if (!scene.packing_file.empty()) (void)load_packing(scene.packing_file);
+    if (scene.generate) require_memory_for_spheres(scene.generate->particles, s.scene);
+    for (double f : s.fractions) {
+      InclusionSpec spec = scene.rve->spec;
+      spec.fraction = f;
+      check_inclusion_spec(spec, s.scene + ": series " + s.name);
+    }
+  }
+  require_writable_folder(o.out_dir, "--out-dir");
+}
+
+SeriesOutput run_series(const SweepOptions& o, const SweepSeries& s, bool fbc,
+                        const SweepReferences& refs, std::map<std::string, RveSetup>& setups) {
+  const Scene scene = series_scene(s);
   RveSetup& setup = setup_for(scene, setups);
   setup.options.rules = with_rule_options(o.rules, setup.options.rules);
   setup.options.free_boundary = fbc;
@@ -275,6 +300,8 @@ void sweep(const SweepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const SweepFile file = load_sweep_file(o.sweep);
   const bool fbc = file.is_free_boundary || o.free_boundary;
+  const SweepReferences refs = load_references(file);
+  check_series(file, o);
   std::filesystem::create_directories(o.out_dir);
 
   // One packing and one base network per distinct packing description: reused by every RVE.
@@ -286,7 +313,6 @@ void sweep(const SweepOptions& o) {
   out["sweep"] = o.sweep;
   std::string csv = rve_csv_header() + "\n";
   std::string summary;
-  const SweepReferences refs = load_references(file);
   double seconds_rves = 0.0;
   std::size_t rves = 0;
   for (const SweepSeries& s : file.series) {

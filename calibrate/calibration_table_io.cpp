@@ -129,14 +129,14 @@ PhaseCalibration parse_phase(const nlohmann::json& doc, const std::string& where
   if (p.name.empty()) throw InputError(f.path("name") + " must not be empty");
   {
     JsonFields t(f.member("targets"), f.path("targets"));
-    p.E_target = t.number("E", std::numeric_limits<double>::min(), kHuge);
-    p.nu_target = t.number("nu", -1.0, 0.5);
+    p.E_target = t.number("E", ranges::kYoungModulus);
+    p.nu_target = t.number("nu", ranges::kPoissonRatio);
     t.finish();
   }
   {
     JsonFields l(f.member("local"), f.path("local"));
-    p.material.E_star = l.number("E_star", std::numeric_limits<double>::min(), kHuge);
-    p.material.K_star = l.number("K_star", std::numeric_limits<double>::min(), kHuge);
+    p.material.E_star = l.number("E_star", ranges::kBondModulus);
+    p.material.K_star = l.number("K_star", ranges::kStiffnessRatio);
     p.gap_ratio = l.number("gap_ratio", 0.0, kHuge);
     p.material.radius_factor = l.number("radius_factor", std::numeric_limits<double>::min(), 1.0);
     p.interface_rule =
@@ -218,7 +218,7 @@ PhaseCalibration parse_phase(const nlohmann::json& doc, const std::string& where
   {
     JsonFields s(f.member("solver"), f.path("solver"));
     s.expect("type", "static");
-    p.solver_tolerance = s.number("tolerance", std::numeric_limits<double>::min(), 1.0);
+    p.solver_tolerance = s.number("tolerance", ranges::kSolverTolerance);
     s.expect("search_cases", "normal");
     s.expect("verification_cases", "all");
     s.finish();

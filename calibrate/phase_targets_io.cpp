@@ -2,7 +2,6 @@
 // SPDX-License-Identifier: MIT
 #include "calibrate/phase_targets_io.hpp"
 
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -36,7 +35,6 @@ std::vector<PhaseTarget> parse_phase_targets(const std::string& text, const std:
   if (!phases.is_array() || phases.empty()) {
     throw InputError(f.path("phases") + " must be a non-empty array");
   }
-  constexpr double kHuge = std::numeric_limits<double>::max();
   std::vector<PhaseTarget> out;
   std::set<std::string> names;
   for (std::size_t k = 0; k < phases.size(); ++k) {
@@ -47,20 +45,20 @@ std::vector<PhaseTarget> parse_phase_targets(const std::string& text, const std:
     if (!names.insert(t.target.name).second) {
       throw InputError(p.path("name") + " \"" + t.target.name + "\" appears twice");
     }
-    t.target.E = p.number("E", std::numeric_limits<double>::min(), kHuge);
-    t.target.nu = p.number("nu", -0.999999, 0.499999);
+    t.target.E = p.number("E", ranges::kYoungModulus);
+    t.target.nu = p.number("nu", ranges::kPoissonRatio);
     int choices = 0;
     if (p.has("gap_ratio")) {
-      t.gap_ratio = p.number("gap_ratio", 1e-6, 10.0);
+      t.gap_ratio = p.number("gap_ratio", ranges::kGapRatio);
       ++choices;
     }
     if (p.has("coordination")) {
-      t.coordination = p.number("coordination", 1e-6, 100.0);
+      t.coordination = p.number("coordination", ranges::kCoordination);
       ++choices;
     }
     t.is_free_gap = p.flag_or("free_gap", false);
     if (t.is_free_gap) ++choices;
-    if (p.has("modulus_ratio")) t.modulus_ratio = p.number("modulus_ratio", 1e-6, 1e6);
+    if (p.has("modulus_ratio")) t.modulus_ratio = p.number("modulus_ratio", ranges::kModulusRatio);
     if (choices > 1) {
       throw InputError(p.path("gap_ratio") +
                        ": give at most one of gap_ratio, coordination and free_gap");

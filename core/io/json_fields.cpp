@@ -9,6 +9,16 @@
 #include "core/error.hpp"
 
 namespace dem {
+namespace {
+
+// "in [1, 64]", ">= 0" (no upper end but the type's), "= 1" (one allowed value).
+std::string whole_range(std::int64_t min, std::int64_t max) {
+  if (min == max) return "= " + std::to_string(min);
+  if (max == INT64_MAX) return ">= " + std::to_string(min);
+  return "in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+}
+
+}  // namespace
 
 JsonFields::JsonFields(const nlohmann::json& object, std::string where)
     : object_(object), where_(std::move(where)) {
@@ -35,10 +45,26 @@ double JsonFields::number(const std::string& key, double min, double max) {
   const double x = v.get<double>();
   if (!std::isfinite(x) || x < min || x > max) {
     std::ostringstream msg;
-    msg << "must be a finite number in [" << min << ", " << max << "], got " << x;
+    msg << "must be a finite number " << closed_range(min, max).text() << ", got " << x;
     fail(key, msg.str());
   }
   return x;
+}
+
+double JsonFields::number(const std::string& key, const ValueRange& range) {
+  const nlohmann::json& v = member(key);
+  if (!v.is_number()) fail(key, "must be a number, got " + shown(v));
+  const double x = v.get<double>();
+  if (!range.contains(x)) {
+    std::ostringstream msg;
+    msg << "must be a finite number " << range.text() << ", got " << x;
+    fail(key, msg.str());
+  }
+  return x;
+}
+
+double JsonFields::number_or(const std::string& key, double fallback, const ValueRange& range) {
+  return has(key) ? number(key, range) : fallback;
 }
 
 double JsonFields::number_or(const std::string& key, double fallback, double min, double max) {
@@ -51,13 +77,11 @@ std::int64_t JsonFields::integer(const std::string& key, std::int64_t min, std::
   // An unsigned value above INT64_MAX would wrap to a negative one in get<std::int64_t>().
   if (v.is_number_unsigned() &&
       (max < 0 || v.get<std::uint64_t>() > static_cast<std::uint64_t>(max))) {
-    fail(key,
-         "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + shown(v));
+    fail(key, "must be a whole number " + whole_range(min, max) + ", got " + shown(v));
   }
   const std::int64_t x = v.get<std::int64_t>();
   if (x < min || x > max) {
-    fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
-                  std::to_string(x));
+    fail(key, "must be a whole number " + whole_range(min, max) + ", got " + std::to_string(x));
   }
   return x;
 }

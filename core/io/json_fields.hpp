@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/io/text_file.hpp"
+#include "core/io/value_range.hpp"
 
 namespace dem {
 
@@ -25,6 +26,9 @@ class JsonFields {
   double number(const std::string& key, double min, double max);
   /// A finite number in [min, max], or `fallback` when absent.
   double number_or(const std::string& key, double fallback, double min, double max);
+  /// A finite number inside `range` (value_range.hpp); required, or `fallback` when absent.
+  double number(const std::string& key, const ValueRange& range);
+  double number_or(const std::string& key, double fallback, const ValueRange& range);
   /// A whole number in [min, max]; required.
   std::int64_t integer(const std::string& key, std::int64_t min, std::int64_t max);
   std::int64_t integer_or(const std::string& key, std::int64_t fallback, std::int64_t min,

@@ -13,7 +13,8 @@ namespace {
 
 PackingSpec read_packing_spec(JsonFields& f) {
   PackingSpec spec;
-  spec.particles = static_cast<std::size_t>(f.integer("particles", 1, 100000000));
+  spec.particles = static_cast<std::size_t>(
+      f.integer("particles", 1, static_cast<std::int64_t>(ranges::kMaxParticles)));
   spec.mean_radius = f.number_or("mean_radius", spec.mean_radius, 1e-300, 1e300);
   spec.radius_ratio = f.number_or("radius_ratio", spec.radius_ratio, 1.0, 10.0);
   spec.packing_fraction =
@@ -24,8 +25,8 @@ PackingSpec read_packing_spec(JsonFields& f) {
 
 BondMaterial read_material(JsonFields& f) {
   BondMaterial m;
-  m.E_star = f.number("E_star", 1e-300, 1e300);
-  m.K_star = f.number("K_star", 1e-300, 1e300);
+  m.E_star = f.number("E_star", ranges::kBondModulus);
+  m.K_star = f.number("K_star", ranges::kStiffnessRatio);
   m.radius_factor = f.number_or("radius_factor", 1.0, 1e-6, 1.0);
   return m;
 }
@@ -78,7 +79,7 @@ StaticSolverOptions read_solver(JsonFields& f, SolverType& type, ExplicitOptions
   type = solver_type_from_string(f.text_or("type", to_string(type)), f.path("type"));
   if (type != SolverType::static_equilibrium) explicit_solver = read_explicit_solver(f);
   if (type == SolverType::explicit_dem) return s;  // the static keys are then unknown keys
-  s.tolerance = f.number_or("tolerance", s.tolerance, 1e-14, 0.1);
+  s.tolerance = f.number_or("tolerance", s.tolerance, ranges::kSolverTolerance);
   s.max_iterations =
       static_cast<int>(f.integer_or("max_iterations", s.max_iterations, 1, 10000000));
   const std::string cases = f.text_or("load_cases", "all");
@@ -96,7 +97,7 @@ StaticSolverOptions read_solver(JsonFields& f, SolverType& type, ExplicitOptions
 // The "bonding" keys: the gap, and the one home of the RVE's interface and pore rules.
 void read_bonding(JsonFields& f, Scene& scene, RveRules& rules) {
   scene.is_gap_ratio_given = f.has("gap_ratio");
-  scene.bonding.gap_ratio = f.number_or("gap_ratio", scene.bonding.gap_ratio, 0.0, 10.0);
+  scene.bonding.gap_ratio = f.number_or("gap_ratio", scene.bonding.gap_ratio, ranges::kGapRatio);
   rules.interface = interface_rule_from_string(
       f.text_or("interface_rule", to_string(rules.interface)), f.path("interface_rule"));
   rules.pore =
@@ -191,8 +192,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     }
     scene.materials[item.key()] = read_material(m);
     if (m.has("E") || m.has("nu")) {
-      const double E = m.number("E", 1e-300, 1e300);
-      const double nu = m.number("nu", -0.999, 0.499);
+      const double E = m.number("E", ranges::kYoungModulus);
+      const double nu = m.number("nu", ranges::kPoissonRatio);
       scene.moduli[item.key()] =
           from_bulk_shear(E / (3.0 * (1.0 - 2.0 * nu)), E / (2.0 * (1.0 + nu)));
     }

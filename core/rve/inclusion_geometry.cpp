@@ -5,15 +5,19 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <random>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/rve/periodic_images.hpp"
+#include "core/rve/random_inclusions.hpp"
 #include "core/types.hpp"
 
 namespace dem {
 namespace {
+
+using detail::for_each_image;
 
 // Length fraction of the segment a + t l, t in [0, 1], inside the sphere (c, R).
 double chord_fraction(const Eigen::Vector3d& a, const Eigen::Vector3d& l, const Eigen::Vector3d& c,
@@ -30,16 +34,6 @@ double chord_fraction(const Eigen::Vector3d& a, const Eigen::Vector3d& l, const 
   return std::max(0.0, t1 - t0);
 }
 
-// The image of c nearest to x, and the 26 around it, visited while f returns false.
-template <typename F>
-void for_each_image(const Cell& cell, const Eigen::Vector3d& c, const Eigen::Vector3d& x, F f) {
-  const Eigen::Vector3d s = cell.fractional(x - c);
-  const Eigen::Vector3d base = c + cell.h() * s.array().round().matrix();
-  for (int i = -1; i <= 1; ++i)
-    for (int j = -1; j <= 1; ++j)
-      for (int k = -1; k <= 1; ++k) f(base + cell.h() * Eigen::Vector3d(i, j, k));
-}
-
 void require_cube(const Cell& cell, const char* what) {
   const Eigen::Matrix3d& h = cell.h();
   const double a = h(0, 0);
@@ -50,6 +44,8 @@ void require_cube(const Cell& cell, const char* what) {
 }
 
 }  // namespace
+
+void stderr_progress_line(const std::string& line) { std::cerr << line << "\n"; }
 
 std::string to_string(InclusionLayout layout) {
   switch (layout) {
@@ -131,50 +127,65 @@ double radius_from_fraction(double fraction, std::size_t count, double volume) {
   return std::cbrt(3.0 * fraction * volume / (4.0 * kPi * static_cast<double>(count)));
 }
 
-Inclusions place_inclusions(const Cell& cell, const InclusionSpec& spec) {
+void check_inclusion_spec(const InclusionSpec& spec, const std::string& where) {
+  const std::string at = where.empty() ? std::string() : where + ": ";
   const double limit = close_packing_fraction(spec.layout);
   if (!(spec.fraction >= 0.0) || !(spec.fraction <= limit)) {
     std::ostringstream msg;
-    msg << "inclusions.fraction must be in [0, " << limit << "] for the " << to_string(spec.layout)
-        << " layout (above it the inclusions overlap), got " << spec.fraction;
+    msg << at << "inclusions.fraction must be in [0, " << limit << "] for the "
+        << to_string(spec.layout) << " layout (above it the inclusions overlap), got "
+        << spec.fraction;
     throw InputError(msg.str());
   }
+  if (spec.layout != InclusionLayout::random) {
+    if (spec.cells < 1) throw InputError(at + "inclusions.cells must be >= 1");
+    return;
+  }
+  if (spec.count == 0) throw InputError(at + "inclusions.count must be >= 1 for the random layout");
+  // Spheres kept min_gap R apart fill f_eff = f (1 + g/2)^3 as hard spheres, and no random
+  // placement of equal hard spheres reaches random close packing.
+  const double f_eff = effective_fraction(spec.fraction, spec.min_gap);
+  if (f_eff > kRandomClosePackingFraction) {
+    std::ostringstream msg;
+    msg << at << "inclusions: fraction " << spec.fraction << " with min_gap " << spec.min_gap
+        << " fills f (1 + min_gap/2)^3 = " << f_eff
+        << " as hard spheres, beyond random close packing (" << kRandomClosePackingFraction
+        << "); random sequential addition jams near " << kRsaJammingFraction
+        << ": lower inclusions.fraction or inclusions.min_gap";
+    throw InputError(msg.str());
+  }
+}
+
+Inclusions place_inclusions(const Cell& cell, const InclusionSpec& spec,
+                            const std::function<void(const std::string&)>& progress) {
+  check_inclusion_spec(spec, "");
   Inclusions inc;
   if (spec.layout != InclusionLayout::random) {
     require_cube(cell, "a lattice inclusion layout");
-    if (spec.cells < 1) throw InputError("inclusions.cells must be >= 1");
     inc.centre = lattice_sites(spec.layout, cell.h()(0, 0), spec.cells);
     for (Eigen::Vector3d& c : inc.centre) c = cell.wrap(c + cell.h() * spec.offset);
     inc.radius = radius_from_fraction(spec.fraction, inc.centre.size(), cell.volume());
     if (spec.fraction == 0.0) inc.centre.clear();
     return inc;
   }
-  if (spec.count == 0) throw InputError("inclusions.count must be >= 1 for the random layout");
   inc.radius = radius_from_fraction(spec.fraction, spec.count, cell.volume());
   if (spec.fraction == 0.0) return inc;
   const double min_distance = (2.0 + spec.min_gap) * inc.radius;
-  std::mt19937_64 rng(spec.seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   const std::size_t max_attempts = 200000 * spec.count;
-  for (std::size_t attempt = 0; inc.centre.size() < spec.count; ++attempt) {
-    if (attempt == max_attempts) {
-      std::ostringstream msg;
-      msg << "random inclusions: placed only " << inc.centre.size() << " of " << spec.count
-          << " non-overlapping spheres of fraction " << spec.fraction << " (min gap "
-          << spec.min_gap << " R) after " << max_attempts
-          << " attempts; lower the fraction or the gap";
-      throw InputError(msg.str());
-    }
-    const Eigen::Vector3d x = cell.h() * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    bool free = true;
-    for (const Eigen::Vector3d& c : inc.centre) {
-      for_each_image(cell, c, x, [&](const Eigen::Vector3d& image) {
-        if ((image - x).norm() < min_distance) free = false;
-      });
-      if (!free) break;
-    }
-    if (free) inc.centre.push_back(x);
+  RsaResult placed =
+      random_sequential_addition(cell, spec.count, min_distance, spec.seed, max_attempts, progress);
+  if (placed.centre.size() < spec.count) {
+    std::ostringstream msg;
+    msg << "inclusions: random sequential addition placed only " << placed.centre.size() << " of "
+        << spec.count << " (inclusions.count) non-overlapping spheres of inclusions.fraction "
+        << spec.fraction << " with inclusions.min_gap " << spec.min_gap << " R after "
+        << placed.attempts << " attempts; as hard spheres they fill f (1 + min_gap/2)^3 = "
+        << effective_fraction(spec.fraction, spec.min_gap)
+        << ", and random sequential addition jams near " << kRsaJammingFraction
+        << ": lower the fraction or the gap";
+    throw InputError(msg.str());
   }
+  inc.centre = std::move(placed.centre);
   return inc;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -69,10 +70,24 @@ double close_packing_fraction(InclusionLayout layout);
 /// @throws std::invalid_argument if n == 0, V <= 0 or f < 0.
 double radius_from_fraction(double fraction, std::size_t count, double volume);
 
+/// Checks a spec without placing anything: the fraction in [0, close packing], cells >= 1, and
+/// for the random layout count >= 1 and f (1 + min_gap/2)^3 within random close packing.
+/// @throws InputError prefixed with `where` (when not empty).
+void check_inclusion_spec(const InclusionSpec& spec, const std::string& where);
+
+/// Prints one progress line on stderr.
+void stderr_progress_line(const std::string& line);
+
 /// Inclusion centres and radius for a spec in a cubic cell.
+/// Random layout: random sequential addition (random_inclusions.hpp) with at most 200000 count
+/// tries; refused before any try when the fraction with its gap, f (1 + min_gap/2)^3, exceeds
+/// random close packing.
+/// @param progress optional; lines about a long random placement (default: printed on stderr).
 /// @throws InputError if the fraction is out of [0, close packing] (overlapping inclusions), the
 /// cell is not a cube for a lattice layout, or random addition cannot place `count` inclusions.
-Inclusions place_inclusions(const Cell& cell, const InclusionSpec& spec);
+Inclusions place_inclusions(const Cell& cell, const InclusionSpec& spec,
+                            const std::function<void(const std::string&)>& progress =
+                                stderr_progress_line);
 
 /// Exact geometric volume fraction of non-overlapping inclusions: n (4/3) pi R^3 / V [-].
 double geometric_fraction(const Cell& cell, const Inclusions& inclusions);
