@@ -1,46 +1,17 @@
 // dempc pack: generate a packing once and save it, so runs and calibrations reuse it.
 // SPDX-License-Identifier: MIT
-#include <cstdio>
-#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "apps/commands.hpp"
+#include "apps/preflight.hpp"
+#include "apps/range_check.hpp"
 #include "core/error.hpp"
 #include "core/io/packing_io.hpp"
 #include "core/packing/generator.hpp"
 
 namespace dem::app {
-namespace {
-
-// MemAvailable of /proc/meminfo [bytes], or a negative value where the file is not there.
-double available_memory_bytes() {
-  std::ifstream meminfo("/proc/meminfo");
-  std::string key;
-  double kilobytes = 0.0;
-  std::string unit;
-  while (meminfo >> key >> kilobytes >> unit) {
-    if (key == "MemAvailable:") return kilobytes * 1024.0;
-  }
-  return -1.0;
-}
-
-// Refuses a packing whose generation would not fit in the available memory, before allocating.
-void check_memory(std::size_t particles) {
-  const double needed = packing_memory_estimate(particles), available = available_memory_bytes();
-  if (available >= 0.0 && needed > available) {
-    char line[320];
-    std::snprintf(line, sizeof line,
-                  "--particles %zu needs about %.1f GB to generate and save (%.0f bytes per "
-                  "sphere), but only %.1f GB are available (MemAvailable of /proc/meminfo); use "
-                  "fewer particles",
-                  particles, needed / 1e9, kPackingBytesPerSphere, available / 1e9);
-    const std::string msg = line;
-    throw InputError(msg);
-  }
-}
-
-}  // namespace
 
 void add_pack_command(CLI::App& app) {
   auto spec = std::make_shared<PackingSpec>();
@@ -58,7 +29,12 @@ void add_pack_command(CLI::App& app) {
                   "every command read either, recognised by content")
       ->check(CLI::IsMember({"json", "binary"}));
   cmd->callback([spec, out, format]() {
-    check_memory(spec->particles);
+    // Generation and saving need far less than a run (kPackingBytesPerSphere, not
+    // kBytesPerSphere), so pack may make packings larger than one machine can solve.
+    std::ostringstream what;
+    what << "--particles " << spec->particles << " (generate and save, about "
+         << kPackingBytesPerSphere << " B per sphere)";
+    require_memory(packing_memory_estimate(spec->particles), what.str());
     const Packing p = generate_packing(
         *spec, [](const std::string& line) { std::cerr << "packing: " << line << "\n"; });
     save_packing(p, *out, *format == "binary" ? PackingFormat::binary : PackingFormat::json);

@@ -20,11 +20,11 @@ if(NOT stiffness_p.json STREQUAL stiffness_p.bin)
 endif()
 
 # 1e9 spheres: refused with both numbers, nothing written.
-refused("MemAvailable" ${DEMPC} pack --particles 1000000000 --out ${OUT}/huge.json)
+refused("of this machine's" ${DEMPC} pack --particles 1000000000 --out ${OUT}/huge.json)
 execute_process(COMMAND ${DEMPC} pack --particles 1000000000 --out ${OUT}/huge.json
                 ERROR_VARIABLE err RESULT_VARIABLE rc)
 require_text("${err}" "--particles 1000000000 needs about")
-require_text("${err}" "GB are available")
+require_text("${err}" "more than 80 %")
 if(EXISTS ${OUT}/huge.json)
   message(FATAL_ERROR "pack --particles 1000000000 wrote a file")
 endif()
