@@ -10,11 +10,9 @@ add_test(NAME hostile
                  $<TARGET_FILE:dempc> ${CMAKE_CURRENT_SOURCE_DIR}/cases.json
                  --work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set_tests_properties(hostile PROPERTIES TIMEOUT 600)
-# The packing-loader cases (coordinates, radii, spec, overlaps, empty packings, paths) are
-# fixed on the loading branch: this test is disabled until that branch is merged; until then run
-# run_hostile.py DEMPC cases_packing.json by hand to see which still fail.
+# The packing-loader cases: coordinates, radii, spec, overlaps, empty packings, paths.
 add_test(NAME hostile_packing
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/run_hostile.py
                  $<TARGET_FILE:dempc> ${CMAKE_CURRENT_SOURCE_DIR}/cases_packing.json
                  --work ${CMAKE_CURRENT_BINARY_DIR}/work_packing)
-set_tests_properties(hostile_packing PROPERTIES TIMEOUT 600 DISABLED TRUE)
+set_tests_properties(hostile_packing PROPERTIES TIMEOUT 600)
