@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <utility>
+
+#include <unistd.h>
 
 #include "apps/bench_error.hpp"
 #include "apps/bench_explicit.hpp"
@@ -13,9 +16,11 @@
 #include "apps/error_study.hpp"
 #include "apps/report.hpp"
 #include "core/io/json_fields.hpp"
+#include "core/io/packing_io.hpp"
 #include "core/packing/generator.hpp"
 #include "core/parallel.hpp"
 #include "core/statics/homogenization.hpp"
+#include "core/statics/static_network.hpp"
 #include "core/timing.hpp"
 
 namespace dem::app {
@@ -42,16 +47,38 @@ struct BenchOptions {
   std::string error_bench;   ///< saved error bench to recommend from (without --error)
 };
 
+// Wall time of reading `packing` back from a packing file (saved once, to a temporary file of
+// the system's temporary folder, removed afterwards): the load stage of a run on a saved packing.
+std::vector<double> load_seconds(const Packing& packing, int repeats) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("dempc-bench-" + std::to_string(::getpid()) + ".json");
+  save_packing(packing, path.string());
+  std::vector<double> seconds;
+  try {
+    for (int r = 0; r < repeats; ++r) {
+      const auto start = std::chrono::steady_clock::now();
+      const Packing loaded = load_packing(path.string());
+      seconds.push_back(seconds_since(start));
+    }
+  } catch (...) {
+    std::filesystem::remove(path);
+    throw;
+  }
+  std::filesystem::remove(path);
+  return seconds;
+}
+
 nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
   PackingSpec spec;
   spec.particles = n;
   const auto start = std::chrono::steady_clock::now();
   Packing generated = generate_packing(spec);
   const double packing = seconds_since(start);
+  const std::vector<double> load = load_seconds(generated, options.repeats);
   const Sample sample = bench_cell(std::move(generated), options.K_star, options.gap_ratio);
   StaticSolverOptions solver;
   solver.tolerance = options.tolerance;
-  std::vector<double> bonding, setup, solve;
+  std::vector<double> bonding, setup, solve, restiffen, resolve;
   Homogenization h;
   for (int r = 0; r < options.repeats; ++r) {
     h = homogenize(sample, solver);
@@ -59,15 +86,31 @@ nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
     setup.push_back(h.seconds_setup);
     solve.push_back(h.seconds_solve);
   }
-  const double total = packing + median(bonding) + median(setup) + median(solve);
+  // An evaluation of a calibration: the same network with new stiffnesses (K* 10 % up), then
+  // the solve; the network is built once, outside the timing.
+  {
+    StaticNetwork network(sample);
+    std::vector<BondMaterial> stiffer = sample.materials;
+    for (BondMaterial& m : stiffer) m.K_star *= 1.1;
+    for (int r = 0; r < options.repeats; ++r) {
+      network.restiffen(r % 2 == 0 ? stiffer : sample.materials);
+      const Homogenization e = network.homogenize(solver);
+      restiffen.push_back(e.seconds_bonding + e.seconds_setup);
+      resolve.push_back(e.seconds_solve);
+    }
+  }
+  const double total = median(load) + median(bonding) + median(setup) + median(solve);
   nlohmann::json row = {{"particles", n},
                         {"bonds", h.bonds},
                         {"coordination_number", h.coordination},
                         {"packing_s", packing},
+                        {"load_s", median(load)},
                         {"bonding_s", median(bonding)},
                         {"setup_s", median(setup)},
                         {"solve_s", median(solve)},
                         {"total_s", total},
+                        {"restiffen_s", median(restiffen)},
+                        {"resolve_s", median(resolve)},
                         {"iterations", h.solution.iterations},
                         {"estimated_error", h.solution.estimated_error},
                         {"relative_residual", h.solution.relative_residual},
@@ -76,10 +119,11 @@ nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
                         {"G_over_Estar", h.isotropic.G / kBenchEStar},
                         {"peak_memory_bytes", peak_memory_bytes()}};
   std::fprintf(stderr,
-               "bench: N=%zu pack %.2fs bond %.3fs setup %.3fs solve %.3fs (%d it) total %.2fs "
-               "peak %.0f MB  nu=%.5f E/E*=%.5f\n",
-               n, packing, median(bonding), median(setup), median(solve), h.solution.iterations,
-               total, peak_memory_bytes() / 1e6, h.isotropic.nu, h.isotropic.E / kBenchEStar);
+               "bench: N=%zu generate %.2fs | load %.3fs bond %.3fs setup %.3fs solve %.3fs (%d it) "
+               "= %.3fs | restiffen %.3fs + solve %.3fs | peak %.0f MB  nu=%.5f E/E*=%.5f\n",
+               n, packing, median(load), median(bonding), median(setup), median(solve),
+               h.solution.iterations, total, median(restiffen), median(resolve),
+               peak_memory_bytes() / 1e6, h.isotropic.nu, h.isotropic.E / kBenchEStar);
   return row;
 }
 
@@ -121,16 +165,19 @@ nlohmann::json tolerance_sweep(const BenchOptions& options) {
 
 void write_csv(const nlohmann::json& rows, const std::string& path) {
   std::string text =
-      "particles,bonds,coordination_number,packing_s,bonding_s,setup_s,solve_s,total_s,"
-      "iterations,estimated_error,nu,E_over_Estar,peak_memory_bytes\n";
+      "particles,bonds,coordination_number,packing_s,load_s,bonding_s,setup_s,solve_s,total_s,"
+      "restiffen_s,resolve_s,iterations,estimated_error,nu,E_over_Estar,peak_memory_bytes\n";
   char line[512];
   for (const auto& r : rows) {
     std::snprintf(
-        line, sizeof line, "%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3e,%.6f,%.6f,%.0f\n",
+        line, sizeof line,
+        "%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3e,%.6f,%.6f,%.0f\n",
         r["particles"].get<std::size_t>(), r["bonds"].get<std::size_t>(),
         r["coordination_number"].get<double>(), r["packing_s"].get<double>(),
-        r["bonding_s"].get<double>(), r["setup_s"].get<double>(), r["solve_s"].get<double>(),
-        r["total_s"].get<double>(), r["iterations"].get<int>(), r["estimated_error"].get<double>(),
+        r["load_s"].get<double>(), r["bonding_s"].get<double>(), r["setup_s"].get<double>(),
+        r["solve_s"].get<double>(), r["total_s"].get<double>(), r["restiffen_s"].get<double>(),
+        r["resolve_s"].get<double>(), r["iterations"].get<int>(),
+        r["estimated_error"].get<double>(),
         r["nu"].get<double>(), r["E_over_Estar"].get<double>(),
         r["peak_memory_bytes"].get<double>());
     text += line;
@@ -204,9 +251,13 @@ void bench(BenchOptions options) {
       {"K_star", options.K_star},
       {"gap_ratio", options.gap_ratio},
       {"note",
-       "times are medians of the repeats (packing once); solve = all 6 load cases to the "
-       "tolerance on C; peak memory is the process peak after this size (sizes run in "
-       "increasing order)"},
+       "times are medians of the repeats (packing generated once, packing_s); a run on a saved "
+       "packing is total_s = load_s (reading the packing file back) + bonding_s (neighbour "
+       "search, bond stiffnesses, topology) + setup_s (bond operator: tiling, colouring, "
+       "half-bond layout, diagonal blocks) + solve_s (all 6 load cases to the tolerance on C, "
+       "block inverses included); an evaluation of a calibration on a kept network is "
+       "restiffen_s (new stiffnesses, K* alternately 10 % up) + resolve_s; peak memory is the "
+       "process peak after this size (sizes run in increasing order)"},
       {"rows", rows}};
   if (options.sweep_particles > 0) doc["tolerance_sweep"] = tolerance_sweep(options);
   if (options.explicit_rows || options.explicit_only) {

@@ -31,6 +31,7 @@
 #include "core/packing/generator.hpp"
 #include "core/parallel.hpp"
 #include "core/rve/analysis.hpp"
+#include "core/statics/static_network.hpp"
 #include "core/timing.hpp"
 
 #ifdef __GLIBC__
@@ -395,8 +396,13 @@ Sample series_rve_cell(const Sample& glass, const RveCase& rve) {
 }
 
 // The glass cell on the static path at every tolerance; E and nu need the normal load cases
-// only. @returns the summed run times [s].
+// only. The network (bonds, topology, operator) is built once, as an evaluator keeps it; each
+// run's time is that build plus its own solve (the median of repeated solves), the time of a
+// whole run. Its peak memory is that of the solve with the network resident. @returns the
+// summed run times [s].
 double measure_glass_static(const Sample& sample, std::size_t n, int seed, Bench& b) {
+  b.memory.reset();
+  const StaticNetwork network(sample);
   double total = 0.0;
   for (double tol : b.grid.tolerances) {
     StaticSolverOptions solver;
@@ -405,10 +411,11 @@ double measure_glass_static(const Sample& sample, std::size_t n, int seed, Bench
     b.memory.reset();
     Homogenization h;
     Run r;
-    r.seconds = timed([&] {
-      h = homogenize(sample, solver);
-      return h.seconds_bonding + h.seconds_setup + h.seconds_solve;
+    const double solve = timed([&] {
+      h = network.homogenize(solver);
+      return h.seconds_solve;
     });
+    r.seconds = h.seconds_bonding + h.seconds_setup + solve;
     r.peak_rss = b.memory.bytes();
     r.q[0] = h.isotropic.E;
     r.q[1] = h.isotropic.nu;

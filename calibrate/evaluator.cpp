@@ -1,4 +1,4 @@
-// Cached DEM evaluations: canonical keys, claim-compute-store, and the one call to homogenize().
+// Cached DEM evaluations: canonical keys, claim-compute-store, and the one static solve.
 // SPDX-License-Identifier: MIT
 #include "calibrate/evaluator.hpp"
 
@@ -68,14 +68,25 @@ Evaluation Evaluator::compute(const EvaluationPoint& point) {
     sample_->phase.assign(sample_->packing.x.size(), 0);
     sample_->phase_names = {"phase"};
   }
-  sample_->materials = {point.material};
-  sample_->bonding.gap_ratio = point.gap_ratio;
-  sample_->bonding.interface_rule = point.interface_rule;
+  // The bond list depends only on the packing and the gap (and the rule, which one phase does not
+  // use): kept while they stay, a new point only restiffens it. A restiffened network solves
+  // bitwise as a fresh one, so results do not depend on which evaluations came before.
+  const bool is_same_network = network_ && sample_->bonding.gap_ratio == point.gap_ratio &&
+                               sample_->bonding.interface_rule == point.interface_rule;
+  if (is_same_network) {
+    network_->restiffen(std::vector<BondMaterial>{point.material});
+  } else {
+    network_.reset();  // a failed build leaves none behind
+    sample_->materials = {point.material};
+    sample_->bonding.gap_ratio = point.gap_ratio;
+    sample_->bonding.interface_rule = point.interface_rule;
+    network_ = std::make_unique<StaticNetwork>(*sample_);
+  }
   StaticSolverOptions solver;
   solver.tolerance = options_.solver_tolerance;
   solver.max_iterations = options_.max_iterations;
   solver.cases = point.cases;
-  const Homogenization h = homogenize(*sample_, solver);
+  const Homogenization h = network_->homogenize(solver);
   if (!h.solution.converged) {
     std::ostringstream msg;
     msg << "static solver did not converge in " << h.solution.iterations

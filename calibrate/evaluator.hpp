@@ -11,6 +11,7 @@
 #include "calibrate/packing_source.hpp"
 #include "calibrate/run_cache.hpp"
 #include "core/statics/homogenization.hpp"
+#include "core/statics/static_network.hpp"
 
 namespace dem::calibrate {
 
@@ -37,14 +38,16 @@ const std::string& core_fingerprint();
 /// Counts over the life of an Evaluator.
 struct EvaluatorStats {
   std::size_t evaluations = 0;     ///< evaluate() calls [-]
-  std::size_t computed = 0;        ///< of those, run through homogenize() here [-]
+  std::size_t computed = 0;        ///< of those, solved here [-]
   std::size_t cache_hits = 0;      ///< of those, read from the run cache [-]
-  double seconds_computing = 0.0;  ///< wall time inside homogenize() [s]
+  double seconds_computing = 0.0;  ///< wall time of bonding, set-up and solve [s]
 };
 
-/// Runs DEM evaluations (dem::homogenize on a one-phase sample) of one packing, each at most
-/// once: results are looked up in, and stored to, the run cache under a key of everything that
-/// changes them (packing identity, every EvaluationPoint field, solver tolerance and iteration
+/// Runs DEM evaluations (the static solve of dem::homogenize on a one-phase sample) of one
+/// packing, each at most once. The bond network of the last gap is kept (StaticNetwork): an
+/// evaluation at the same gap only restiffens it and solves, bitwise as a fresh build would.
+/// Results are looked up in, and stored to, the run cache under a key of everything that changes
+/// them (packing identity, every EvaluationPoint field, solver tolerance and iteration
 /// limit, load cases, DEM_VERSION, core_fingerprint() and kEvaluationFormat). The packing is
 /// obtained only when an evaluation has to be computed, so a fully cached calibration never
 /// generates or loads it. A failed evaluation (exception, or a solver that did not converge) is
@@ -82,7 +85,8 @@ class Evaluator {
   Evaluation compute(const EvaluationPoint& point);
   std::string key_text(const EvaluationPoint& point, bool with_moduli) const;
   PackingSource packing_;
-  std::unique_ptr<Sample> sample_;  // built on the first computation
+  std::unique_ptr<Sample> sample_;          // built on the first computation
+  std::unique_ptr<StaticNetwork> network_;  // bonds and operator of sample_'s gap and rule
   EvaluatorOptions options_;
   std::unique_ptr<RunCache> cache_;
   EvaluatorStats stats_;

@@ -106,38 +106,50 @@ std::vector<std::array<int, 3>> place_in_tiles(const std::vector<Eigen::Vector3d
 // Guard against rounding at tile faces: every bond must join the same or adjacent tiles.
 bool bonds_join_adjacent_tiles(const TilePlan& plan, const std::vector<Bond>& bonds,
                                const LoadedSpheres& loaded) {
-  bool adjacent = true;
-  for (const Bond& b : bonds) {
+  int distant = 0;  // bonds across non-adjacent tiles (a count: the same for any thread count)
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(bonds.size());
+#pragma omp parallel for schedule(static) reduction(+ : distant)
+  for (std::ptrdiff_t k = 0; k < count; ++k) {
+    const Bond& b = bonds[k];
     if (!loaded.has(b) || is_self(b)) continue;
     const std::uint32_t i = loaded.index_of[b.i], j = loaded.index_of[b.j];
-    for (int a = 0; a < 3 && adjacent; ++a) {
+    for (int a = 0; a < 3; ++a) {
       const int n = plan.tiles[a];
       if (n < 3) continue;
       const int diff = ((plan.coord[j][a] - plan.coord[i][a]) % n + n) % n;
-      adjacent = diff == 0 || diff == 1 || diff == n - 1;
+      if (!(diff == 0 || diff == 1 || diff == n - 1)) {
+        ++distant;
+        break;
+      }
     }
   }
-  return adjacent;
+  return distant == 0;
 }
 
 // Tile grid in fractional coordinates and the tile of each loaded sphere; a single tile when
-// rounding puts a bond across non-adjacent tiles.
+// rounding puts a bond across non-adjacent tiles. The loops run in parallel: the maximum and the
+// count they reduce to are exact, so the plan does not depend on the thread count.
 TilePlan plan_tiles(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                     const std::vector<Bond>& bonds, const LoadedSpheres& loaded) {
   const Eigen::Matrix3d& h_inv = cell.h_inverse();
   const std::size_t spheres = loaded.original.size();
   std::vector<Eigen::Vector3d> fractional(spheres);
+#pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < spheres; ++s) {
     const Eigen::Vector3d f = h_inv * x[loaded.original[s]];
     for (int a = 0; a < 3; ++a) fractional[s][a] = f[a] - std::floor(f[a]);
   }
-  Eigen::Vector3d extent = Eigen::Vector3d::Zero();
-  for (const Bond& b : bonds) {
+  double extent[3] = {0.0, 0.0, 0.0};
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(bonds.size());
+#pragma omp parallel for schedule(static) reduction(max : extent[:3])
+  for (std::ptrdiff_t k = 0; k < count; ++k) {
+    const Bond& b = bonds[k];
     if (!loaded.has(b) || is_self(b)) continue;
-    extent = extent.cwiseMax((h_inv * cell.branch(x[b.i], x[b.j], b.image)).cwiseAbs());
+    const Eigen::Vector3d e = (h_inv * cell.branch(x[b.i], x[b.j], b.image)).cwiseAbs();
+    for (int a = 0; a < 3; ++a) extent[a] = std::max(extent[a], e[a]);
   }
   TilePlan plan;
-  plan.tiles = tiles_per_axis(extent, spheres);
+  plan.tiles = tiles_per_axis(Eigen::Vector3d(extent[0], extent[1], extent[2]), spheres);
   plan.coord = place_in_tiles(fractional, plan.tiles);
   if (!bonds_join_adjacent_tiles(plan, bonds, loaded)) {
     plan.tiles = {{1, 1, 1}};
@@ -223,7 +235,7 @@ void assemble_block(detail::OperatorLayout& layout, std::size_t s) {
 BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                            const std::vector<double>& radius, const std::vector<Bond>& bonds,
                            const NetworkTopology& topology)
-    : volume_(cell.volume()) {
+    : input_bonds_(bonds.size()), volume_(cell.volume()) {
   check_inputs(x, radius, bonds, topology);
   component_count_ = static_cast<int>(topology.spanning_components);
   const LoadedSpheres loaded = list_loaded_spheres(topology);
@@ -290,6 +302,9 @@ void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::V
                                     const std::vector<Bond>& bonds,
                                     const std::vector<std::uint32_t>& dof_of) {
   // Half-bonds, grouped per own sphere and sorted by far end; bonds to a sphere's own image apart.
+  // A serial pass assigns every half-bond its slot (in input order within a sphere, so the
+  // stable sort below sees the same order for any thread count); the geometry is then computed
+  // in parallel, each bond writing only its own two slots.
   const std::size_t spheres = sphere_of_dof_.size();
   auto is_loaded = [&](const Bond& b) { return dof_of[b.i] != UINT32_MAX; };
   layout_.spheres = spheres;
@@ -311,13 +326,32 @@ void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::V
   }
   for (std::size_t s = 0; s < spheres; ++s) layout_.first[s + 1] += layout_.first[s];
   layout_.half.resize(layout_.first[spheres]);
-  Buffer<std::uint32_t> fill(layout_.first.begin(), layout_.first.end() - 1);
-  for (std::uint32_t k = 0; k < bonds.size(); ++k) {
-    if (!is_loaded(bonds[k]) || is_self(bonds[k])) continue;
-    const BondData d = bond_geometry(cell, x, radius, bonds, k, dof_of);
-    for (int end = 0; end < 2; ++end)
-      layout_.half[fill[end == 0 ? d.i : d.j]++] = half_bond(d, end);
+  constexpr std::uint32_t kNoSlot = UINT32_MAX;
+  Buffer<std::uint32_t> slot(2 * bonds.size());  // slots of the half-bonds at ends i and j
+  {
+    Buffer<std::uint32_t> fill(layout_.first.begin(), layout_.first.end() - 1);
+    for (std::uint32_t k = 0; k < bonds.size(); ++k) {
+      const Bond& b = bonds[k];
+      const bool is_pair = is_loaded(b) && !is_self(b);
+      slot[2 * k] = is_pair ? fill[dof_of[b.i]]++ : kNoSlot;
+      slot[2 * k + 1] = is_pair ? fill[dof_of[b.j]]++ : kNoSlot;
+    }
   }
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(bonds.size());
+  bool is_degenerate = false;
+#pragma omp parallel for schedule(static) reduction(|| : is_degenerate)
+  for (std::ptrdiff_t k = 0; k < count; ++k) {
+    if (slot[2 * k] == kNoSlot) continue;
+    BondData d;
+    try {
+      d = bond_geometry(cell, x, radius, bonds, static_cast<std::uint32_t>(k), dof_of);
+    } catch (const NumericalError&) {
+      is_degenerate = true;  // rethrown outside the parallel region
+      continue;
+    }
+    for (int end = 0; end < 2; ++end) layout_.half[slot[2 * k + end]] = half_bond(d, end);
+  }
+  if (is_degenerate) throw NumericalError("bond between coincident sphere centres");
   layout_.upper.resize(spheres);
   layout_.block.resize(detail::kBlockStride * spheres);
 #pragma omp parallel for schedule(static)
@@ -325,14 +359,68 @@ void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::V
     sort_half_bonds(layout_, s);
     assemble_block(layout_, s);
   }
-  // Bond b of the operator order: the half-bond of its lower-numbered end.
-  bond_half_.reserve(pair_bonds);
-  reversed_.reserve(pair_bonds);
+  // Bond b of the operator order: the half-bond of its lower-numbered end. The bonds of sphere s
+  // start at the count of upper half-bonds of the spheres before it.
+  Buffer<std::uint32_t> bond_first(spheres + 1);
+  bond_first[0] = 0;
+  for (std::size_t s = 0; s < spheres; ++s)
+    bond_first[s + 1] = bond_first[s] + (layout_.first[s + 1] - layout_.upper[s]);
+  bond_half_.resize(pair_bonds);
+  reversed_.resize(pair_bonds);
+#pragma omp parallel for schedule(static)
+  for (std::size_t s = 0; s < spheres; ++s)
+    for (std::uint32_t k = layout_.upper[s], b = bond_first[s]; k < layout_.first[s + 1]; ++k, ++b) {
+      bond_half_[b] = k;
+      reversed_[b] = bonds[layout_.half[k].bond].i != sphere_of_dof_[s];
+    }
+}
+
+void BondOperator::restiffen(const std::vector<Bond>& bonds) {
+  if (bonds.size() != input_bonds_) {
+    throw std::invalid_argument("BondOperator::restiffen: " + std::to_string(bonds.size()) +
+                                " bonds given, the operator was built from " +
+                                std::to_string(input_bonds_));
+  }
+  // Checked before anything changes, so a refused list leaves the operator as it was.
+  const std::size_t spheres = sphere_count();
+  int mismatched = 0;
+#pragma omp parallel for schedule(static) reduction(+ : mismatched)
   for (std::size_t s = 0; s < spheres; ++s)
     for (std::uint32_t k = layout_.upper[s]; k < layout_.first[s + 1]; ++k) {
-      bond_half_.push_back(k);
-      reversed_.push_back(bonds[layout_.half[k].bond].i != sphere_of_dof_[s]);
+      const Bond& b = bonds[layout_.half[k].bond];
+      const std::uint32_t own = sphere_of_dof_[s], other = sphere_of_dof_[layout_.half[k].other];
+      if (!((b.i == own && b.j == other) || (b.i == other && b.j == own))) ++mismatched;
     }
+  for (const BondData& d : self_bonds_) {
+    const Bond& b = bonds[d.input];
+    if (b.i != sphere_of_dof_[d.i] || b.j != b.i) ++mismatched;
+  }
+  if (mismatched > 0) {
+    throw std::invalid_argument("BondOperator::restiffen: " + std::to_string(mismatched) +
+                                " bonds join other spheres than the bonds the operator was "
+                                "built from");
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t s = 0; s < spheres; ++s) {
+    for (std::uint32_t k = layout_.first[s]; k < layout_.first[s + 1]; ++k) {
+      // The expressions of half_bond(), so the values are bitwise those of a fresh build.
+      detail::HalfBond& h = layout_.half[k];
+      const Bond& b = bonds[h.bond];
+      h.shear = b.shear;
+      h.normal_excess = b.normal - b.shear;
+      h.bending = b.bending;
+      h.twisting_excess = b.twisting - b.bending;
+    }
+    assemble_block(layout_, s);
+  }
+  for (BondData& d : self_bonds_) {
+    const Bond& b = bonds[d.input];
+    d.normal = b.normal;
+    d.shear = b.shear;
+    d.bending = b.bending;
+    d.twisting = b.twisting;
+  }
+  add_self_bond_blocks();
 }
 
 detail::HalfBond BondOperator::half_bond(const BondData& d, int end) {
@@ -434,7 +522,7 @@ BondOperator::BondData BondOperator::bond(std::size_t b) const {
 
 BondOperator::InputBond BondOperator::input_bond(std::size_t b) const {
   if (b >= bond_half_.size()) return {self_bonds_.at(b - bond_half_.size()).input, false};
-  return {layout_.half[bond_half_[b]].bond, reversed_[b]};
+  return {layout_.half[bond_half_[b]].bond, reversed_[b] != 0};
 }
 
 Matrix6d BondOperator::affine_stiffness() const {

@@ -33,6 +33,16 @@ class BondOperator {
                const std::vector<double>& radius, const std::vector<Bond>& bonds,
                const NetworkTopology& topology);
 
+  /// Gives every bond the stiffnesses (normal, shear, bending, twisting) of `bonds`: the bond
+  /// list of the construction with new stiffnesses, i.e. the same length and the same spheres and
+  /// images in the same order (see restiffen_bonds in core/network/bond_stiffness.hpp). Geometry,
+  /// tiling, colouring and sweep order are kept; the half-bonds and diagonal blocks are refilled
+  /// by the constructor's own expressions, so the operator is bitwise the one a fresh
+  /// construction from `bonds` gives (and so is every solve on it).
+  /// @throws std::invalid_argument if `bonds` has another length or a bond joins other spheres
+  /// than before (the images are not checked); the operator is then left unchanged.
+  void restiffen(const std::vector<Bond>& bonds);
+
   std::size_t sphere_count() const { return sphere_of_dof_.size(); }  ///< loaded spheres
   /// Bonds between loaded spheres.
   std::size_t bond_count() const { return bond_half_.size() + self_bonds_.size(); }
@@ -123,12 +133,13 @@ class BondOperator {
   void for_each_pair_bond(std::size_t begin, std::size_t end, Fn fn) const;
 
   Buffer<std::uint32_t> bond_half_;   // bond b < bond_half_.size(): half-bond of its lower end
-  std::vector<bool> reversed_;        // bond b < bond_half_.size() runs from the input's j to i
+  Buffer<std::uint8_t> reversed_;     // bond b < bond_half_.size() runs from the input's j to i
   std::vector<BondData> self_bonds_;  // bonds from a sphere to its own image (tiny cells only)
   detail::OperatorLayout layout_;
   std::vector<std::uint32_t> sphere_of_dof_;
   std::vector<int> component_;
   int component_count_ = 0;
+  std::size_t input_bonds_ = 0;  // length of the bond list of the construction
   double volume_ = 0.0;
 };
 

@@ -2,48 +2,16 @@
 // SPDX-License-Identifier: MIT
 #include "core/statics/homogenization.hpp"
 
-#include <chrono>
-
-#include "core/statics/bond_operator.hpp"
-#include "core/timing.hpp"
+#include "core/statics/static_network.hpp"
 
 namespace dem {
 Homogenization homogenize(const Sample& sample, const StaticSolverOptions& solver) {
-  for (std::size_t k = 0; k < sample.materials.size(); ++k) {
-    const std::string name =
-        k < sample.phase_names.size() ? sample.phase_names[k] : "phase " + std::to_string(k);
-    validate(sample.materials[k], "materials." + name);
-  }
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<Bond> bonds =
-      build_bonds(sample.packing, sample.phase, sample.materials, sample.bonding);
-  const double seconds_bonding = seconds_since(start);
-  Homogenization h = homogenize(sample, bonds, solver);
-  h.seconds_bonding += seconds_bonding;
-  return h;
+  return StaticNetwork(sample).homogenize(solver);
 }
 
 Homogenization homogenize(const Sample& sample, const std::vector<Bond>& bonds,
                           const StaticSolverOptions& solver) {
-  Homogenization h;
-  auto start = std::chrono::steady_clock::now();
-  h.topology = analyse_topology(sample.packing.x.size(), bonds);
-  h.bonds = bonds.size();
-  h.seconds_bonding = seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
-  const BondOperator op(sample.packing.cell, sample.packing.x, sample.packing.radius, bonds,
-                        h.topology);
-  h.loaded_bonds = op.bond_count();
-  h.coordination = 2.0 * static_cast<double>(op.bond_count()) / op.sphere_count();
-  h.seconds_setup = seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
-  h.solution = solve_static(op, solver);
-  h.seconds_solve = seconds_since(start);
-
-  derive_properties(h);
-  return h;
+  return StaticNetwork(sample, bonds).homogenize(solver);
 }
 
 void derive_properties(Homogenization& h) {

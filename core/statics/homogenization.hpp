@@ -36,7 +36,8 @@ struct Homogenization {
 Homogenization homogenize(const Sample& sample, const StaticSolverOptions& solver);
 
 /// The same for a bond network the caller installed (an RVE whose interface rule needs the
-/// inclusion geometry, or one network reused with new stiffnesses); sample.bonding is not used.
+/// inclusion geometry); sample.bonding is not used. To solve one network with several sets of
+/// stiffnesses, keep a StaticNetwork (core/statics/static_network.hpp) and restiffen it.
 Homogenization homogenize(const Sample& sample, const std::vector<Bond>& bonds,
                           const StaticSolverOptions& solver);
 

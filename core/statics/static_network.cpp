@@ -1,0 +1,94 @@
+// A bond network kept for repeated static solves.
+// SPDX-License-Identifier: MIT
+#include "core/statics/static_network.hpp"
+
+#include <chrono>
+
+#include "core/error.hpp"
+#include "core/network/bond_stiffness.hpp"
+#include "core/timing.hpp"
+
+namespace dem {
+
+StaticNetwork::StaticNetwork(const Sample& sample)
+    : radius_(sample.packing.radius),
+      phase_(sample.phase),
+      phase_names_(sample.phase_names),
+      bonding_(sample.bonding),
+      materials_(sample.materials) {
+  validate_materials(materials_);
+  const auto start = std::chrono::steady_clock::now();
+  bonds_ = build_bonds(sample.packing, phase_, materials_, bonding_);
+  const double seconds_bonds = seconds_since(start);
+  build_operator(sample.packing);
+  seconds_bonding_ += seconds_bonds;
+}
+
+StaticNetwork::StaticNetwork(const Sample& sample, std::vector<Bond> bonds)
+    : radius_(sample.packing.radius),
+      phase_(sample.phase),
+      phase_names_(sample.phase_names),
+      bonding_(sample.bonding),
+      materials_(sample.materials),
+      bonds_(std::move(bonds)) {
+  build_operator(sample.packing);
+}
+
+StaticNetwork::~StaticNetwork() = default;
+
+void StaticNetwork::build_operator(const Packing& packing) {
+  auto start = std::chrono::steady_clock::now();
+  topology_ = analyse_topology(packing.x.size(), bonds_);
+  seconds_bonding_ = seconds_since(start);
+  start = std::chrono::steady_clock::now();
+  operator_ = std::make_unique<BondOperator>(packing.cell, packing.x, packing.radius, bonds_,
+                                             topology_);
+  seconds_setup_ = seconds_since(start);
+}
+
+void StaticNetwork::validate_materials(const std::vector<BondMaterial>& materials) const {
+  for (std::size_t k = 0; k < materials.size(); ++k) {
+    const std::string name =
+        k < phase_names_.size() ? phase_names_[k] : "phase " + std::to_string(k);
+    validate(materials[k], "materials." + name);
+  }
+}
+
+void StaticNetwork::restiffen(const std::vector<BondMaterial>& materials) {
+  validate_materials(materials);
+  auto start = std::chrono::steady_clock::now();
+  // In place: restiffen_bonds checks everything before it changes a bond, and the operator
+  // accepts any stiffnesses on the geometry it was built from.
+  restiffen_bonds(radius_, phase_, materials, bonding_.interface_rule, bonds_);
+  seconds_bonding_ = seconds_since(start);
+  start = std::chrono::steady_clock::now();
+  operator_->restiffen(bonds_);
+  seconds_setup_ = seconds_since(start);
+  materials_ = materials;
+}
+
+void StaticNetwork::restiffen(std::vector<Bond> bonds) {
+  const auto start = std::chrono::steady_clock::now();
+  operator_->restiffen(bonds);
+  bonds_ = std::move(bonds);
+  seconds_bonding_ = 0.0;
+  seconds_setup_ = seconds_since(start);
+}
+
+Homogenization StaticNetwork::homogenize(const StaticSolverOptions& solver) const {
+  Homogenization h;
+  h.topology = topology_;
+  h.bonds = bonds_.size();
+  h.seconds_bonding = seconds_bonding_;
+  h.seconds_setup = seconds_setup_;
+  h.loaded_bonds = operator_->bond_count();
+  h.coordination =
+      2.0 * static_cast<double>(operator_->bond_count()) / operator_->sphere_count();
+  const auto start = std::chrono::steady_clock::now();
+  h.solution = solve_static(*operator_, solver);
+  h.seconds_solve = seconds_since(start);
+  derive_properties(h);
+  return h;
+}
+
+}  // namespace dem
