@@ -1,5 +1,7 @@
 // dempc bench: packing, bonding, set-up and static solve times against N, with memory and counts.
 // SPDX-License-Identifier: MIT
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -7,8 +9,6 @@
 #include <fstream>
 #include <iostream>
 #include <utility>
-
-#include <unistd.h>
 
 #include "apps/bench_error.hpp"
 #include "apps/bench_explicit.hpp"
@@ -118,12 +118,13 @@ nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
                         {"nu", h.isotropic.nu},
                         {"G_over_Estar", h.isotropic.G / kBenchEStar},
                         {"peak_memory_bytes", peak_memory_bytes()}};
-  std::fprintf(stderr,
-               "bench: N=%zu generate %.2fs | load %.3fs bond %.3fs setup %.3fs solve %.3fs (%d it) "
-               "= %.3fs | restiffen %.3fs + solve %.3fs | peak %.0f MB  nu=%.5f E/E*=%.5f\n",
-               n, packing, median(load), median(bonding), median(setup), median(solve),
-               h.solution.iterations, total, median(restiffen), median(resolve),
-               peak_memory_bytes() / 1e6, h.isotropic.nu, h.isotropic.E / kBenchEStar);
+  std::fprintf(
+      stderr,
+      "bench: N=%zu generate %.2fs | load %.3fs bond %.3fs setup %.3fs solve %.3fs (%d it) "
+      "= %.3fs | restiffen %.3fs + solve %.3fs | peak %.0f MB  nu=%.5f E/E*=%.5f\n",
+      n, packing, median(load), median(bonding), median(setup), median(solve),
+      h.solution.iterations, total, median(restiffen), median(resolve), peak_memory_bytes() / 1e6,
+      h.isotropic.nu, h.isotropic.E / kBenchEStar);
   return row;
 }
 
@@ -169,17 +170,16 @@ void write_csv(const nlohmann::json& rows, const std::string& path) {
       "restiffen_s,resolve_s,iterations,estimated_error,nu,E_over_Estar,peak_memory_bytes\n";
   char line[512];
   for (const auto& r : rows) {
-    std::snprintf(
-        line, sizeof line,
-        "%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3e,%.6f,%.6f,%.0f\n",
-        r["particles"].get<std::size_t>(), r["bonds"].get<std::size_t>(),
-        r["coordination_number"].get<double>(), r["packing_s"].get<double>(),
-        r["load_s"].get<double>(), r["bonding_s"].get<double>(), r["setup_s"].get<double>(),
-        r["solve_s"].get<double>(), r["total_s"].get<double>(), r["restiffen_s"].get<double>(),
-        r["resolve_s"].get<double>(), r["iterations"].get<int>(),
-        r["estimated_error"].get<double>(),
-        r["nu"].get<double>(), r["E_over_Estar"].get<double>(),
-        r["peak_memory_bytes"].get<double>());
+    std::snprintf(line, sizeof line,
+                  "%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3e,%.6f,%.6f,%.0f\n",
+                  r["particles"].get<std::size_t>(), r["bonds"].get<std::size_t>(),
+                  r["coordination_number"].get<double>(), r["packing_s"].get<double>(),
+                  r["load_s"].get<double>(), r["bonding_s"].get<double>(),
+                  r["setup_s"].get<double>(), r["solve_s"].get<double>(),
+                  r["total_s"].get<double>(), r["restiffen_s"].get<double>(),
+                  r["resolve_s"].get<double>(), r["iterations"].get<int>(),
+                  r["estimated_error"].get<double>(), r["nu"].get<double>(),
+                  r["E_over_Estar"].get<double>(), r["peak_memory_bytes"].get<double>());
     text += line;
   }
   write_file_atomically(path, text);

@@ -369,7 +369,8 @@ void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::V
   reversed_.resize(pair_bonds);
 #pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < spheres; ++s)
-    for (std::uint32_t k = layout_.upper[s], b = bond_first[s]; k < layout_.first[s + 1]; ++k, ++b) {
+    for (std::uint32_t k = layout_.upper[s], b = bond_first[s]; k < layout_.first[s + 1];
+         ++k, ++b) {
       bond_half_[b] = k;
       reversed_[b] = bonds[layout_.half[k].bond].i != sphere_of_dof_[s];
     }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "core/statics/solver_buffer.hpp"
@@ -14,16 +15,20 @@ namespace detail {
 
 /// A bond seen from one of its ends (the "own" sphere), for per-sphere sweeps: the gradient at the
 /// own sphere s of the bond energy due to the far end o alone is K_so q_o (see BondOperator).
+/// Trivial (no member initialisers), so the operator's array of them is not zero-filled serially
+/// before the parallel set-up writes every field.
 struct HalfBond {
-  std::uint32_t other = 0;  ///< loaded-sphere index of the far end
-  std::uint32_t bond = 0;   ///< index in the input bond list (for output; kernels do not read it)
-  double n[3] = {0.0, 0.0, 0.0};  ///< unit normal from the own sphere to the far end [-]
-  double lever_own = 0.0, lever_other = 0.0;  ///< contact-point lever arms [m]
-  double shear = 0.0;                         ///< k_s A [N/m]
-  double normal_excess = 0.0;                 ///< k_n A - k_s A [N/m]
-  double bending = 0.0;                       ///< k_n I [N m]
-  double twisting_excess = 0.0;               ///< k_s J - k_n I [N m]
+  std::uint32_t other;  ///< loaded-sphere index of the far end
+  std::uint32_t bond;   ///< index in the input bond list (for output; kernels do not read it)
+  double n[3];          ///< unit normal from the own sphere to the far end [-]
+  double lever_own, lever_other;  ///< contact-point lever arms [m]
+  double shear;                   ///< k_s A [N/m]
+  double normal_excess;           ///< k_n A - k_s A [N/m]
+  double bending;                 ///< k_n I [N m]
+  double twisting_excess;         ///< k_s J - k_n I [N m]
 };
+static_assert(std::is_trivially_default_constructible<HalfBond>::value,
+              "HalfBond arrays are filled in parallel, not zero-filled");
 
 /// Symmetric 6x6 blocks are stored packed: the upper triangle row by row (21 entries) padded to
 /// kBlockStride doubles, three cache lines (2/3 of the memory of a full block; the sweeps measured

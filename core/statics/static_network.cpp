@@ -41,8 +41,8 @@ void StaticNetwork::build_operator(const Packing& packing) {
   topology_ = analyse_topology(packing.x.size(), bonds_);
   seconds_bonding_ = seconds_since(start);
   start = std::chrono::steady_clock::now();
-  operator_ = std::make_unique<BondOperator>(packing.cell, packing.x, packing.radius, bonds_,
-                                             topology_);
+  operator_ =
+      std::make_unique<BondOperator>(packing.cell, packing.x, packing.radius, bonds_, topology_);
   seconds_setup_ = seconds_since(start);
 }
 
@@ -82,8 +82,7 @@ Homogenization StaticNetwork::homogenize(const StaticSolverOptions& solver) cons
   h.seconds_bonding = seconds_bonding_;
   h.seconds_setup = seconds_setup_;
   h.loaded_bonds = operator_->bond_count();
-  h.coordination =
-      2.0 * static_cast<double>(operator_->bond_count()) / operator_->sphere_count();
+  h.coordination = 2.0 * static_cast<double>(operator_->bond_count()) / operator_->sphere_count();
   const auto start = std::chrono::steady_clock::now();
   h.solution = solve_static(*operator_, solver);
   h.seconds_solve = seconds_since(start);

@@ -46,8 +46,8 @@ TEST_CASE("Evaluations on a kept network are bitwise fresh builds, whatever the 
     CHECK(same_bits(a[k].C, b[k].C));
     CHECK(a[k].iterations == b[k].iterations);
     // And the same as homogenize() on a sample built from scratch.
-    const dem::Homogenization fresh = dem::calibrate::testing::homogenize_test_packing(
-        points[k].material, points[k].gap_ratio);
+    const dem::Homogenization fresh =
+        dem::calibrate::testing::homogenize_test_packing(points[k].material, points[k].gap_ratio);
     CHECK(same_bits(a[k].C, fresh.solution.C));
   }
   CHECK(a[0].C(0, 0) != a[1].C(0, 0));  // the materials do matter

@@ -87,9 +87,9 @@ TEST_CASE("restiffen_bonds gives bitwise the bonds build_bonds installs for the 
     std::size_t differing = 0;
     for (std::size_t b = 0; b < bonds.size(); ++b) {
       const dem::Bond &x = bonds[b], &y = fresh[b];
-      differing += !(x.i == y.i && x.j == y.j && x.image == y.image && same_bits(x.normal, y.normal) &&
-                     same_bits(x.shear, y.shear) && same_bits(x.bending, y.bending) &&
-                     same_bits(x.twisting, y.twisting));
+      differing += !(x.i == y.i && x.j == y.j && x.image == y.image &&
+                     same_bits(x.normal, y.normal) && same_bits(x.shear, y.shear) &&
+                     same_bits(x.bending, y.bending) && same_bits(x.twisting, y.twisting));
     }
     CHECK(differing == 0);
   }
