@@ -27,16 +27,6 @@ struct Shared {
   const Progress& progress;
 };
 
-surrogate::InversionResult invert_nu(const PhaseSurrogate& s, double nu, double gap) {
-  surrogate::InversionTarget target;
-  target.outputs = {0};
-  target.values = Eigen::VectorXd::Constant(1, nu);
-  target.fixed_inputs = {{1, gap}};
-  surrogate::InversionOptions options;
-  options.relative_tolerance = 1e-7;
-  return surrogate::invert(s.model(), target, options);
-}
-
 // Free gap: the (K*, gap) where nu and E*/E = modulus_ratio both hold.
 double free_gap(const PhaseSurrogate& s, double nu, double modulus_ratio) {
   surrogate::InversionTarget target;

@@ -213,6 +213,16 @@ PhaseSurrogate build_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign&
   return PhaseSurrogate(std::move(model));
 }
 
+surrogate::InversionResult invert_nu(const PhaseSurrogate& s, double nu, double gap_ratio) {
+  surrogate::InversionTarget target;
+  target.outputs = {0};
+  target.values = Eigen::VectorXd::Constant(1, nu);
+  target.fixed_inputs = {{1, gap_ratio}};
+  surrogate::InversionOptions options;
+  options.relative_tolerance = 1e-7;
+  return surrogate::invert(s.model(), target, options);
+}
+
 std::string phase_surrogate_path(const std::string& folder, const std::string& packing_identity,
                                  double solver_tolerance, const SurrogateDesign& d) {
   const std::string key = std::string(kKind) + " v1 packing=" + packing_identity +

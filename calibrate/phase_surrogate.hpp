@@ -5,6 +5,7 @@
 #include <string>
 
 #include "calibrate/evaluator_pool.hpp"
+#include "surrogate/model_inversion.hpp"
 #include "surrogate/polynomial_model.hpp"
 
 namespace dem::calibrate {
@@ -84,6 +85,11 @@ class PhaseSurrogate {
 /// spanning network (narrow the gap range) or a solve fails.
 PhaseSurrogate build_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign& design,
                                      const Progress& progress = {});
+
+/// The K* (inputs[0]) at which the surrogate's nu equals `nu` at the gap ratio `gap_ratio`
+/// (held): surrogate::invert() of the nu output to a relative tolerance of 1e-7. Batch design
+/// starts each phase from it; check converged (else `reachable` gives nu's range at that gap).
+surrogate::InversionResult invert_nu(const PhaseSurrogate& surrogate, double nu, double gap_ratio);
 
 /// Where the surrogate of a packing lives in `folder`: <folder>/surrogates/<hash>.json, the
 /// hash (FNV-1a 64) of the packing identity, the solver tolerance and the design, so a
