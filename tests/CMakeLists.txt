@@ -16,6 +16,13 @@ dem_add_test_layer(calibrate dem::calibrate nlohmann_json::nlohmann_json)
 if(TARGET dempc)
   add_subdirectory(apps)  # end-to-end checks of the program's outputs
 endif()
+if(DEM_PYTHON_MODULE)
+  add_subdirectory(python)  # pytest suites of the Python module and its examples
+else()
+  # One visible, skipped test that says why the Python suites did not run.
+  add_test(NAME python_module COMMAND sh -c "echo 'Python tests skipped: ${DEM_PYTHON_WHY_NOT}'; exit 77")
+  set_tests_properties(python_module PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 # The folders are the architecture: each layer and each folder of core includes only what
 # cmake/check_layering.cmake allows it; the second test shows the check refuses each violation.
