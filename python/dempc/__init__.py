@@ -28,8 +28,6 @@ import os as _os
 if "OMP_WAIT_POLICY" not in _os.environ and "GOMP_SPINCOUNT" not in _os.environ:
     _os.environ["GOMP_SPINCOUNT"] = "2000"
 
-import numpy as _np
-
 from ._core import (  # noqa: E402
     InputError,
     NumericalError,
@@ -72,16 +70,16 @@ class Result:
         stiffness = self.report.get("stiffness", {})
         if "voigt" not in stiffness:
             return None
-        return _np.array(stiffness["voigt"], dtype=_np.float64)
+        return _array(stiffness["voigt"])
 
     @property
     def C_normal(self):
         """The normal 3x3 block of C, (3, 3) float64 [Pa], a new array."""
         stiffness = self.report.get("stiffness", {})
         if "voigt" in stiffness:
-            return _np.array(stiffness["voigt"], dtype=_np.float64)[:3, :3].copy()
+            return _array(stiffness["voigt"])[:3, :3].copy()
         if "voigt_normal_block" in stiffness:
-            return _np.array(stiffness["voigt_normal_block"], dtype=_np.float64)
+            return _array(stiffness["voigt_normal_block"])
         return None
 
     @property
@@ -102,12 +100,12 @@ class Result:
     @property
     def tension_E(self):
         """E_1, E_2, E_3 of uniaxial tension along each axis, (3,) float64 [Pa]."""
-        return _np.array(self.report["tension"]["E"], dtype=_np.float64)
+        return _array(self.report["tension"]["E"])
 
     @property
     def tension_nu(self):
         """nu[i, j] = -eps_j/eps_i in tension along i, (3, 3) float64 [-]; diagonal 0."""
-        nu = _np.zeros((3, 3))
+        nu = _array([[0.0] * 3] * 3)
         for key, value in self.report["tension"]["nu"].items():
             nu[int(key[0]) - 1, int(key[1]) - 1] = value
         return nu
@@ -118,7 +116,7 @@ class Result:
         shear = self.report.get("shear")
         if shear is None:
             return None
-        return _np.array([shear["G23"], shear["G13"], shear["G12"]], dtype=_np.float64)
+        return _array([shear["G23"], shear["G13"], shear["G12"]])
 
     @property
     def network(self):
@@ -140,6 +138,13 @@ class Result:
     def __repr__(self):
         return "<dempc.Result %s: E = %.6g GPa, nu = %.6g>" % (
             self.report.get("format"), self.E / 1e9, self.nu)
+
+
+def _array(values):
+    # NumPy is imported on first use: run(...).E works in an interpreter without it.
+    import numpy
+
+    return numpy.array(values, dtype=numpy.float64)
 
 
 def _as_scene(scene):
