@@ -11,6 +11,7 @@
 #include "apps/bench_explicit.hpp"
 #include "apps/commands.hpp"
 #include "apps/error_study.hpp"
+#include "apps/peer_bench.hpp"
 #include "apps/report.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/packing/generator.hpp"
@@ -40,6 +41,7 @@ struct BenchOptions {
   std::string plot;          ///< SVG of the error bench
   std::string target_error;  ///< e.g. "0.5%": print the cheapest setting reaching it
   std::string error_bench;   ///< saved error bench to recommend from (without --error)
+  PeerBenchOptions peer;     ///< --peer yade: the same network in Yade (peer_bench.hpp)
 };
 
 nlohmann::json bench_size(std::size_t n, const BenchOptions& options) {
@@ -276,7 +278,9 @@ void add_bench_command(CLI::App& app) {
                   "Print the cheapest setting (N, tolerance, path, rule) whose error in E and nu "
                   "is at most this, e.g. 0.5% or 0.005; from --error's run or a saved one");
   add_error_bench_option(cmd, options->error_bench);
+  add_peer_options(cmd, options->peer);
   cmd->callback([options, cmd]() {
+    if (!options->peer.peer.empty()) return run_peer_bench(options->peer);
     if (!options->error && options->target_error.empty() && !options->plot.empty()) {
       // Redraw the plot of a saved error bench.
       const std::string path =
