@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/error_study.hpp"
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/error.hpp"
@@ -166,7 +167,7 @@ void run_peer_bench(const PeerBenchOptions& options) {
   yade.threads = max_threads();  // the same cores as dempc's OpenMP threads
 
   const auto start = std::chrono::steady_clock::now();
-  Scene scene = load_scene(options.scene);
+  Scene scene = load_scene(find_data_file(options.scene));
   resolve_calibrated_materials(scene);
   const Sample sample = scene_sample(scene, scene_packing(scene));
   const double load_s = seconds_since(start);

@@ -143,16 +143,9 @@ YadeRun run_yade(const PeerNetwork& network, const Matrix6d& reference,
   const std::string result_file = (folder.path / "result.json").string();
   const std::string log_file = (folder.path / "yade.log").string();
   write_peer_network(network, network_file);
-  nlohmann::json reference_json = nlohmann::json::array();
-  for (int r = 0; r < 6; ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < 6; ++c) row.push_back(reference(r, c));
-    reference_json.push_back(row);
-  }
   nlohmann::json job = settings_json(settings);
   job["network"] = network_file;
   job["result"] = result_file;
-  job["reference_C"] = reference_json;
   job["density"] = 2500.0;  // glass [kg/m^3]; used only without density scaling
   // Yade's detection test is never used (interactions are created explicitly), but the geometry
   // functor refuses distant pairs below this factor: larger than any bond's length / (r1 + r2).

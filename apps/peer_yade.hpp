@@ -30,10 +30,11 @@ struct YadeSettings {
   bool avoid_granular_ratcheting = false;
   double band = 1.0e-3;  ///< accuracy whose steps are counted (0.1 %) [-]
   int max_steps = 4000;  ///< per column, then the run stops
-  /// A column stops early after `settle_steps` steps in a row within settle_fraction * band of
-  /// the reference (every entry, relative to its largest diagonal entry).
-  double settle_fraction = 0.02;
-  int settle_steps = 200;
+  /// A column stops once, over its last `settle_steps` steps, no entry moved by more than
+  /// settle_fraction * band of the column's largest entry: Yade's own convergence, blind to the
+  /// reference, so the converged agreement is a real comparison.
+  double settle_fraction = 0.01;
+  int settle_steps = 100;
   int threads = 1;            ///< yade -j (OpenMP threads)
   double timeout_s = 3600.0;  ///< the whole Yade process [s]
   std::string script;         ///< empty: the bundled peers/yade/network_test.py

@@ -3,8 +3,9 @@
 # SPDX-License-Identifier: MIT
 #
 # Run as `yade -n -x -j THREADS network_test.py JOB.json` (written by apps/peer_yade.cpp).
-# The job names the network file (layout in apps/peer_network.hpp), the columns, the settings
-# and the reference C it is measured against; the result JSON goes to job["result"].
+# The job names the network file (layout in apps/peer_network.hpp), the columns and the
+# settings; the result JSON (per column: at-rest check, stress history, wall time of every step)
+# goes to job["result"]. The driver, not this script, compares with any reference.
 #
 # Kinematics and law (Yade 2023.02a): Ig2_Sphere_Sphere_ScGeom6D builds the geometry, with the
 # contact point mid-gap (lever r + g/2, as dempc); Law2_ScGeom6D_CohFrictPhys_CohesionMoment gives
@@ -178,17 +179,16 @@ def column_of_stress(s, strain):
     return [sym[a, b] / strain for a, b in VOIGT]
 
 
-def run_column(job, column, h0, x0, interactions, bonds, reference):
+def run_column(job, column, h0, x0, interactions, bonds):
     check = rest_state(h0, x0, interactions, bonds)
     strain = job["strain"]
-    scale = max(reference[k][k] for k in range(6))
     band = job["band"]
     e = strain_matrix(column, strain)
     # The strain in one step: velGrad = e/dt for one step (deferred by Yade to that step's
     # Newton, which moves positions and velocities homothetically), then zero.
     O.cell.velGrad = Matrix3(*(e / O.dt).flatten())
     history, step_s = [], []
-    quiet = 0
+    window = job["settle_steps"]
     for step in range(job["max_steps"]):
         start = time.perf_counter()
         O.step()
@@ -197,11 +197,13 @@ def run_column(job, column, h0, x0, interactions, bonds, reference):
             O.cell.velGrad = Matrix3.Zero
         c = column_of_stress(np.array(utils.getStress()), strain)
         history.append(c)
-        # Stop once far inside the band for long: the damped response does not come back out.
-        err = max(abs(c[k] - reference[k][column]) for k in range(6)) / scale
-        quiet = quiet + 1 if err < job["settle_fraction"] * band else 0
-        if quiet >= job["settle_steps"]:
-            break
+        # Converged by Yade's own measure (not the reference): over the last `window` steps the
+        # column moved by less than settle_fraction * band of its largest entry.
+        if len(history) > window:
+            recent = np.array(history[-window - 1:])
+            spread = np.abs(recent - recent[-1]).max() / np.abs(recent[-1]).max()
+            if spread < job["settle_fraction"] * band:
+                break
     return {"column": column, "check": check, "history": history, "step_s": step_s}
 
 
@@ -214,7 +216,7 @@ def main():
     h0 = Matrix3(O.cell.hSize)
     x0 = [Vector3(b.state.pos) for b in O.bodies]
     setup_s = time.perf_counter() - t0
-    columns = [run_column(job, k, h0, x0, interactions, bonds, job["reference_C"]) for k in job["columns"]]
+    columns = [run_column(job, k, h0, x0, interactions, bonds) for k in job["columns"]]
     result = {"format": "dempc-peer-yade-run", "version": 1, "yade": yade_version(),
               "spheres": len(spheres), "interactions": len(O.interactions), "dt": O.dt,
               "read_s": t_read, "interactions_s": interactions_s, "setup_s": setup_s,

@@ -32,3 +32,15 @@ add_test(NAME apps_continuum
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/continuum
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_continuum.cmake)
 set_tests_properties(apps_continuum PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
+
+# dempc bench --peer yade on a 1000-sphere cell: Yade's converged C (all six columns, its own
+# convergence test) must agree with dempc's exact C within 1e-4 of the largest diagonal entry.
+# Both run the same linear network, so the difference is Yade's residual (stop at a spread of
+# 1e-5 over 100 steps) plus the O(strain) = 1e-6 nonlinearity of its finite one-step strain.
+# Exit 77 (skipped) where yade is not installed (.ci/install --peers installs it).
+add_test(NAME peer_yade
+         COMMAND dempc bench --peer yade --peer-scene ${CMAKE_CURRENT_SOURCE_DIR}/data/peer_1k.json
+                 --peer-runs 1 --peer-max-difference 1e-4
+                 --peer-out ${CMAKE_CURRENT_BINARY_DIR}/peer_yade.json)
+set_tests_properties(peer_yade PROPERTIES LABELS peer SKIP_RETURN_CODE 77 TIMEOUT 600
+                                          ENVIRONMENT "OMP_WAIT_POLICY=passive")
