@@ -156,14 +156,14 @@ nlohmann::json rung_json(const DempcRung& r, double load_s) {
 }  // namespace
 
 void run_peer_bench(const PeerBenchOptions& options) {
+  YadeSettings yade = options.yade;
+  yade.columns = parse_columns(options.columns);  // bad input is refused before anything runs
   if (find_yade().empty()) {
     std::cerr << "bench --peer yade: yade is not installed (not on PATH, no $DEMPC_YADE); "
                  "install it with .ci/install --peers (Debian 12 package yade 2023.02a). "
                  "Nothing was run.\n";
     std::exit(kPeerUnavailableExit);
   }
-  YadeSettings yade = options.yade;
-  yade.columns = parse_columns(options.columns);
   yade.threads = max_threads();  // the same cores as dempc's OpenMP threads
 
   const auto start = std::chrono::steady_clock::now();
@@ -212,7 +212,7 @@ void run_peer_bench(const PeerBenchOptions& options) {
     for (int r = 0; r < 6; ++r) {
       const double d = col.final_C[r] - reference(r, col.column);
       worst = std::max(worst, std::abs(d) / scale);
-      agreement.push_back({{"entry", std::string("C") + kVoigt[r] + "," + kVoigt[col.column]},
+      agreement.push_back({{"entry", "C" + std::to_string(r + 1) + std::to_string(col.column + 1)},
                            {"dempc_Pa", reference(r, col.column)},
                            {"yade_Pa", col.final_C[r]},
                            {"difference_over_max_diagonal", d / scale}});
@@ -232,11 +232,12 @@ void run_peer_bench(const PeerBenchOptions& options) {
               first.dt, yade.damping, yade.density_scaling ? "on" : "off",
               yade.avoid_granular_ratcheting ? "True" : "False", yade.strain, first.setup_seconds,
               first.process_seconds);
-  std::printf("%-7s %10s %10s %12s %12s %10s\n", "column", "steps C_kk", "s C_kk", "steps column",
-              "s column", "ms/step");
+  std::printf("%-12s %10s %10s %12s %12s %10s\n", "column", "steps C_kk", "s C_kk",
+              "steps column", "s column", "ms/step");
   for (const YadeColumnSummary& c : columns)
-    std::printf("C%-6s %10.0f %10.3f %12.0f %12.3f %10.2f\n", kVoigt[c.column], c.steps_diagonal,
-                c.seconds_diagonal, c.steps_column, c.seconds_column, 1e3 * c.seconds_per_step);
+    std::printf("%d (e_%s)     %10.0f %10.3f %12.0f %12.3f %10.2f\n", c.column + 1,
+                kVoigt[c.column], c.steps_diagonal, c.seconds_diagonal, c.steps_column,
+                c.seconds_column, 1e3 * c.seconds_per_step);
   std::printf("dempc at equal accuracy (load %.3f s + bonding + set-up + solve of all 6 cases):\n",
               load_s);
   std::printf("  C11 0.1 %%:     tolerance %.0e, %d it, solve %.3f s, total %.3f s\n",
@@ -252,6 +253,17 @@ void run_peer_bench(const PeerBenchOptions& options) {
               yade_columns_s / total(for_columns), yade_columns_s / for_columns.solve_s);
   std::printf("converged agreement (yade last step vs dempc exact): max |dC| / max diag C = %.2e\n",
               worst);
+  // The entries people quote, each relative to itself: the diagonal of every column run and the
+  // normal couplings C21, C31 (C12, C13 by symmetry) of the normal columns.
+  std::printf("  per entry, (yade - dempc) / dempc:");
+  for (const YadeColumn& col : runs.front().columns) {
+    const int k = col.column;
+    for (int r : {k, k == 0 ? 1 : -1, k == 0 ? 2 : -1}) {
+      if (r < 0) continue;
+      std::printf(" C%d%d %+.1e", r + 1, k + 1, (col.final_C[r] - reference(r, k)) / reference(r, k));
+    }
+  }
+  std::printf("\n");
 
   nlohmann::json yade_json = {{"version", first.version},
                               {"settings", settings_json(yade)},
@@ -265,13 +277,21 @@ void run_peer_bench(const PeerBenchOptions& options) {
   yade_json["runs"] = per_run;
   nlohmann::json column_json = nlohmann::json::array();
   for (const YadeColumnSummary& c : columns)
-    column_json.push_back({{"column", std::string("C") + kVoigt[c.column]},
+    column_json.push_back({{"column", c.column + 1},
+                           {"strain", kVoigt[c.column]},
                            {"steps_diagonal", c.steps_diagonal},
                            {"seconds_diagonal", c.seconds_diagonal},
                            {"steps_column", c.steps_column},
                            {"seconds_column", c.seconds_column},
                            {"seconds_per_step", c.seconds_per_step},
                            {"steps_run", c.steps_run}});
+  // The at-rest check of the first run (zero force and speed before the strain step).
+  for (std::size_t c = 0; c < column_json.size(); ++c) {
+    const YadeColumn& col = runs.front().columns[c];
+    column_json[c]["at_rest"] = {{"max_force_N", col.rest_force},
+                                 {"max_torque_Nm", col.rest_torque},
+                                 {"max_speed", col.rest_speed}};
+  }
   yade_json["columns"] = column_json;
   yade_json["columns_seconds"] = yade_columns_s;
   nlohmann::json ladder_json = nlohmann::json::array();

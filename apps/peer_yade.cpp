@@ -100,6 +100,10 @@ YadeColumn read_column(const nlohmann::json& c, const Matrix6d& reference, doubl
       if (std::abs(history[i][r] - reference(r, k)) > band * scale) return true;
     return false;
   });
+  if (std::max(col.steps_diagonal, col.steps_column) >= col.steps_run)
+    throw std::runtime_error("yade: column " + std::to_string(k + 1) + " was still outside the " +
+                             "band at its last step (" + std::to_string(col.steps_run) +
+                             "); raise --peer-max-steps");
   for (int i = 0; i < col.steps_diagonal; ++i) col.seconds_diagonal += step_s[i];
   for (int i = 0; i < col.steps_column; ++i) col.seconds_column += step_s[i];
   col.seconds_per_step = median(step_s);
@@ -186,19 +190,24 @@ YadeRun run_yade(const PeerNetwork& network, const Matrix6d& reference,
     throw std::runtime_error("yade holds " + std::to_string(run.interactions) +
                              " interactions for " + std::to_string(network.bonds.size()) +
                              " bonds");
+  double rest_force_scale = 0.0;
+  for (const Bond& b : network.bonds) rest_force_scale = std::max(rest_force_scale, b.normal);
+  rest_force_scale *= settings.strain * *std::max_element(network.radius.begin(),
+                                                          network.radius.end());
   for (const auto& c : result.at("columns")) {
     run.columns.push_back(read_column(c, reference, settings.band));
     const YadeColumn& col = run.columns.back();
     // At rest every bond must be at zero force: a bond installed across a gap with unp = 0, or
-    // forces left from set-up, would act as a kick at the first live step.
-    const double rest_scale = 1e-9 * std::abs(reference(col.column, col.column)) *
-                              settings.strain * std::cbrt(network.h.determinant()) *
-                              std::cbrt(network.h.determinant());
-    if (!(col.rest_force <= rest_scale) || !(col.rest_speed == 0.0))
-      throw std::runtime_error("yade: spheres not at rest before column " +
-                               std::to_string(col.column) + " (max force " +
-                               std::to_string(col.rest_force) + " N, max speed " +
-                               std::to_string(col.rest_speed) + ")");
+    // forces left from set-up, would act as a kick at the first live step. Allowed: a billionth
+    // of the force the strain puts on the stiffest bond over the largest radius.
+    if (!(col.rest_force <= 1e-9 * rest_force_scale) || !(col.rest_speed == 0.0)) {
+      char what[256];
+      std::snprintf(what, sizeof what,
+                    "yade: spheres not at rest before column %d (max force %.3g N, torque %.3g "
+                    "N m, speed %.3g): the bonds would kick the first step",
+                    col.column + 1, col.rest_force, col.rest_torque, col.rest_speed);
+      throw std::runtime_error(what);
+    }
     std::fprintf(stderr, "peer: yade column %d: %d steps to 0.1 %% on C_kk, %d for the column, "
                  "%.2f ms/step\n", col.column + 1, col.steps_diagonal, col.steps_column,
                  1e3 * col.seconds_per_step);

@@ -196,6 +196,9 @@ def run_column(job, column, h0, x0, interactions, bonds):
         if step == 0:
             O.cell.velGrad = Matrix3.Zero
         c = column_of_stress(np.array(utils.getStress()), strain)
+        if not np.all(np.isfinite(c)):
+            raise RuntimeError("column %d diverged at step %d: the time step is beyond the "
+                               "critical one (lower the timestep safety)" % (column + 1, step + 1))
         history.append(c)
         # Converged by Yade's own measure (not the reference): over the last `window` steps the
         # column moved by less than settle_fraction * band of its largest entry.
@@ -232,7 +235,7 @@ def yade_version():
 def write_result(path, doc):
     tmp = path + ".tmp"
     with open(tmp, "w") as f:
-        json.dump(doc, f)
+        json.dump(doc, f, allow_nan=False)
     os.replace(tmp, path)
 
 

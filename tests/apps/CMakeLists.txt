@@ -44,3 +44,9 @@ add_test(NAME peer_yade
                  --peer-out ${CMAKE_CURRENT_BINARY_DIR}/peer_yade.json)
 set_tests_properties(peer_yade PROPERTIES LABELS peer SKIP_RETURN_CODE 77 TIMEOUT 600
                                           ENVIRONMENT "OMP_WAIT_POLICY=passive")
+# A column outside 1..6 is refused by name, before Yade is looked for (so this runs everywhere).
+add_test(NAME peer_yade_bad_columns
+         COMMAND dempc bench --peer yade --peer-columns 1,7
+                 --peer-out ${CMAKE_CURRENT_BINARY_DIR}/peer_bad.json)
+set_tests_properties(peer_yade_bad_columns PROPERTIES LABELS peer
+                     PASS_REGULAR_EXPRESSION "--peer-columns: '7' is not a column 1..6")
