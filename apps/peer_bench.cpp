@@ -80,8 +80,8 @@ struct DempcRung {
   double error_columns = 0.0;  ///< max |dC| over the columns run / max diag C
 };
 
-DempcRung dempc_rung(const Sample& sample, double tolerance, int repeats,
-                     const Matrix6d& reference, const std::vector<int>& columns) {
+DempcRung dempc_rung(const Sample& sample, double tolerance, int repeats, const Matrix6d& reference,
+                     const std::vector<int>& columns) {
   StaticSolverOptions solver;
   solver.tolerance = tolerance;
   std::vector<double> bonding, setup, solve;
@@ -143,14 +143,10 @@ std::vector<YadeColumnSummary> summarise(const std::vector<YadeRun>& runs) {
 }
 
 nlohmann::json rung_json(const DempcRung& r, double load_s) {
-  return {{"tolerance", r.tolerance},
-          {"iterations", r.iterations},
-          {"bonding_s", r.bonding_s},
-          {"setup_s", r.setup_s},
-          {"solve_s", r.solve_s},
-          {"total_s", load_s + r.bonding_s + r.setup_s + r.solve_s},
-          {"error_C11", r.error_c11},
-          {"error_columns", r.error_columns}};
+  return {{"tolerance", r.tolerance}, {"iterations", r.iterations},
+          {"bonding_s", r.bonding_s}, {"setup_s", r.setup_s},
+          {"solve_s", r.solve_s},     {"total_s", load_s + r.bonding_s + r.setup_s + r.solve_s},
+          {"error_C11", r.error_c11}, {"error_columns", r.error_columns}};
 }
 
 }  // namespace
@@ -220,20 +216,23 @@ void run_peer_bench(const PeerBenchOptions& options) {
 
   // The table.
   const YadeRun& first = runs.front();
-  std::printf("Yade %s vs dempc on %s: %zu loaded spheres, %zu bonds, %d thread(s) each; "
-              "medians of %d run(s), machine shared\n",
-              first.version.c_str(), options.scene.c_str(), network.x.size(),
-              network.bonds.size(), yade.threads, options.runs);
-  std::printf("reference: dempc exact solve (tolerance 1e-10); band %.2g %%: C_kk within %.2g of "
-              "C_kk, a column within %.2g of max diag C, from that step on\n",
-              100 * band, band, band);
-  std::printf("yade: dt %.3g s, damping %.2f, density scaling %s, avoidGranularRatcheting %s, "
-              "strain %.1g in one step; set-up %.2f s, process %.1f s\n",
-              first.dt, yade.damping, yade.density_scaling ? "on" : "off",
-              yade.avoid_granular_ratcheting ? "True" : "False", yade.strain, first.setup_seconds,
-              first.process_seconds);
-  std::printf("%-12s %10s %10s %12s %12s %10s\n", "column", "steps C_kk", "s C_kk",
-              "steps column", "s column", "ms/step");
+  std::printf(
+      "Yade %s vs dempc on %s: %zu loaded spheres, %zu bonds, %d thread(s) each; "
+      "medians of %d run(s), machine shared\n",
+      first.version.c_str(), options.scene.c_str(), network.x.size(), network.bonds.size(),
+      yade.threads, options.runs);
+  std::printf(
+      "reference: dempc exact solve (tolerance 1e-10); band %.2g %%: C_kk within %.2g of "
+      "C_kk, a column within %.2g of max diag C, from that step on\n",
+      100 * band, band, band);
+  std::printf(
+      "yade: dt %.3g s, damping %.2f, density scaling %s, avoidGranularRatcheting %s, "
+      "strain %.1g in one step; set-up %.2f s, process %.1f s\n",
+      first.dt, yade.damping, yade.density_scaling ? "on" : "off",
+      yade.avoid_granular_ratcheting ? "True" : "False", yade.strain, first.setup_seconds,
+      first.process_seconds);
+  std::printf("%-12s %10s %10s %12s %12s %10s\n", "column", "steps C_kk", "s C_kk", "steps column",
+              "s column", "ms/step");
   for (const YadeColumnSummary& c : columns)
     std::printf("%d (e_%s)     %10.0f %10.3f %12.0f %12.3f %10.2f\n", c.column + 1,
                 kVoigt[c.column], c.steps_diagonal, c.seconds_diagonal, c.steps_column,
@@ -260,7 +259,8 @@ void run_peer_bench(const PeerBenchOptions& options) {
     const int k = col.column;
     for (int r : {k, k == 0 ? 1 : -1, k == 0 ? 2 : -1}) {
       if (r < 0) continue;
-      std::printf(" C%d%d %+.1e", r + 1, k + 1, (col.final_C[r] - reference(r, k)) / reference(r, k));
+      std::printf(" C%d%d %+.1e", r + 1, k + 1,
+                  (col.final_C[r] - reference(r, k)) / reference(r, k));
     }
   }
   std::printf("\n");

@@ -18,7 +18,8 @@ struct PeerNetwork {
   Eigen::Matrix3d h = Eigen::Matrix3d::Identity();  ///< cell edges as columns [m]
   std::vector<Eigen::Vector3d> x;                   ///< sphere centres [m]
   std::vector<double> radius;                       ///< [m]
-  std::vector<Bond> bonds;  ///< i, j index x; image of j; normal/shear [N/m], bending/twisting [N m]
+  std::vector<Bond>
+      bonds;  ///< i, j index x; image of j; normal/shear [N/m], bending/twisting [N m]
 };
 
 /// The loaded spheres and bonds of `bonds` on `packing` (topology from analyse_topology).

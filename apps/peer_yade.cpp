@@ -159,9 +159,9 @@ YadeRun run_yade(const PeerNetwork& network, const Matrix6d& reference,
   // ulimit -f: a runaway log (a warning per interaction and step) stops at 100 MB.
   const std::string command = "ulimit -f 204800; timeout --kill-after=10 " +
                               std::to_string(static_cast<long>(settings.timeout_s)) + " " +
-                              quoted(yade) + " -n -x -j " + std::to_string(settings.threads) +
-                              " " + quoted(script) + " " + quoted(job_file) + " > " +
-                              quoted(log_file) + " 2>&1";
+                              quoted(yade) + " -n -x -j " + std::to_string(settings.threads) + " " +
+                              quoted(script) + " " + quoted(job_file) + " > " + quoted(log_file) +
+                              " 2>&1";
   std::fprintf(stderr, "peer: yade on %zu spheres, %zu bonds, %zu column(s), %d thread(s)...\n",
                network.x.size(), network.bonds.size(), settings.columns.size(), settings.threads);
   const auto start = std::chrono::steady_clock::now();
@@ -192,8 +192,8 @@ YadeRun run_yade(const PeerNetwork& network, const Matrix6d& reference,
                              " bonds");
   double rest_force_scale = 0.0;
   for (const Bond& b : network.bonds) rest_force_scale = std::max(rest_force_scale, b.normal);
-  rest_force_scale *= settings.strain * *std::max_element(network.radius.begin(),
-                                                          network.radius.end());
+  rest_force_scale *=
+      settings.strain * *std::max_element(network.radius.begin(), network.radius.end());
   for (const auto& c : result.at("columns")) {
     run.columns.push_back(read_column(c, reference, settings.band));
     const YadeColumn& col = run.columns.back();
@@ -208,9 +208,10 @@ YadeRun run_yade(const PeerNetwork& network, const Matrix6d& reference,
                     col.column + 1, col.rest_force, col.rest_torque, col.rest_speed);
       throw std::runtime_error(what);
     }
-    std::fprintf(stderr, "peer: yade column %d: %d steps to 0.1 %% on C_kk, %d for the column, "
-                 "%.2f ms/step\n", col.column + 1, col.steps_diagonal, col.steps_column,
-                 1e3 * col.seconds_per_step);
+    std::fprintf(stderr,
+                 "peer: yade column %d: %d steps to 0.1 %% on C_kk, %d for the column, "
+                 "%.2f ms/step\n",
+                 col.column + 1, col.steps_diagonal, col.steps_column, 1e3 * col.seconds_per_step);
   }
   return run;
 }

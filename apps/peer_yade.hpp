@@ -19,10 +19,13 @@ namespace dem::app {
 struct YadeSettings {
   std::vector<int> columns{0, 1, 2, 3, 4, 5};  ///< Voigt columns 0..5 (11 22 33 23 13 12)
   double strain = 1.0e-6;                      ///< one-step macro strain [-]
-  double damping = 0.5;                        ///< NewtonIntegrator non-viscous damping [-]
+  /// NewtonIntegrator non-viscous damping [-]: 0.5 was best at safety 1.2 (0.7: 14 steps).
+  double damping = 0.5;
   /// dt = safety * min over spheres and axes of sqrt(m / k_diag) (GlobalStiffnessTimeStepper's
-  /// estimate: k_diag the diagonal bond stiffness, translational and rotational) [-].
-  double timestep_safety = 0.8;
+  /// estimate: k_diag the diagonal bond stiffness, translational and rotational) [-]. Tuned on
+  /// the 1k and 20k cells with density scaling (steps to 0.1 % on C11): 0.8 -> 16, 1.0 -> 12,
+  /// 1.2 -> 10-11, 1.4 diverges; GlobalStiffnessTimeStepper's default safety is 0.8.
+  double timestep_safety = 1.2;
   /// Yade's density scaling: masses and inertias set so every sphere has the same critical step
   /// (statics do not depend on them). False: glass density 2500 kg/m^3, I = 2/5 m r^2.
   bool density_scaling = true;
@@ -50,10 +53,10 @@ struct YadeColumn {
   double seconds_diagonal = 0.0;  ///< wall time of those steps (O.step only) [s]
   /// First step from which every entry stays within band * max diag of the reference.
   int steps_column = 0;
-  double seconds_column = 0.0;  ///< [s]
-  double seconds_per_step = 0.0;  ///< median of O.step [s]
+  double seconds_column = 0.0;                                   ///< [s]
+  double seconds_per_step = 0.0;                                 ///< median of O.step [s]
   double rest_force = 0.0, rest_torque = 0.0, rest_speed = 0.0;  ///< at-rest check [N, N m, -]
-  std::vector<double> history_diagonal;  ///< C_kk after each step [Pa]
+  std::vector<double> history_diagonal;                          ///< C_kk after each step [Pa]
 };
 
 struct YadeRun {
