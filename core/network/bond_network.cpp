@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/network/bond_stiffness.hpp"
 #include "core/packing/neighbour_search.hpp"
 #include "core/types.hpp"
 
@@ -46,43 +47,19 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
         << options.gap_ratio;
     throw InputError(msg.str());
   }
-  if (phase.size() != packing.x.size()) {
-    throw std::invalid_argument("build_bonds: one phase per sphere is required");
-  }
-  for (std::size_t p = 0; p < phase.size(); ++p) {
-    if (phase[p] < 0 || static_cast<std::size_t>(phase[p]) >= materials.size()) {
-      throw InputError(
-          "phase " + std::to_string(phase[p]) + " of sphere " + std::to_string(p) +
-          " has no bond material (materials defined: " + std::to_string(materials.size()) + ")");
-    }
-  }
-  if (needs_geometry(options.interface_rule) &&
-      std::any_of(phase.begin(), phase.end(), [](int k) { return k != 0; })) {
-    throw InputError(
-        "bonding.interface_rule \"" + to_string(options.interface_rule) +
-        "\" needs the inclusion geometry: give the scene \"inclusions\" (an RVE) or use "
-        "\"matrix\" or \"series\"");
-  }
   const double max_gap = options.gap_ratio * mean_radius(packing);
   const std::vector<NeighbourPair> pairs =
       find_neighbour_pairs(packing.cell, packing.x, packing.radius, max_gap);
-  // One bond per pair, in pair order; each is independent of the others.
+  // One bond per pair, in pair order, then the stiffness law on each.
   std::vector<Bond> bonds(pairs.size());
-  const bool as_matrix = options.interface_rule == InterfaceRule::matrix;
-  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(pairs.size());
-#pragma omp parallel for schedule(static) if (count > 16384)
-  for (std::ptrdiff_t k = 0; k < count; ++k) {
-    const NeighbourPair& pair = pairs[k];
-    const int pi = phase[pair.i], pj = phase[pair.j];
-    const double ri = packing.radius[pair.i], rj = packing.radius[pair.j];
-    const BondMaterial& mi = materials[as_matrix ? std::min(pi, pj) : pi];
-    const BondMaterial& mj = materials[as_matrix ? std::min(pi, pj) : pj];
-    Bond& b = bonds[k];
-    b = flat_joint_bond(ri, mi, rj, mj);
+  std::transform(pairs.begin(), pairs.end(), bonds.begin(), [](const NeighbourPair& pair) {
+    Bond b;
     b.i = pair.i;
     b.j = pair.j;
     b.image = pair.image;
-  }
+    return b;
+  });
+  restiffen_bonds(packing.radius, phase, materials, options.interface_rule, bonds);
   if (bonds.empty()) {
     std::ostringstream msg;
     msg << options.gap_ratio_name << " = " << options.gap_ratio

@@ -25,7 +25,8 @@ void restiffen_bonds(const std::vector<double>& radius, const std::vector<int>& 
   }
   if (needs_geometry(rule) && std::any_of(phase.begin(), phase.end(), [](int k) { return k; })) {
     throw InputError("bonding.interface_rule \"" + to_string(rule) +
-                     "\" needs the inclusion geometry: restiffen the RVE's bonds with its builder");
+                     "\" needs the inclusion geometry: give the scene \"inclusions\" (an RVE, "
+                     "whose builder installs the rule) or use \"matrix\" or \"series\"");
   }
   const std::size_t spheres = phase.size();
   if (std::any_of(bonds.begin(), bonds.end(),
