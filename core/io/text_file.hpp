@@ -1,16 +1,39 @@
 // Whole-file reads and atomic writes: what every saved file (results, tables, caches) goes through.
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <cstddef>
 #include <string>
 
 namespace dem {
 
-/// The whole content of a file. @throws InputError naming the path if it cannot be read.
+/// Largest file read_text_file() reads [bytes]: 256 MiB. The largest bundled input (a 20 000-sphere
+/// packing) is 2 MB; parsing JSON takes about ten times the text in memory, so this keeps any
+/// accepted input within a few GB.
+constexpr std::size_t kMaxTextFileBytes = std::size_t{256} << 20;
+
+/// The whole content of the regular file `path` (a symlink is followed).
+/// @throws InputError naming the path if it is empty, does not exist, is a directory, a device
+/// (/dev/zero, /dev/full), a FIFO or a socket, is larger than kMaxTextFileBytes, or cannot be
+/// read.
 std::string read_text_file(const std::string& path);
 
-/// Writes text to `path` atomically: a temporary file in the same folder, flushed, then renamed
-/// over the target, so a reader sees the old or the new file, never a partial one.
+/// Writes text to `path` atomically: a temporary file `path.tmp.<pid>` in the same folder,
+/// flushed, then renamed over the target, so a reader sees the old or the new file, never a
+/// partial one. A file-size limit (RLIMIT_FSIZE) is reported like a full disk rather than
+/// killing the process with SIGXFSZ.
 /// @throws InputError naming the path if the folder is not writable or the disk is full.
 void write_file_atomically(const std::string& path, const std::string& text);
+
+/// Removes the temporaries that writers killed before their rename left in `folder`: regular
+/// files named `<name>.tmp.<pid>` (write_file_atomically, save_packing) or
+/// `<name>.tmp-<pid>-<stamp>-<n>` (surrogate models) whose process no longer runs (see
+/// is_running(); a zombie counts as dead). Only names starting with `prefix` are considered.
+/// Files of running processes, and names of any other form, are left alone. Errors are ignored:
+/// this is housekeeping. Returns the number of files removed.
+std::size_t remove_orphaned_temporaries(const std::string& folder, const std::string& prefix = "");
+
+/// From now on a write beyond RLIMIT_FSIZE fails with EFBIG (and is reported as a write error)
+/// instead of killing the process with SIGXFSZ. Called by the writers of this library.
+void report_file_size_limit_as_error();
 
 }  // namespace dem
