@@ -36,6 +36,8 @@ Evaluator::Evaluator(PackingSource packing, EvaluatorOptions options)
   }
   if (!options_.cache_path.empty()) {
     cache_ = std::make_unique<RunCache>(options_.cache_path, kEvaluationFormat);
+    for (const std::string& note : cache_->notes())
+      if (options_.progress) options_.progress(note);
   }
 }
 

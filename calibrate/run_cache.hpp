@@ -43,13 +43,21 @@ struct CacheStats {
 /// Each entry holds the key text, a value-format number and an FNV-1a checksum of both with the
 /// value; an entry whose key text, format or checksum does not match is treated as absent,
 /// deleted and recomputed. One connection per object; use one object per thread.
+///
+/// Every statement retries on SQLITE_BUSY for up to a minute, also where SQLite returns it
+/// without waiting (the switch to WAL of a new file, a schema read during a peer's
+/// conversion): the peer can be any SQLite client. Claims record the claimant's PID, start time
+/// and boot id, so a killed claimant is recognised even as a zombie or under a reused PID.
 class RunCache {
  public:
   /// Opens the store at `path`, creating its folders, the file and the tables as needed; sets
   /// WAL mode and a busy timeout. `value_format` is the format number of the values this program
-  /// writes; entries of any other format are stale.
-  /// @throws InputError naming the path if it cannot be opened, is not a dempc cache, or has a
-  /// schema of another version.
+  /// writes; entries of any other format are stale. A file that is an SQLite database but fails
+  /// SQLite's quick_check (or cannot be read as one) is a damaged cache: it is moved aside to
+  /// `path.damaged-<unix time>` and an empty cache is started (see notes()). Orphaned
+  /// temporaries of killed writers in the cache folder and its packings/ are removed.
+  /// @throws InputError naming the path if it cannot be opened, is not an SQLite file, is the
+  /// database of another program (refused untouched), or has a schema of another version.
   RunCache(const std::string& path, int value_format);
   ~RunCache();
   RunCache(const RunCache&) = delete;
@@ -85,6 +93,10 @@ class RunCache {
   std::size_t size();
 
   const CacheStats& stats() const;
+
+  /// What opening the store repaired, one line each: a damaged file moved aside, temporaries of
+  /// killed writers removed. For the caller to show as progress.
+  const std::vector<std::string>& notes() const;
 
  private:
   struct Impl;

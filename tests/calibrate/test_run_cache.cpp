@@ -1,5 +1,6 @@
 // The SQLite run cache: verified reads, damaged and stale entries, and concurrent writers.
 // SPDX-License-Identifier: MIT
+#include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -7,6 +8,7 @@
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "calibrate/run_cache.hpp"
 #include "calibrate_fixtures.hpp"
 #include "core/error.hpp"
+#include "core/io/process_identity.hpp"
 
 using dem::calibrate::CacheKey;
 using dem::calibrate::RunCache;
@@ -295,4 +298,125 @@ TEST_CASE("Two processes writing one cache compute each key once",
     CHECK(count[id] == 1);
   }
   CHECK(RunCache(path, 1).size() == kKeys);
+}
+
+namespace {
+
+// Inserts a claim on key(1) for process `pid` (with start time `start_ticks`, 0 = unknown).
+void claim_for(const std::string& path, long long pid, long long start_ticks) {
+  char host[256] = {0};
+  ::gethostname(host, sizeof host - 1);
+  tamper(path,
+         "INSERT INTO claims (hash, owner, host, pid, started, start_ticks, boot_id) VALUES ('" +
+             dem::calibrate::fnv1a64_hex(key(1).text) + "', 'other', '" + host + "', " +
+             std::to_string(pid) + ", " +
+             std::to_string(
+                 std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+                     .count()) +
+             ", " + std::to_string(start_ticks) + ", '')");
+}
+
+}  // namespace
+
+TEST_CASE("A claim of a killed child not yet reaped (a zombie) is taken over at once",
+          "[calibrate][cache][kill]") {
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  { RunCache create(path, 1); }
+  const pid_t child = ::fork();
+  if (child == 0) ::pause();
+  ::kill(child, SIGKILL);
+  for (int k = 0; k < 500; ++k) {  // until the kernel shows it as a zombie
+    std::ifstream stat("/proc/" + std::to_string(child) + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    if (line.find(") Z ") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  REQUIRE(::kill(child, 0) == 0);  // kill(pid, 0) calls the zombie alive
+  claim_for(path, child, 0);
+  RunCache cache(path, 1);
+  const auto start = std::chrono::steady_clock::now();
+  CHECK(cache.get_or_compute(key(1), [] { return std::string("ok"); }) == "ok");
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
+  CHECK(cache.stats().waits == 0);
+  ::waitpid(child, nullptr, 0);
+}
+
+TEST_CASE("A claim under a PID now used by another process is taken over",
+          "[calibrate][cache][kill]") {
+  // Our own PID with another start time: the claimant died and its PID was reused (by us).
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  { RunCache create(path, 1); }
+  claim_for(path, ::getpid(), dem::this_process().start_ticks + 1);
+  RunCache cache(path, 1);
+  CHECK(cache.get_or_compute(key(1), [] { return std::string("ok"); }) == "ok");
+  CHECK(cache.stats().misses == 1);
+}
+
+TEST_CASE("Opening a fresh cache waits for a peer holding BEGIN IMMEDIATE on the new file",
+          "[calibrate][cache][concurrency]") {
+  // The deterministic form of "database is locked" under 4 concurrent runs: another SQLite
+  // client (not dempc) created the file and holds its write lock for 0.5 s.
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  sqlite3* peer = nullptr;
+  REQUIRE(sqlite3_open(path.c_str(), &peer) == SQLITE_OK);
+  REQUIRE(sqlite3_exec(peer, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) == SQLITE_OK);
+  std::thread release([peer] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    sqlite3_exec(peer, "COMMIT", nullptr, nullptr, nullptr);
+  });
+  std::string error;
+  try {
+    RunCache cache(path, 1);
+    CHECK(cache.get_or_compute(key(1), [] { return std::string("one"); }) == "one");
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  release.join();
+  sqlite3_close(peer);
+  CHECK(error == "");
+}
+
+TEST_CASE("Another program's SQLite database is refused and left untouched",
+          "[calibrate][cache][errors]") {
+  ScratchFolder dir;
+  const std::string path = dir.file("places.sqlite");
+  tamper(path, "CREATE TABLE bookmarks (url TEXT); INSERT INTO bookmarks VALUES ('x')");
+  std::ifstream in(path, std::ios::binary);
+  const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THROWS_WITH(RunCache(path, 1), Catch::Contains(path) &&
+                                           Catch::Contains("another program") &&
+                                           Catch::Contains("bookmarks"));
+  std::ifstream again(path, std::ios::binary);
+  const std::string after((std::istreambuf_iterator<char>(again)),
+                          std::istreambuf_iterator<char>());
+  CHECK(after == before);
+  CHECK_FALSE(std::filesystem::exists(path + "-wal"));
+  CHECK_THROWS_WITH(RunCache("/dev/zero", 1), Catch::Contains("/dev/zero"));
+}
+
+TEST_CASE("A damaged cache file is moved aside and an empty cache started",
+          "[calibrate][cache][corruption]") {
+  ScratchFolder dir;
+  const std::string path = dir.file("runs.sqlite");
+  {
+    RunCache cache(path, 1);
+    for (int k = 0; k < 200; ++k)
+      cache.get_or_compute(key(k), [k] { return std::string(500, 'a' + k % 26); });
+  }
+  {
+    // Overwrite a page in the middle of the file (its b-tree pages) with garbage.
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(std::filesystem::file_size(path) / 2));
+    const std::string garbage(4096, '\x5a');
+    f.write(garbage.data(), static_cast<std::streamsize>(garbage.size()));
+  }
+  RunCache cache(path, 1);
+  REQUIRE(cache.notes().size() == 1);
+  CHECK_THAT(cache.notes()[0], Catch::Contains("damaged") && Catch::Contains(path + ".damaged-"));
+  CHECK(cache.size() == 0);
+  CHECK(cache.get_or_compute(key(1), [] { return std::string("again"); }) == "again");
 }
