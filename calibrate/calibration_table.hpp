@@ -11,6 +11,8 @@ namespace dem::calibrate {
 /// The phases of one table file, in the order they were first added.
 struct CalibrationTable {
   std::vector<PhaseCalibration> phases;
+  /// The file carried a checksum (false: an older table, accepted; every write adds one).
+  bool has_checksum = true;
 };
 
 /// Adds `phase`, replacing a phase of the same name in place (the others are kept).

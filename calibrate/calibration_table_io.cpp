@@ -7,12 +7,15 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "calibrate/fnv_hash.hpp"
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
+#include "core/io/text_file.hpp"
 
 namespace dem::calibrate {
 namespace {
@@ -264,12 +267,23 @@ class FolderLock {
 
 std::string phase_calibration_json(const PhaseCalibration& phase) { return to_json(phase).dump(2); }
 
+namespace {
+
+// The checksum a table carries: FNV-1a 64 of its "phases" array written as compact JSON with
+// sorted keys. Of the parsed values, not of the text: re-indenting a table keeps it valid;
+// changing a value (even to another valid one) does not.
+std::string phases_checksum(const nlohmann::json& phases) { return fnv1a64_hex(phases.dump()); }
+
+}  // namespace
+
 std::string calibration_table_json(const CalibrationTable& table) {
+  ordered phases = ordered::array();
+  for (const PhaseCalibration& p : table.phases) phases.push_back(to_json(p));
   ordered doc = {{"format", "dempc-calibration"},
                  {"version", kCalibrationTableVersion},
                  {"units", "SI"},
-                 {"phases", ordered::array()}};
-  for (const PhaseCalibration& p : table.phases) doc["phases"].push_back(to_json(p));
+                 {"checksum", phases_checksum(nlohmann::json::parse(phases.dump()))},
+                 {"phases", phases}};
   return doc.dump(2) + "\n";
 }
 
@@ -280,6 +294,7 @@ CalibrationTable parse_table(const nlohmann::json& doc, const std::string& sourc
   f.expect("format", "dempc-calibration");
   f.integer("version", kCalibrationTableVersion, kCalibrationTableVersion);
   f.expect("units", "SI");
+  const std::string checksum = f.text_or("checksum", "");
   const nlohmann::json& phases = f.member("phases");
   if (!phases.is_array()) throw InputError(f.path("phases") + " must be an array");
   f.finish();
@@ -293,6 +308,15 @@ CalibrationTable parse_table(const nlohmann::json& doc, const std::string& sourc
     }
     table.phases.push_back(std::move(p));
   }
+  // After the phases, so a wrong key is named as such; what is left is a valid edited value.
+  table.has_checksum = !checksum.empty();
+  if (table.has_checksum && checksum != phases_checksum(phases)) {
+    throw InputError(f.path("checksum") + " is " + checksum + " but the phases give " +
+                     phases_checksum(phases) +
+                     ": the table was edited or damaged after dempc wrote it. Restore it, or "
+                     "delete its \"checksum\" line to accept the values as they are (dempc "
+                     "writes a new checksum on its next merge)");
+  }
   return table;
 }
 
@@ -303,7 +327,13 @@ CalibrationTable parse_calibration_table(const std::string& text, const std::str
 }
 
 CalibrationTable load_calibration_table(const std::string& path) {
-  return parse_table(read_json_file(path), path);
+  CalibrationTable table = parse_table(read_json_file(path), path);
+  if (!table.has_checksum) {
+    std::cerr << "warning: " << path
+              << ": table without a checksum (written before dempc checksummed tables): "
+                 "accepted as it is; the checksum is added when dempc next writes it\n";
+  }
+  return table;
 }
 
 void save_calibration_table(const CalibrationTable& table, const std::string& path) {
@@ -316,7 +346,12 @@ CalibrationTable merge_into_table_file(const std::string& path,
   std::error_code ec;
   if (!folder.empty()) std::filesystem::create_directories(folder, ec);
   if (ec) throw InputError(path + ": cannot create folder (" + ec.message() + ")");
-  FolderLock lock(folder.empty() ? std::string(".") : folder.string());
+  const std::string folder_name = folder.empty() ? std::string(".") : folder.string();
+  FolderLock lock(folder_name);
+  // Under the lock no writer of this table is between its write and its rename: what is left
+  // of a killed one goes (only temporaries of processes that no longer run).
+  const std::string name = std::filesystem::path(path).filename().string();
+  remove_orphaned_temporaries(folder_name, name + ".tmp.");
   CalibrationTable table;
   if (std::filesystem::exists(path)) table = load_calibration_table(path);
   for (const PhaseCalibration& p : phases) merge_phase(table, p);

@@ -38,10 +38,20 @@ std::string calibration_table_json(const CalibrationTable& table);
 std::string phase_calibration_json(const PhaseCalibration& phase);
 
 /// Parses table text; `source` prefixes messages.
+///
+/// Checksum: a table carries "checksum", FNV-1a 64 (16 hex digits) of its "phases" array as
+/// compact JSON with sorted keys, as cache rows carry theirs. A table whose phases do not match
+/// it is refused: a hand-edited value would otherwise be carried into every later merge, and
+/// refusing (not flagging) keeps a wrong K* from ever being used. Migration: a table without
+/// "checksum" (written by an older dempc, or whose line a user deleted to adopt an edit) is
+/// accepted with has_checksum = false; the next write adds the checksum.
 /// @throws InputError naming the key for a wrong format or version, a missing or unknown key,
-/// a value that is not a finite number in range, or a duplicate phase name.
+/// a value that is not a finite number in range, a duplicate phase name, or a checksum that
+/// does not match.
 CalibrationTable parse_calibration_table(const std::string& text, const std::string& source);
 
+/// Reads a table file (a regular file of at most kMaxTextFileBytes). A table without checksum
+/// is accepted with a warning on stderr.
 /// @throws InputError naming the path (and key) if the file cannot be read or is invalid.
 CalibrationTable load_calibration_table(const std::string& path);
 
@@ -51,7 +61,8 @@ void save_calibration_table(const CalibrationTable& table, const std::string& pa
 /// Adds `phases` to the table file at `path` (created, with its folders, if absent), each
 /// replacing the phase of the same name, and writes it back atomically. Holds an advisory lock
 /// (flock on its folder) across read-merge-write, so two processes adding phases to one table
-/// keep each other's. Returns the merged table.
+/// keep each other's. Under that lock it first removes `<path>.tmp.<pid>` files of writers
+/// that no longer run (killed between write and rename). Returns the merged table.
 /// @throws InputError if the existing file is invalid (it is then left untouched).
 CalibrationTable merge_into_table_file(const std::string& path,
                                        const std::vector<PhaseCalibration>& phases);

@@ -215,3 +215,48 @@ TEST_CASE("The committed paper table holds glass and alumina within tolerance",
     CHECK(p.packing.spec.seed == 1);
   }
 }
+
+TEST_CASE("A table carries a checksum; a hand-edited valid value is refused, naming the file",
+          "[calibrate][table][errors]") {
+  ScratchFolder dir;
+  const std::string path = dir.file("t.json");
+  CalibrationTable t;
+  t.phases = {sample_phase("glass", 5.69), sample_phase("alumina", 3.1)};
+  save_calibration_table(t, path);
+  const nlohmann::json good = dem::read_json_file(path);
+  REQUIRE(good.contains("checksum"));
+  CHECK(load_calibration_table(path).has_checksum);
+
+  // Re-indenting changes no value: still accepted.
+  std::ofstream(path) << good.dump(7);
+  CHECK(load_calibration_table(path).phases.size() == 2);
+
+  nlohmann::json edited = good;
+  edited["phases"][0]["local"]["K_star"] = 5.70;  // valid JSON, valid range, wrong
+  std::ofstream(path) << edited.dump(2);
+  CHECK_THROWS_WITH(load_calibration_table(path),
+                    Catch::Contains(path + ".checksum") && Catch::Contains("edited or damaged"));
+  // Merging into it refuses too, and leaves it as it was.
+  CHECK_THROWS_AS(merge_into_table_file(path, {sample_phase("zirconia", 2.0)}), dem::InputError);
+  CHECK(dem::read_json_file(path) == edited);
+}
+
+TEST_CASE("A table without checksum is accepted and gets one on its next write",
+          "[calibrate][table]") {
+  // Migration rule for tables written before checksums: accepted (with a warning on stderr),
+  // and the next merge writes the checksum.
+  ScratchFolder dir;
+  const std::string path = dir.file("old.json");
+  CalibrationTable t;
+  t.phases = {sample_phase("glass", 5.69)};
+  nlohmann::json old = nlohmann::json::parse(calibration_table_json(t));
+  old.erase("checksum");
+  std::ofstream(path) << old.dump(2);
+  const CalibrationTable loaded = load_calibration_table(path);
+  CHECK_FALSE(loaded.has_checksum);
+  CHECK(loaded.phases[0].material.K_star == 5.69);
+  merge_into_table_file(path, {sample_phase("alumina", 3.1)});
+  const CalibrationTable merged = load_calibration_table(path);
+  CHECK(merged.has_checksum);
+  CHECK(merged.phases.size() == 2);
+}
