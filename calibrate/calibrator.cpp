@@ -120,17 +120,11 @@ GapSearch search_at_gap(Context& c, double gap) {
   };
   consider(lo);
   consider(hi);
-  // Earlier runs on this packing and gap (other phases, earlier calibrations) are free samples.
-  EvaluationPoint like = lo.point;
-  const std::vector<Evaluation> neighbours = c.evaluator.cached_neighbours(like);
-  for (const Evaluation& e : neighbours) consider(e);
-  // And this phase's own earlier runs at this gap (without a cache they are not neighbours).
+  // This phase's own earlier runs at this gap are samples too. Runs the cache happens to hold
+  // (other phases, earlier calibrations) are not: they would make the answer depend on the
+  // cache's contents, and the same command must give the same K* cold or warm.
   for (const auto& [id, e] : c.memo) {
     if (std::get<1>(id) == gap && !std::get<2>(id)) consider(e);
-  }
-  if (neighbours.size() > 2 && best_error <= c.tol_nu) {
-    c.note(fmt("cached run at K* = %.6g already gives nu = %.6f", s.best.point.material.K_star,
-               s.best.nu));
   }
   while (best_error > c.tol_nu) {
     if (!search.is_bracketed()) break;  // only when the target sits within tol of an end

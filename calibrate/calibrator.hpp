@@ -78,9 +78,10 @@ void record_verification(PhaseCalibration& row, const Evaluation& v, const Evalu
 /// Order: (1) the gap: given, from the coordination number (gap_for_coordination), or free;
 /// (2) reachability: nu at K* = K_min and K_max brackets what the gap can reach; a target
 /// outside is refused (or the gap moved, fixed mode); (3) K* from nu by StiffnessRatioSearch
-/// on LoadCases::normal runs at E* = kTrialModulus, seeded with the cached runs of the same
-/// packing and gap (free mode: first Broyden's method on (log K*, gap) for both conditions,
-/// then the K* search at the gap found); (4)
+/// on LoadCases::normal runs at E* = kTrialModulus, from this calibration's own runs only: the
+/// cache saves computing them, but what else it holds never changes the answer, which is
+/// bitwise the same cold or warm (free mode: first Broyden's method on (log K*, gap) for both
+/// conditions, then the K* search at the gap found); (4)
 /// E* = E_target kTrialModulus / E_apparent from the last search run, no search; (5) an
 /// independent run with all six load cases at the found (E*, K*, gap) measures E, nu and G,
 /// and E* is rescaled once more if E misses its tolerance.
