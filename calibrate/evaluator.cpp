@@ -136,24 +136,4 @@ Evaluation Evaluator::evaluate(const EvaluationPoint& point) {
   return result;
 }
 
-std::vector<Evaluation> Evaluator::cached_neighbours(const EvaluationPoint& like) {
-  std::vector<Evaluation> out;
-  if (!cache_) return out;
-  for (const std::string& value : cache_->family_values(key_text(like, false))) {
-    try {
-      Evaluation e = evaluation_from_json(value);
-      // The family is found by hash: check the fields, so a collision cannot slip in.
-      EvaluationPoint p = e.point;
-      p.material.E_star = like.material.E_star;
-      p.material.K_star = like.material.K_star;
-      if (key_text(p, false) != key_text(like, false)) continue;
-      e.is_cache_hit = true;
-      out.push_back(std::move(e));
-    } catch (const InputError&) {
-      // a damaged entry is skipped here; evaluate() replaces it if it is ever asked for
-    }
-  }
-  return out;
-}
-
 }  // namespace dem::calibrate

@@ -60,10 +60,6 @@ class Evaluator {
   /// network does not span the cell or the solver does not converge.
   Evaluation evaluate(const EvaluationPoint& point);
 
-  /// Cached evaluations that differ from `like` only in E* and K* (same packing, gap, lambda,
-  /// rule, cases, solver): free samples for a search. Empty without a cache.
-  std::vector<Evaluation> cached_neighbours(const EvaluationPoint& like);
-
   /// The canonical cache key of an evaluation.
   CacheKey key(const EvaluationPoint& point) const;
 

@@ -17,8 +17,8 @@ struct CacheKey {
   /// truncated row is a miss, never a wrong answer.
   std::string text;
   /// Canonical string of the entry's family: the entries that differ only in the variables a
-  /// search moves (for evaluations: everything but E* and K*). Searches read a family's entries
-  /// as free samples.
+  /// search moves (for evaluations: everything but E* and K*). family_values() lists them, for
+  /// inspection; no search reads them (a result must not depend on the cache's contents).
   std::string family;
 };
 
