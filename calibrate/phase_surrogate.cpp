@@ -14,6 +14,7 @@
 #include "calibrate/calibrator.hpp"
 #include "calibrate/fnv_hash.hpp"
 #include "core/error.hpp"
+#include "core/io/text_file.hpp"
 #include "surrogate/cross_validation.hpp"
 #include "surrogate/model_io.hpp"
 #include "surrogate/space_filling.hpp"
@@ -250,6 +251,10 @@ PhaseSurrogate obtain_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign
                                       const Progress& progress, bool* is_built) {
   if (is_built) *is_built = false;
   Evaluator& evaluator = pool.primary();
+  // Temporaries of this model left by writers killed before their rename.
+  const std::filesystem::path file(path);
+  remove_orphaned_temporaries(file.has_parent_path() ? file.parent_path().string() : ".",
+                              file.filename().string() + ".tmp-");
   if (!is_rebuild && std::filesystem::exists(path)) {
     PhaseSurrogate s = load_phase_surrogate(path);
     const bool is_same = s.packing_identity() == evaluator.packing_source().identity() &&

@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: MIT
 #include "surrogate/model_io.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -407,11 +409,12 @@ void save_model(const PolynomialModel& model, const std::string& path) {
   namespace fs = std::filesystem;
   const std::string text = model_to_json(model);
   // Unique per process and call; the same directory keeps std::rename atomic (one filesystem).
+  // The PID comes first so that a later run can tell a temporary left by a killed writer.
   static std::atomic<unsigned long long> counter{0};
   const auto stamp =
       static_cast<unsigned long long>(std::chrono::steady_clock::now().time_since_epoch().count());
-  const std::string temporary =
-      path + ".tmp-" + std::to_string(stamp) + "-" + std::to_string(counter.fetch_add(1));
+  const std::string temporary = path + ".tmp-" + std::to_string(::getpid()) + "-" +
+                                std::to_string(stamp) + "-" + std::to_string(counter.fetch_add(1));
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) {
