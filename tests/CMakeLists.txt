@@ -15,6 +15,7 @@ dem_add_test_layer(surrogate dem::surrogate nlohmann_json::nlohmann_json)
 dem_add_test_layer(calibrate dem::calibrate nlohmann_json::nlohmann_json)
 if(TARGET dempc)
   add_subdirectory(apps)  # end-to-end checks of the program's outputs
+  add_subdirectory(faults)  # kills, concurrency, corruption and disk errors
 endif()
 
 # The folders are the architecture: each layer and each folder of core includes only what
