@@ -19,6 +19,7 @@
 
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
+#include "core/io/text_file.hpp"
 
 namespace dem {
 namespace {
@@ -255,14 +256,9 @@ void save_packing(const Packing& packing, const std::string& path) {
 
 Packing load_packing(const std::string& path) {
   const Reader reader(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) reader.fail(std::string("cannot open: ") + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  std::string text(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (size < 0 || !in) reader.fail(std::string("read failed: ") + std::strerror(errno));
+  // read_text_file refuses "", directories, devices and FIFOs and bounds the size (a directory
+  // here used to give a huge tellg() and basic_string::_M_create).
+  const std::string text = read_text_file(path);
   json root;
   try {
     root = json::parse(text);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/io/packing_io.hpp"
 #include "core/io/process_identity.hpp"
 #include "core/io/text_file.hpp"
 
@@ -151,4 +152,13 @@ TEST_CASE("A file-size limit makes a write fail with the path instead of killing
   CHECK(WEXITSTATUS(status) == 0);
   CHECK_FALSE(fs::exists(path));
   CHECK(fs::is_empty(dir.path));  // nor a temporary left
+}
+
+TEST_CASE("A packing path that is empty, a directory or a device is refused by name",
+          "[core][io][errors]") {
+  Folder dir;
+  CHECK_THROWS_WITH(dem::load_packing(""), Contains("path is empty"));
+  CHECK_THROWS_WITH(dem::load_packing(dir.path.string()),
+                    Contains(dir.path.string()) && Contains("a directory"));
+  CHECK_THROWS_WITH(dem::load_packing("/dev/zero"), Contains("/dev/zero"));
 }
