@@ -16,6 +16,7 @@ dem_add_test_layer(calibrate dem::calibrate nlohmann_json::nlohmann_json)
 if(TARGET dempc)
   add_subdirectory(apps)     # end-to-end checks of the program's outputs
   add_subdirectory(hostile)  # hostile inputs: refused cleanly, nothing written
+  add_subdirectory(faults)   # kills, concurrency, corruption and disk errors
 endif()
 if(DEM_PYTHON_MODULE)
   add_subdirectory(python)  # pytest suites of the Python module and its examples

@@ -2,17 +2,10 @@
 // SPDX-License-Identifier: MIT
 #include "core/io/packing_io.hpp"
 
-#include <unistd.h>  // getpid
-
 #include <Eigen/LU>  // Cell::Cell computes det(h)
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -21,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/io/packing_binary.hpp"
+#include "core/io/text_file.hpp"
 #include "core/packing/packing_checks.hpp"
 
 namespace dem {
@@ -238,22 +232,10 @@ void save_packing(const Packing& packing, const std::string& path, PackingFormat
   }
   const std::string text =
       format == PackingFormat::binary ? packing_to_binary(packing) : packing_text(packing);
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  auto give_up = [&](const std::string& why) {
-    std::remove(temporary.c_str());
-    throw InputError("packing file " + path + ": cannot write (" + why + ")");
-  };
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) give_up("cannot create " + temporary + ": " + std::strerror(errno));
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) give_up("write to " + temporary + " failed: " + std::strerror(errno));
-    out.close();
-    if (out.fail()) give_up("closing " + temporary + " failed: " + std::strerror(errno));
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    give_up("renaming " + temporary + " failed: " + std::strerror(errno));
+  try {
+    write_file_atomically(path, text);
+  } catch (const InputError& e) {
+    throw InputError(std::string("packing file ") + e.what());
   }
 }
 
@@ -276,25 +258,9 @@ Packing parse_packing(std::string_view bytes, const std::string& source) {
 }
 
 Packing load_packing(const std::string& path) {
-  const Reader reader(path.empty() ? "\"\"" : path);
-  if (path.empty()) reader.fail("the path is empty; give a packing file");
-  std::error_code error;
-  const auto status = std::filesystem::status(path, error);
-  if (error || !std::filesystem::exists(status)) {
-    reader.fail("cannot open: " + (error ? error.message() : std::string("no such file")));
-  }
-  if (!std::filesystem::is_regular_file(status)) {
-    reader.fail("not a regular file (a directory or device); give a packing file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) reader.fail(std::string("cannot open: ") + std::strerror(errno));
-  const std::uintmax_t size = std::filesystem::file_size(path, error);
-  if (error) reader.fail("cannot read its size: " + error.message());
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));  // one read of the whole file
-  if (!in || in.gcount() != static_cast<std::streamsize>(bytes.size())) {
-    reader.fail(std::string("read failed: ") + std::strerror(errno));
-  }
+  // read_text_file refuses "", directories, devices and FIFOs and bounds the size (a directory
+  // here used to give a huge tellg() and basic_string::_M_create).
+  const std::string bytes = read_text_file(path, kMaxPackingFileBytes);
   return parse_packing(bytes, path);
 }
 

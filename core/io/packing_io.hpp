@@ -2,6 +2,7 @@
 // one read; both store a Packing so that it reloads bit for bit.
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -9,6 +10,12 @@
 #include "core/packing/packing.hpp"
 
 namespace dem {
+
+/// Largest packing file load_packing() reads [bytes]: 4 GiB, the binary form of 1e8 spheres
+/// (144 + 32 N bytes, the largest N a scene accepts) with room to spare. A JSON packing takes
+/// about 100 bytes per sphere, and parsing it about ten times that in memory: above a few
+/// million spheres, use the binary form.
+constexpr std::size_t kMaxPackingFileBytes = std::size_t{4} << 30;
 
 /// The two forms of a packing file. load_packing() tells them apart by content.
 enum class PackingFormat {
