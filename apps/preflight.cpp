@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <iomanip>
 #include <sstream>
 
 #include "calibrate/calibration_table_io.hpp"
@@ -77,9 +78,8 @@ void require_memory(double bytes, const std::string& what) {
   const double available = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
   if (available > 0.0 && bytes > 0.8 * available) {
     std::ostringstream msg;
-    msg.precision(3);
-    msg << what << " needs about " << bytes / 1e9 << " GB, more than 80 % of this machine's "
-        << available / 1e9 << " GB";
+    msg << std::fixed << std::setprecision(1) << what << " needs about " << bytes / 1e9
+        << " GB, more than 80 % of this machine's " << available / 1e9 << " GB";
     throw InputError(msg.str());
   }
 }

@@ -148,6 +148,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   JsonFields packing(top.member("packing"), top.path("packing"));
   if (packing.has("file")) {
     const std::filesystem::path file = packing.text("file");
+    if (file.empty()) {
+      throw InputError(packing.path("file") + " is empty: give the path of a packing file");
+    }
     scene.packing_file = file.is_absolute() ? file.string() : (base_dir / file).string();
   } else {
     scene.generate = read_packing_spec(packing);

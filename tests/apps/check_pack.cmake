@@ -23,7 +23,7 @@ endif()
 refused("of this machine's" ${DEMPC} pack --particles 1000000000 --out ${OUT}/huge.json)
 execute_process(COMMAND ${DEMPC} pack --particles 1000000000 --out ${OUT}/huge.json
                 ERROR_VARIABLE err RESULT_VARIABLE rc)
-require_text("${err}" "--particles 1000000000 needs about")
+require_text("${err}" "--particles 1000000000 (generate and save")
 require_text("${err}" "more than 80 %")
 if(EXISTS ${OUT}/huge.json)
   message(FATAL_ERROR "pack --particles 1000000000 wrote a file")

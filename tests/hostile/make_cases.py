@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Builds the hostile case lists from mutations of the small files in data/.
 
-cases.json          refusals this branch must get right (run by ctest `hostile`);
+cases.json          scene, CLI, table, phase, sweep and layout refusals (ctest `hostile`);
 cases_packing.json  packing-loader refusals (coordinates, radii, spec, overlaps, empty, paths),
-                    kept apart because the packing loader is hardened on another branch.
+                    kept apart so the loader's own refusals are counted on their own.
 Run after changing a family: python3 make_cases.py (writes both files next to this script).
 """
 import json
@@ -365,7 +365,7 @@ case("packing.sizes_disagree", "packing", HOM, ["radius|x"],
 case("pack.particles_billion", "packing",
      ["pack", "--particles", "1000000000", "--out", "out.json"], ["--particles"], into=P2)
 case("pack.particles_three", "packing", ["pack", "--particles", "3", "--out", "out.json"],
-     ["--particles"], into=P2)
+     ["particles = 3"], into=P2)
 case("packing.radius_zero", "packing", HOM, ["radius"],
      [{"file": K, "set": {"spheres.radius.0": 0}}], into=P2)
 case("packing.centre_nan_string", "packing", HOM, ["x"],
