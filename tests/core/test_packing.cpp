@@ -660,3 +660,66 @@ TEST_CASE("Benchmark: a 20k packing is generated in about a second and loads in 
             << "\n";
   CHECK(same_bits(p, q));
 }
+
+namespace {
+
+// FNV-1a 64 of the bytes of the cell matrix, the centres and the radii of a packing.
+std::uint64_t packing_hash(const dem::Packing& p) {
+  std::uint64_t h = 14695981039346656037ULL;
+  auto add = [&](const void* data, std::size_t bytes) {
+    const auto* c = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < bytes; ++k) h = (h ^ c[k]) * 1099511628211ULL;
+  };
+  add(p.cell.h().data(), 9 * sizeof(double));
+  if (!p.x.empty()) add(p.x.data(), p.x.size() * sizeof(Eigen::Vector3d));
+  if (!p.radius.empty()) add(p.radius.data(), p.radius.size() * sizeof(double));
+  return h;
+}
+
+}  // namespace
+
+TEST_CASE("Generated packings keep the exact bits of the reference generator",
+          "[core][packing][regression]") {
+  // Bundled outputs, cached results and the cache fingerprint depend on these bits, so any speed-up
+  // of the generator must leave them alone. The hashes (FNV-1a 64 of cell, centres, radii) were
+  // printed by this test run on the generator of commit cf88538 (branch load, before the Verlet
+  // list and force pass were reworked for speed), on 1 and on 2 OpenMP threads alike.
+  struct Case {
+    std::size_t particles;
+    double radius_ratio, packing_fraction;
+    std::uint64_t seed, hash;
+  };
+  const std::array<Case, 7> cases{{
+      {5, 1.66, 0.40, 1, 0xbd47557d9ced6206ULL},  // cell narrower than the search range: pair search
+      {20, 1.66, 0.62, 1, 0xe9d345a116c87389ULL},  // jams and restarts from new centres
+      {300, 1.0, 0.58, 3, 0x6d7a014fc0ce22d2ULL},  // monodisperse
+      {800, 1.66, 0.55, 7, 0x15107f18fb3f15ddULL},  // loose
+      {1500, 3.0, 0.63, 4, 0x72b19234be1e6390ULL},  // wide radius distribution, dense
+      {4000, 1.66, 0.62, 2, 0x764b9e5fd7c24594ULL},  // the defaults
+      {6000, 1.2, 0.60, 9, 0x5f5199bde3b34054ULL},  // narrow distribution
+  }};
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  const std::array<int, 2> thread_counts{1, 2};
+#else
+  const std::array<int, 1> thread_counts{1};
+#endif
+  for (const Case& c : cases) {
+    dem::PackingSpec spec = small_spec(c.particles, c.seed);
+    spec.radius_ratio = c.radius_ratio;
+    spec.packing_fraction = c.packing_fraction;
+    for (int t : thread_counts) {
+#ifdef _OPENMP
+      omp_set_num_threads(t);
+#endif
+      const std::uint64_t h = packing_hash(dem::generate_packing(spec));
+      INFO(c.particles << " spheres, ratio " << c.radius_ratio << ", fraction "
+                       << c.packing_fraction << ", seed " << c.seed << ", " << t
+                       << " threads: hash 0x" << std::hex << h);
+      CHECK(h == c.hash);
+    }
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
+}
