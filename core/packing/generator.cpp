@@ -14,6 +14,9 @@
 #include <random>
 #include <sstream>
 #include <vector>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "core/error.hpp"
 #include "core/packing/neighbour_search.hpp"
@@ -125,6 +128,12 @@ struct alignas(32) Ball {
 struct Entry {
   std::uint32_t j;
   std::uint32_t code;
+};
+
+// A touching list entry of the sphere in hand, between the steps of the force pass [m, m^2, -].
+struct Touch {
+  double lx, ly, lz, l2, contact, overlap, w;
+  std::uint32_t j;
 };
 
 // FIRE minimiser (Bitzek et al. 2006, with the FIRE 2.0 half step back of Guenole et al. 2020) of
@@ -262,6 +271,10 @@ class OverlapRelaxer {
       rebuild_binned(static_cast<int>(std::min({bins, most, 1024.0})));
     } else {
       rebuild_from_pairs();
+    }
+    longest_list_ = 0;
+    for (std::size_t i = 0; i < ball_.size(); ++i) {
+      longest_list_ = std::max(longest_list_, start_[i + 1] - start_[i]);
     }
     ++rebuilds_;
   }
@@ -414,50 +427,82 @@ class OverlapRelaxer {
   }
 
   // f_i = sum_j max(0, r_i + r_j - |l_ij|) (-l_ij / |l_ij|), l_ij = x_j + h n - x_i, gathered per
-  // sphere in list order; plus the block sums FIRE needs.
+  // sphere in list order; plus the block sums FIRE needs. Three steps per sphere, each doing the
+  // same IEEE operations on the same operands as a plain loop over the list: (1) branch-free
+  // compaction of the touching entries, whose branch would be mispredicted about half the time;
+  // (2) sqrt and division two at a time (SSE2 lanes round exactly as scalar ones); (3) the sums in
+  // list order. The result is bitwise that of the plain loop.
   BlockStats force_pass() {
     const std::size_t n = ball_.size();
-#pragma omp parallel for schedule(dynamic, 1) if (blocks_ > 1)
-    for (std::size_t b = 0; b < blocks_; ++b) {
-      BlockStats s;
-      const std::size_t end = std::min(n, (b + 1) * kBlock);
-      for (std::size_t i = b * kBlock; i < end; ++i) {
-        const Ball bi = ball_[i];
-        double fx = 0.0, fy = 0.0, fz = 0.0, worst = 0.0, energy = 0.0;
-        for (std::size_t k = start_[i]; k < start_[i + 1]; ++k) {
-          const Entry e = entries_[k];
-          const Ball& bj = ball_[e.j];
-          const Ball& o = offsets_[e.code];
-          const double lx = bj.x + o.x - bi.x, ly = bj.y + o.y - bi.y, lz = bj.z + o.z - bi.z;
-          const double contact = bi.r + bj.r;
-          const double l2 = lx * lx + ly * ly + lz * lz;
-          if (l2 == 0.0) {  // coincident centres (never in practice): push apart along x
-            fx += (i < e.j) ? -contact : contact;
-            worst = std::max(worst, contact);
-            continue;
+#pragma omp parallel if (blocks_ > 1)
+    {
+      std::vector<Touch> touch(longest_list_ + 1);  // one spare slot for the unconditional store
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t b = 0; b < blocks_; ++b) {
+        BlockStats s;
+        const std::size_t end = std::min(n, (b + 1) * kBlock);
+        for (std::size_t i = b * kBlock; i < end; ++i) {
+          const Ball bi = ball_[i];
+          std::size_t m = 0;
+          for (std::size_t k = start_[i]; k < start_[i + 1]; ++k) {
+            const Entry e = entries_[k];
+            const Ball& bj = ball_[e.j];
+            const Ball& o = offsets_[e.code];
+            Touch& t = touch[m];
+            t.lx = bj.x + o.x - bi.x;
+            t.ly = bj.y + o.y - bi.y;
+            t.lz = bj.z + o.z - bi.z;
+            t.contact = bi.r + bj.r;
+            t.l2 = t.lx * t.lx + t.ly * t.ly + t.lz * t.lz;
+            t.j = e.j;
+            m += static_cast<std::size_t>(t.l2 < t.contact * t.contact);
           }
-          if (l2 >= contact * contact) continue;
-          const double length = std::sqrt(l2);
-          const double overlap = contact - length;
-          const double w = overlap / length;
-          fx -= w * lx;
-          fy -= w * ly;
-          fz -= w * lz;
-          worst = std::max(worst, overlap);
-          energy += overlap * overlap;
+          std::size_t q = 0;
+#ifdef __SSE2__
+          for (; q + 2 <= m; q += 2) {
+            const __m128d l2 = _mm_set_pd(touch[q + 1].l2, touch[q].l2);
+            const __m128d contact = _mm_set_pd(touch[q + 1].contact, touch[q].contact);
+            const __m128d length = _mm_sqrt_pd(l2);
+            const __m128d overlap = _mm_sub_pd(contact, length);
+            const __m128d w = _mm_div_pd(overlap, length);  // inf/NaN at l2 = 0: unused below
+            _mm_storel_pd(&touch[q].overlap, overlap);
+            _mm_storeh_pd(&touch[q + 1].overlap, overlap);
+            _mm_storel_pd(&touch[q].w, w);
+            _mm_storeh_pd(&touch[q + 1].w, w);
+          }
+#endif
+          for (; q < m; ++q) {
+            const double length = std::sqrt(touch[q].l2);
+            touch[q].overlap = touch[q].contact - length;
+            touch[q].w = touch[q].overlap / length;
+          }
+          double fx = 0.0, fy = 0.0, fz = 0.0, worst = 0.0, energy = 0.0;
+          for (q = 0; q < m; ++q) {
+            const Touch& t = touch[q];
+            if (t.l2 == 0.0) {  // coincident centres (never in practice): push apart along x
+              fx += (i < t.j) ? -t.contact : t.contact;
+              worst = std::max(worst, t.contact);
+              continue;
+            }
+            fx -= t.w * t.lx;
+            fy -= t.w * t.ly;
+            fz -= t.w * t.lz;
+            worst = std::max(worst, t.overlap);
+            energy += t.overlap * t.overlap;
+          }
+          f_[i] = {fx, fy, fz};
+          const Eigen::Vector3d& vi = v_[i];
+          const double f2 = fx * fx + fy * fy + fz * fz, v2 = vi.squaredNorm();
+          s.v_dot_f += vi[0] * fx + vi[1] * fy + vi[2] * fz;
+          s.v_dot_v += v2;
+          s.f_dot_f += f2;
+          s.v_max2 = std::max(s.v_max2, v2);
+          s.f_max2 = std::max(s.f_max2, f2);
+          s.max_overlap = std::max(s.max_overlap, worst);
+          s.energy += 0.25 * energy;  // each pair appears twice in the full list
         }
-        f_[i] = {fx, fy, fz};
-        const Eigen::Vector3d& vi = v_[i];
-        const double f2 = fx * fx + fy * fy + fz * fz, v2 = vi.squaredNorm();
-        s.v_dot_f += vi[0] * fx + vi[1] * fy + vi[2] * fz;
-        s.v_dot_v += v2;
-        s.f_dot_f += f2;
-        s.v_max2 = std::max(s.v_max2, v2);
-        s.f_max2 = std::max(s.f_max2, f2);
-        s.max_overlap = std::max(s.max_overlap, worst);
-        s.energy += 0.25 * energy;  // each pair appears twice in the full list
+        stats_[b] = s;
       }
-      stats_[b] = s;
     }
     BlockStats total;
     for (const BlockStats& s : stats_) {
@@ -512,6 +557,7 @@ class OverlapRelaxer {
   // Verlet list: entries_[start_[i] .. start_[i+1]) are the neighbours of sphere i.
   std::vector<std::size_t> start_;
   std::vector<Entry> entries_;
+  std::size_t longest_list_ = 0;  // most entries of one sphere, sizes the force pass's scratch
   std::vector<Ball> offsets_;  // image shifts h n [m], indexed by Entry::code
   // Binned search scratch, kept between rebuilds to avoid reallocation.
   std::vector<std::array<int, 3>> bin_of_;
