@@ -351,14 +351,17 @@ class OverlapRelaxer {
       bin_start_[b + 1] += bin_start_[b];
     }
     members_.resize(n);
-    binned_.resize(n);
+    for (auto& column : binned_) column.resize(n);
     {
       std::vector<std::uint32_t> fill(bin_start_.begin(), bin_start_.end() - 1);
       for (std::size_t p = 0; p < n; ++p) {
         const auto& at = bin_of_[p];
         const std::uint32_t m = fill[bin_index(at[0], at[1], at[2])]++;
         members_[m] = static_cast<std::uint32_t>(p);
-        binned_[m] = ball_[p];
+        binned_[0][m] = ball_[p].x;
+        binned_[1][m] = ball_[p].y;
+        binned_[2][m] = ball_[p].z;
+        binned_[3][m] = ball_[p].r;
       }
     }
 
@@ -376,17 +379,41 @@ class OverlapRelaxer {
         const Ball bi = ball_[i];
         const double reach_i = bi.r + skin;
         const std::uint32_t self = static_cast<std::uint32_t>(i);
-        // Members m in [from, to) against sphere i shifted by -offset; branch-free append.
+        const double* bx = binned_[0].data();
+        const double* by = binned_[1].data();
+        const double* bz = binned_[2].data();
+        const double* br = binned_[3].data();
+        // Members m in [from, to) against sphere i shifted by -offset; branch-free append. The
+        // SSE2 lanes do the scalar tail's operations in its order, so they decide alike.
         auto scan = [&](std::uint32_t from, std::uint32_t to, const Ball& shift,
                         std::uint32_t code) {
           const double sx = shift.x - bi.x, sy = shift.y - bi.y, sz = shift.z - bi.z;
-          for (std::uint32_t m = from; m < to; ++m) {
-            const Ball& c = binned_[m];
-            const double dx = c.x + sx, dy = c.y + sy, dz = c.z + sz, cut = reach_i + c.r;
+          const bool is_home = code == 13;  // the unshifted image, where j == i is excluded
+          std::uint32_t m = from;
+#ifdef __SSE2__
+          const __m128d vsx = _mm_set1_pd(sx), vsy = _mm_set1_pd(sy), vsz = _mm_set1_pd(sz);
+          const __m128d vreach = _mm_set1_pd(reach_i);
+          for (; m + 2 <= to; m += 2) {
+            const __m128d dx = _mm_add_pd(_mm_loadu_pd(bx + m), vsx);
+            const __m128d dy = _mm_add_pd(_mm_loadu_pd(by + m), vsy);
+            const __m128d dz = _mm_add_pd(_mm_loadu_pd(bz + m), vsz);
+            const __m128d cut = _mm_add_pd(vreach, _mm_loadu_pd(br + m));
+            const __m128d d2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)),
+                                          _mm_mul_pd(dz, dz));
+            const int in = _mm_movemask_pd(_mm_cmple_pd(d2, _mm_mul_pd(cut, cut)));
+            const std::uint32_t j0 = members_[m], j1 = members_[m + 1];
+            out[count] = {j0, code};
+            count += static_cast<std::size_t>((in & 1) & (j0 != self || !is_home));
+            out[count] = {j1, code};
+            count += static_cast<std::size_t>(((in >> 1) & 1) & (j1 != self || !is_home));
+          }
+#endif
+          for (; m < to; ++m) {
+            const double dx = bx[m] + sx, dy = by[m] + sy, dz = bz[m] + sz, cut = reach_i + br[m];
             const std::uint32_t j = members_[m];
             out[count] = {j, code};
             count += static_cast<std::size_t>((dx * dx + dy * dy + dz * dz <= cut * cut) &
-                                              (j != self || code != 13));
+                                              (j != self || !is_home));
           }
         };
         const auto& at = bin_of_[i];
@@ -562,7 +589,7 @@ class OverlapRelaxer {
   // Binned search scratch, kept between rebuilds to avoid reallocation.
   std::vector<std::array<int, 3>> bin_of_;
   std::vector<std::uint32_t> bin_start_, members_;
-  std::vector<Ball> binned_;  // ball_ in bin order
+  std::array<std::vector<double>, 4> binned_;  // x, y, z, r of ball_ in bin order [m]
   std::vector<std::vector<Entry>> block_entries_;
   std::vector<std::size_t> block_count_;
   long iterations_ = 0, rebuilds_ = 0;
