@@ -268,7 +268,7 @@ class OverlapRelaxer {
     if (bins >= 3.0) {
       // At most about 2 N bins: a dilute packing must not allocate a huge, empty grid.
       const double most = std::max(3.0, std::floor(std::cbrt(2.0 * ball_.size())));
-      rebuild_binned(static_cast<int>(std::min({bins, most, 1024.0})));
+      rebuild_binned(static_cast<int>(std::min({bins, most, 1024.0})), r_max);
     } else {
       rebuild_from_pairs();
     }
@@ -326,11 +326,14 @@ class OverlapRelaxer {
   // Cells of >= 3 bins per axis, each bin at least the search range wide: only the nearest image
   // of a sphere can be in range, and it lies in one of the 27 bins around. Each sphere's list is
   // filled in a fixed bin and member order and blocks are joined in block order, so the list does
-  // not depend on the thread count.
-  void rebuild_binned(int bins) {
+  // not depend on the thread count. Bins that lie wholly beyond the reach of sphere i (every
+  // point farther than r_i + skin + r_max, with a margin of 1e-9 of it for rounding) hold no
+  // entry of its list and are not scanned; the list and its order stay the same.
+  void rebuild_binned(int bins, double r_max) {
     const std::size_t n = ball_.size();
     set_offsets(1);
     const double per_length = bins / edge_;
+    const double width = edge_ / bins;  // of a bin [m]
     const std::size_t total_bins = static_cast<std::size_t>(bins) * bins * bins;
     auto bin_index = [&](int a, int b, int c) {
       return (static_cast<std::size_t>(a) * bins + b) * bins + c;
@@ -417,20 +420,33 @@ class OverlapRelaxer {
           }
         };
         const auto& at = bin_of_[i];
+        // gap2[d][o + 1]: squared distance along axis d from centre i to the bins at offset o.
+        std::array<std::array<double, 3>, 3> gap2;
+        const std::array<double, 3> centre{bi.x, bi.y, bi.z};
+        for (int d = 0; d < 3; ++d) {
+          const double u = centre[d] * per_length - at[d];  // position in its bin, ~[0, 1]
+          const double below = std::max(0.0, u) * width, above = std::max(0.0, 1.0 - u) * width;
+          gap2[d] = {below * below, 0.0, above * above};
+        }
+        const double bound = (reach_i + r_max) * (1.0 + 1e-9), bound2 = bound * bound;
         for (int ox = -1; ox <= 1; ++ox) {
           int bx = at[0] + ox, ix = 0;
           if (bx < 0) bx += bins, ix = -1;
           if (bx >= bins) bx -= bins, ix = 1;
           for (int oy = -1; oy <= 1; ++oy) {
+            const double xy2 = gap2[0][ox + 1] + gap2[1][oy + 1];
+            if (xy2 > bound2) continue;
             int by = at[1] + oy, iy = 0;
             if (by < 0) by += bins, iy = -1;
             if (by >= bins) by -= bins, iy = 1;
             const std::uint32_t row = static_cast<std::uint32_t>((ix + 1) * 9 + (iy + 1) * 3 + 1);
-            if (at[2] >= 1 && at[2] <= bins - 2) {  // three adjacent bins, one run in memory
-              scan(bin_start_[bin_index(bx, by, at[2] - 1)],
-                   bin_start_[bin_index(bx, by, at[2] + 2)], offsets_[row], row);
+            const int z_from = xy2 + gap2[2][0] > bound2 ? 0 : -1;
+            const int z_to = xy2 + gap2[2][2] > bound2 ? 0 : 1;
+            if (at[2] >= 1 && at[2] <= bins - 2) {  // adjacent bins, one run in memory
+              scan(bin_start_[bin_index(bx, by, at[2] + z_from)],
+                   bin_start_[bin_index(bx, by, at[2] + z_to + 1)], offsets_[row], row);
             } else {
-              for (int oz = -1; oz <= 1; ++oz) {
+              for (int oz = z_from; oz <= z_to; ++oz) {
                 int bz = at[2] + oz, iz = 0;
                 if (bz < 0) bz += bins, iz = -1;
                 if (bz >= bins) bz -= bins, iz = 1;
