@@ -401,8 +401,8 @@ class OverlapRelaxer {
             const __m128d dy = _mm_add_pd(_mm_loadu_pd(by + m), vsy);
             const __m128d dz = _mm_add_pd(_mm_loadu_pd(bz + m), vsz);
             const __m128d cut = _mm_add_pd(vreach, _mm_loadu_pd(br + m));
-            const __m128d d2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)),
-                                          _mm_mul_pd(dz, dz));
+            const __m128d d2 =
+                _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
             const int in = _mm_movemask_pd(_mm_cmple_pd(d2, _mm_mul_pd(cut, cut)));
             const std::uint32_t j0 = members_[m], j1 = members_[m + 1];
             out[count] = {j0, code};
@@ -601,7 +601,7 @@ class OverlapRelaxer {
   std::vector<std::size_t> start_;
   std::vector<Entry> entries_;
   std::size_t longest_list_ = 0;  // most entries of one sphere, sizes the force pass's scratch
-  std::vector<Ball> offsets_;  // image shifts h n [m], indexed by Entry::code
+  std::vector<Ball> offsets_;     // image shifts h n [m], indexed by Entry::code
   // Binned search scratch, kept between rebuilds to avoid reallocation.
   std::vector<std::array<int, 3>> bin_of_;
   std::vector<std::uint32_t> bin_start_, members_;

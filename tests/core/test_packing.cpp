@@ -690,13 +690,13 @@ TEST_CASE("Generated packings keep the exact bits of the reference generator",
     std::uint64_t seed, hash;
   };
   const std::array<Case, 7> cases{{
-      {5, 1.66, 0.40, 1, 0xbd47557d9ced6206ULL},  // cell narrower than the search range: pair search
-      {20, 1.66, 0.62, 1, 0xe9d345a116c87389ULL},  // jams and restarts from new centres
-      {300, 1.0, 0.58, 3, 0x6d7a014fc0ce22d2ULL},  // monodisperse
-      {800, 1.66, 0.55, 7, 0x15107f18fb3f15ddULL},  // loose
-      {1500, 3.0, 0.63, 4, 0x72b19234be1e6390ULL},  // wide radius distribution, dense
+      {5, 1.66, 0.40, 1, 0xbd47557d9ced6206ULL},     // cell narrower than the search range
+      {20, 1.66, 0.62, 1, 0xe9d345a116c87389ULL},    // jams and restarts from new centres
+      {300, 1.0, 0.58, 3, 0x6d7a014fc0ce22d2ULL},    // monodisperse
+      {800, 1.66, 0.55, 7, 0x15107f18fb3f15ddULL},   // loose
+      {1500, 3.0, 0.63, 4, 0x72b19234be1e6390ULL},   // wide radius distribution, dense
       {4000, 1.66, 0.62, 2, 0x764b9e5fd7c24594ULL},  // the defaults
-      {6000, 1.2, 0.60, 9, 0x5f5199bde3b34054ULL},  // narrow distribution
+      {6000, 1.2, 0.60, 9, 0x5f5199bde3b34054ULL},   // narrow distribution
   }};
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();
