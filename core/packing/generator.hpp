@@ -38,7 +38,8 @@ using ProgressFn = std::function<void(const std::string&)>;
 /// mean diameter wide, spec stored in the result. The output depends only on spec: it is bitwise
 /// identical for any OpenMP thread count (fixed-seed std::mt19937_64 with its own uniform mapping,
 /// per-sphere force gathers, reductions in a fixed block order).
-/// Cost (two cores, defaults): about 0.7 s for 20000 spheres, linear in N.
+/// Cost (defaults, CPU time of one thread on a shared 2-core machine): about 1.0 s for 20000
+/// spheres and 13 s for 200000, a little more than linear in N as the Verlet list leaves the cache.
 /// Systems of fewer than 1000 spheres, whose jamming point scatters, restart from new random
 /// centres (further along the same random stream) when they jam, up to ten times.
 /// @param progress optional; called about once a second during a long relaxation and at the end.
