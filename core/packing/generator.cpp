@@ -14,6 +14,9 @@
 #include <random>
 #include <sstream>
 #include <vector>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "core/error.hpp"
 #include "core/packing/neighbour_search.hpp"
@@ -125,6 +128,12 @@ struct alignas(32) Ball {
 struct Entry {
   std::uint32_t j;
   std::uint32_t code;
+};
+
+// A touching list entry of the sphere in hand, between the steps of the force pass [m, m^2, -].
+struct Touch {
+  double lx, ly, lz, l2, contact, overlap, w;
+  std::uint32_t j;
 };
 
 // FIRE minimiser (Bitzek et al. 2006, with the FIRE 2.0 half step back of Guenole et al. 2020) of
@@ -259,9 +268,13 @@ class OverlapRelaxer {
     if (bins >= 3.0) {
       // At most about 2 N bins: a dilute packing must not allocate a huge, empty grid.
       const double most = std::max(3.0, std::floor(std::cbrt(2.0 * ball_.size())));
-      rebuild_binned(static_cast<int>(std::min({bins, most, 1024.0})));
+      rebuild_binned(static_cast<int>(std::min({bins, most, 1024.0})), r_max);
     } else {
       rebuild_from_pairs();
+    }
+    longest_list_ = 0;
+    for (std::size_t i = 0; i < ball_.size(); ++i) {
+      longest_list_ = std::max(longest_list_, start_[i + 1] - start_[i]);
     }
     ++rebuilds_;
   }
@@ -313,11 +326,14 @@ class OverlapRelaxer {
   // Cells of >= 3 bins per axis, each bin at least the search range wide: only the nearest image
   // of a sphere can be in range, and it lies in one of the 27 bins around. Each sphere's list is
   // filled in a fixed bin and member order and blocks are joined in block order, so the list does
-  // not depend on the thread count.
-  void rebuild_binned(int bins) {
+  // not depend on the thread count. Bins that lie wholly beyond the reach of sphere i (every
+  // point farther than r_i + skin + r_max, with a margin of 1e-9 of it for rounding) hold no
+  // entry of its list and are not scanned; the list and its order stay the same.
+  void rebuild_binned(int bins, double r_max) {
     const std::size_t n = ball_.size();
     set_offsets(1);
     const double per_length = bins / edge_;
+    const double width = edge_ / bins;  // of a bin [m]
     const std::size_t total_bins = static_cast<std::size_t>(bins) * bins * bins;
     auto bin_index = [&](int a, int b, int c) {
       return (static_cast<std::size_t>(a) * bins + b) * bins + c;
@@ -338,14 +354,17 @@ class OverlapRelaxer {
       bin_start_[b + 1] += bin_start_[b];
     }
     members_.resize(n);
-    binned_.resize(n);
+    for (auto& column : binned_) column.resize(n);
     {
       std::vector<std::uint32_t> fill(bin_start_.begin(), bin_start_.end() - 1);
       for (std::size_t p = 0; p < n; ++p) {
         const auto& at = bin_of_[p];
         const std::uint32_t m = fill[bin_index(at[0], at[1], at[2])]++;
         members_[m] = static_cast<std::uint32_t>(p);
-        binned_[m] = ball_[p];
+        binned_[0][m] = ball_[p].x;
+        binned_[1][m] = ball_[p].y;
+        binned_[2][m] = ball_[p].z;
+        binned_[3][m] = ball_[p].r;
       }
     }
 
@@ -363,34 +382,71 @@ class OverlapRelaxer {
         const Ball bi = ball_[i];
         const double reach_i = bi.r + skin;
         const std::uint32_t self = static_cast<std::uint32_t>(i);
-        // Members m in [from, to) against sphere i shifted by -offset; branch-free append.
+        const double* bx = binned_[0].data();
+        const double* by = binned_[1].data();
+        const double* bz = binned_[2].data();
+        const double* br = binned_[3].data();
+        // Members m in [from, to) against sphere i shifted by -offset; branch-free append. The
+        // SSE2 lanes do the scalar tail's operations in its order, so they decide alike.
         auto scan = [&](std::uint32_t from, std::uint32_t to, const Ball& shift,
                         std::uint32_t code) {
           const double sx = shift.x - bi.x, sy = shift.y - bi.y, sz = shift.z - bi.z;
-          for (std::uint32_t m = from; m < to; ++m) {
-            const Ball& c = binned_[m];
-            const double dx = c.x + sx, dy = c.y + sy, dz = c.z + sz, cut = reach_i + c.r;
+          const bool is_home = code == 13;  // the unshifted image, where j == i is excluded
+          std::uint32_t m = from;
+#ifdef __SSE2__
+          const __m128d vsx = _mm_set1_pd(sx), vsy = _mm_set1_pd(sy), vsz = _mm_set1_pd(sz);
+          const __m128d vreach = _mm_set1_pd(reach_i);
+          for (; m + 2 <= to; m += 2) {
+            const __m128d dx = _mm_add_pd(_mm_loadu_pd(bx + m), vsx);
+            const __m128d dy = _mm_add_pd(_mm_loadu_pd(by + m), vsy);
+            const __m128d dz = _mm_add_pd(_mm_loadu_pd(bz + m), vsz);
+            const __m128d cut = _mm_add_pd(vreach, _mm_loadu_pd(br + m));
+            const __m128d d2 =
+                _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+            const int in = _mm_movemask_pd(_mm_cmple_pd(d2, _mm_mul_pd(cut, cut)));
+            const std::uint32_t j0 = members_[m], j1 = members_[m + 1];
+            out[count] = {j0, code};
+            count += static_cast<std::size_t>((in & 1) & (j0 != self || !is_home));
+            out[count] = {j1, code};
+            count += static_cast<std::size_t>(((in >> 1) & 1) & (j1 != self || !is_home));
+          }
+#endif
+          for (; m < to; ++m) {
+            const double dx = bx[m] + sx, dy = by[m] + sy, dz = bz[m] + sz, cut = reach_i + br[m];
             const std::uint32_t j = members_[m];
             out[count] = {j, code};
             count += static_cast<std::size_t>((dx * dx + dy * dy + dz * dz <= cut * cut) &
-                                              (j != self || code != 13));
+                                              (j != self || !is_home));
           }
         };
         const auto& at = bin_of_[i];
+        // gap2[d][o + 1]: squared distance along axis d from centre i to the bins at offset o.
+        std::array<std::array<double, 3>, 3> gap2;
+        const std::array<double, 3> centre{bi.x, bi.y, bi.z};
+        for (int d = 0; d < 3; ++d) {
+          const double u = centre[d] * per_length - at[d];  // position in its bin, ~[0, 1]
+          const double below = std::max(0.0, u) * width, above = std::max(0.0, 1.0 - u) * width;
+          gap2[d] = {below * below, 0.0, above * above};
+        }
+        const double bound = (reach_i + r_max) * (1.0 + 1e-9), bound2 = bound * bound;
         for (int ox = -1; ox <= 1; ++ox) {
           int bx = at[0] + ox, ix = 0;
           if (bx < 0) bx += bins, ix = -1;
           if (bx >= bins) bx -= bins, ix = 1;
           for (int oy = -1; oy <= 1; ++oy) {
+            const double xy2 = gap2[0][ox + 1] + gap2[1][oy + 1];
+            if (xy2 > bound2) continue;
             int by = at[1] + oy, iy = 0;
             if (by < 0) by += bins, iy = -1;
             if (by >= bins) by -= bins, iy = 1;
             const std::uint32_t row = static_cast<std::uint32_t>((ix + 1) * 9 + (iy + 1) * 3 + 1);
-            if (at[2] >= 1 && at[2] <= bins - 2) {  // three adjacent bins, one run in memory
-              scan(bin_start_[bin_index(bx, by, at[2] - 1)],
-                   bin_start_[bin_index(bx, by, at[2] + 2)], offsets_[row], row);
+            const int z_from = xy2 + gap2[2][0] > bound2 ? 0 : -1;
+            const int z_to = xy2 + gap2[2][2] > bound2 ? 0 : 1;
+            if (at[2] >= 1 && at[2] <= bins - 2) {  // adjacent bins, one run in memory
+              scan(bin_start_[bin_index(bx, by, at[2] + z_from)],
+                   bin_start_[bin_index(bx, by, at[2] + z_to + 1)], offsets_[row], row);
             } else {
-              for (int oz = -1; oz <= 1; ++oz) {
+              for (int oz = z_from; oz <= z_to; ++oz) {
                 int bz = at[2] + oz, iz = 0;
                 if (bz < 0) bz += bins, iz = -1;
                 if (bz >= bins) bz -= bins, iz = 1;
@@ -414,50 +470,82 @@ class OverlapRelaxer {
   }
 
   // f_i = sum_j max(0, r_i + r_j - |l_ij|) (-l_ij / |l_ij|), l_ij = x_j + h n - x_i, gathered per
-  // sphere in list order; plus the block sums FIRE needs.
+  // sphere in list order; plus the block sums FIRE needs. Three steps per sphere, each doing the
+  // same IEEE operations on the same operands as a plain loop over the list: (1) branch-free
+  // compaction of the touching entries, whose branch would be mispredicted about half the time;
+  // (2) sqrt and division two at a time (SSE2 lanes round exactly as scalar ones); (3) the sums in
+  // list order. The result is bitwise that of the plain loop.
   BlockStats force_pass() {
     const std::size_t n = ball_.size();
-#pragma omp parallel for schedule(dynamic, 1) if (blocks_ > 1)
-    for (std::size_t b = 0; b < blocks_; ++b) {
-      BlockStats s;
-      const std::size_t end = std::min(n, (b + 1) * kBlock);
-      for (std::size_t i = b * kBlock; i < end; ++i) {
-        const Ball bi = ball_[i];
-        double fx = 0.0, fy = 0.0, fz = 0.0, worst = 0.0, energy = 0.0;
-        for (std::size_t k = start_[i]; k < start_[i + 1]; ++k) {
-          const Entry e = entries_[k];
-          const Ball& bj = ball_[e.j];
-          const Ball& o = offsets_[e.code];
-          const double lx = bj.x + o.x - bi.x, ly = bj.y + o.y - bi.y, lz = bj.z + o.z - bi.z;
-          const double contact = bi.r + bj.r;
-          const double l2 = lx * lx + ly * ly + lz * lz;
-          if (l2 == 0.0) {  // coincident centres (never in practice): push apart along x
-            fx += (i < e.j) ? -contact : contact;
-            worst = std::max(worst, contact);
-            continue;
+#pragma omp parallel if (blocks_ > 1)
+    {
+      std::vector<Touch> touch(longest_list_ + 1);  // one spare slot for the unconditional store
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t b = 0; b < blocks_; ++b) {
+        BlockStats s;
+        const std::size_t end = std::min(n, (b + 1) * kBlock);
+        for (std::size_t i = b * kBlock; i < end; ++i) {
+          const Ball bi = ball_[i];
+          std::size_t m = 0;
+          for (std::size_t k = start_[i]; k < start_[i + 1]; ++k) {
+            const Entry e = entries_[k];
+            const Ball& bj = ball_[e.j];
+            const Ball& o = offsets_[e.code];
+            Touch& t = touch[m];
+            t.lx = bj.x + o.x - bi.x;
+            t.ly = bj.y + o.y - bi.y;
+            t.lz = bj.z + o.z - bi.z;
+            t.contact = bi.r + bj.r;
+            t.l2 = t.lx * t.lx + t.ly * t.ly + t.lz * t.lz;
+            t.j = e.j;
+            m += static_cast<std::size_t>(t.l2 < t.contact * t.contact);
           }
-          if (l2 >= contact * contact) continue;
-          const double length = std::sqrt(l2);
-          const double overlap = contact - length;
-          const double w = overlap / length;
-          fx -= w * lx;
-          fy -= w * ly;
-          fz -= w * lz;
-          worst = std::max(worst, overlap);
-          energy += overlap * overlap;
+          std::size_t q = 0;
+#ifdef __SSE2__
+          for (; q + 2 <= m; q += 2) {
+            const __m128d l2 = _mm_set_pd(touch[q + 1].l2, touch[q].l2);
+            const __m128d contact = _mm_set_pd(touch[q + 1].contact, touch[q].contact);
+            const __m128d length = _mm_sqrt_pd(l2);
+            const __m128d overlap = _mm_sub_pd(contact, length);
+            const __m128d w = _mm_div_pd(overlap, length);  // inf/NaN at l2 = 0: unused below
+            _mm_storel_pd(&touch[q].overlap, overlap);
+            _mm_storeh_pd(&touch[q + 1].overlap, overlap);
+            _mm_storel_pd(&touch[q].w, w);
+            _mm_storeh_pd(&touch[q + 1].w, w);
+          }
+#endif
+          for (; q < m; ++q) {
+            const double length = std::sqrt(touch[q].l2);
+            touch[q].overlap = touch[q].contact - length;
+            touch[q].w = touch[q].overlap / length;
+          }
+          double fx = 0.0, fy = 0.0, fz = 0.0, worst = 0.0, energy = 0.0;
+          for (q = 0; q < m; ++q) {
+            const Touch& t = touch[q];
+            if (t.l2 == 0.0) {  // coincident centres (never in practice): push apart along x
+              fx += (i < t.j) ? -t.contact : t.contact;
+              worst = std::max(worst, t.contact);
+              continue;
+            }
+            fx -= t.w * t.lx;
+            fy -= t.w * t.ly;
+            fz -= t.w * t.lz;
+            worst = std::max(worst, t.overlap);
+            energy += t.overlap * t.overlap;
+          }
+          f_[i] = {fx, fy, fz};
+          const Eigen::Vector3d& vi = v_[i];
+          const double f2 = fx * fx + fy * fy + fz * fz, v2 = vi.squaredNorm();
+          s.v_dot_f += vi[0] * fx + vi[1] * fy + vi[2] * fz;
+          s.v_dot_v += v2;
+          s.f_dot_f += f2;
+          s.v_max2 = std::max(s.v_max2, v2);
+          s.f_max2 = std::max(s.f_max2, f2);
+          s.max_overlap = std::max(s.max_overlap, worst);
+          s.energy += 0.25 * energy;  // each pair appears twice in the full list
         }
-        f_[i] = {fx, fy, fz};
-        const Eigen::Vector3d& vi = v_[i];
-        const double f2 = fx * fx + fy * fy + fz * fz, v2 = vi.squaredNorm();
-        s.v_dot_f += vi[0] * fx + vi[1] * fy + vi[2] * fz;
-        s.v_dot_v += v2;
-        s.f_dot_f += f2;
-        s.v_max2 = std::max(s.v_max2, v2);
-        s.f_max2 = std::max(s.f_max2, f2);
-        s.max_overlap = std::max(s.max_overlap, worst);
-        s.energy += 0.25 * energy;  // each pair appears twice in the full list
+        stats_[b] = s;
       }
-      stats_[b] = s;
     }
     BlockStats total;
     for (const BlockStats& s : stats_) {
@@ -512,11 +600,12 @@ class OverlapRelaxer {
   // Verlet list: entries_[start_[i] .. start_[i+1]) are the neighbours of sphere i.
   std::vector<std::size_t> start_;
   std::vector<Entry> entries_;
-  std::vector<Ball> offsets_;  // image shifts h n [m], indexed by Entry::code
+  std::size_t longest_list_ = 0;  // most entries of one sphere, sizes the force pass's scratch
+  std::vector<Ball> offsets_;     // image shifts h n [m], indexed by Entry::code
   // Binned search scratch, kept between rebuilds to avoid reallocation.
   std::vector<std::array<int, 3>> bin_of_;
   std::vector<std::uint32_t> bin_start_, members_;
-  std::vector<Ball> binned_;  // ball_ in bin order
+  std::array<std::vector<double>, 4> binned_;  // x, y, z, r of ball_ in bin order [m]
   std::vector<std::vector<Entry>> block_entries_;
   std::vector<std::size_t> block_count_;
   long iterations_ = 0, rebuilds_ = 0;
