@@ -140,10 +140,16 @@ cell (3, 3) [m], whose column d is edge vector d. Raises InputError naming the a
 entry for a wrong shape, a non-finite value, a radius <= 0 or a cell with det <= 0.)")
       .def(
           "save",
-          [](const Packing& p, const py::object& path) {
-            save_packing(p, py::module_::import("os").attr("fspath")(path).cast<std::string>());
+          [](const Packing& p, const py::object& path, const std::string& format) {
+            if (format != "json" && format != "binary") {
+              throw InputError("format must be \"json\" or \"binary\", got \"" + format + "\"");
+            }
+            save_packing(p, py::module_::import("os").attr("fspath")(path).cast<std::string>(),
+                         format == "binary" ? PackingFormat::binary : PackingFormat::json);
           },
-          py::arg("path"), "Writes a \"dempc-packing\" JSON file atomically; it reloads bitwise.")
+          py::arg("path"), py::arg("format") = "json",
+          "Writes a \"dempc-packing\" file atomically, as `dempc pack --format` does: \"json\" "
+          "(readable) or \"binary\" (loads in one read); either reloads bitwise.")
       .def_property_readonly(
           "x",
           [](py::object self) {
