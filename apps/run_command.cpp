@@ -9,6 +9,7 @@
 #include "apps/preflight.hpp"
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
+#include "apps/scene_run.hpp"
 #include "core/io/scene.hpp"
 #include "core/timing.hpp"
 
@@ -44,16 +45,6 @@ void print_summary(const Homogenization& h, std::ostream& os) {
   os << line;
 }
 
-// The keys every run result carries besides its solver's, then the result itself.
-void emit_run_report(nlohmann::json report, const RunOptions& options, double seconds_packing,
-                     std::chrono::steady_clock::time_point start) {
-  report["scene"] = options.scene;
-  report["timings"]["packing"] = seconds_packing;
-  report["timings"]["total"] = seconds_since(start);
-  report["peak_memory_bytes"] = peak_memory_bytes();
-  emit_json(report, options.out);
-}
-
 void run(const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Scene scene = load_scene(options.scene);
@@ -62,20 +53,14 @@ void run(const RunOptions& options) {
   Packing packing = scene_packing(scene);
   const double seconds_packing = seconds_since(start);
   std::ostream& summary = options.out.empty() || options.out == "-" ? std::cerr : std::cout;
-  const SolverPath path = choose_solver_path(scene.solver_type, scene.explicit_solver);
-  if (path.is_explicit) {
-    const ExplicitHomogenization e =
-        explicit_homogenize(scene_sample(scene, std::move(packing)), scene.explicit_solver);
-    emit_run_report(explicit_report(e, scene.explicit_solver, path.why), options, seconds_packing,
-                    start);
-    print_explicit_summary(e, summary);
-    return;
+  const SceneRun run =
+      run_scene(scene, std::move(packing), options.scene, seconds_packing, start);
+  emit_json(run.report, options.out);
+  if (run.statics) {
+    print_summary(*run.statics, summary);
+  } else {
+    print_explicit_summary(*run.dynamics, summary);
   }
-  const Homogenization h = homogenize(scene_sample(scene, std::move(packing)), scene.solver);
-  nlohmann::json report = homogenization_report(h);
-  if (scene.solver_type != SolverType::static_equilibrium) report["solver"]["why"] = path.why;
-  emit_run_report(report, options, seconds_packing, start);
-  print_summary(h, summary);
 }
 
 }  // namespace

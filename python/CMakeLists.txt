@@ -8,7 +8,7 @@ set(DEM_PYTHON_APP_SOURCES
     ${PROJECT_SOURCE_DIR}/apps/report.cpp ${PROJECT_SOURCE_DIR}/apps/explicit_report.cpp
     ${PROJECT_SOURCE_DIR}/apps/sample_builder.cpp ${PROJECT_SOURCE_DIR}/apps/rve_setup.cpp
     ${PROJECT_SOURCE_DIR}/apps/rve_report.cpp ${PROJECT_SOURCE_DIR}/apps/reference_io.cpp
-    ${PROJECT_SOURCE_DIR}/apps/preflight.cpp)
+    ${PROJECT_SOURCE_DIR}/apps/preflight.cpp ${PROJECT_SOURCE_DIR}/apps/scene_run.cpp)
 file(GLOB DEM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(dempc_python MODULE NO_EXTRAS ${DEM_PYTHON_SOURCES} ${DEM_PYTHON_APP_SOURCES})
 target_link_libraries(dempc_python PRIVATE dem::calibrate dem::surrogate dem::core

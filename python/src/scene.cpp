@@ -12,6 +12,7 @@
 #include "apps/rve_report.hpp"
 #include "apps/rve_setup.hpp"
 #include "apps/sample_builder.hpp"
+#include "apps/scene_run.hpp"
 #include "calibrate/scene_calibration.hpp"
 #include "core/error.hpp"
 #include "core/io/packing_io.hpp"
@@ -54,28 +55,12 @@ Packing packing_of(const Scene& scene, const calibrate::Progress& progress) {
   });
 }
 
-// `dempc run SCENE`: the same calls in the same order as apps/run_command.cpp run(), and the
-// same report (format "dempc-result") with the keys emit_run_report() adds.
+// `dempc run SCENE`: the command's own run_scene(), so the report is its --out document.
 std::string run_report(const Scene& scene, const calibrate::Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
   Packing packing = packing_of(scene, progress);
-  const double seconds_packing = seconds_since(start);
-  const SolverPath path = choose_solver_path(scene.solver_type, scene.explicit_solver);
-  nlohmann::json report;
-  if (path.is_explicit) {
-    const ExplicitHomogenization e =
-        explicit_homogenize(app::scene_sample(scene, std::move(packing)), scene.explicit_solver);
-    report = app::explicit_report(e, scene.explicit_solver, path.why);
-  } else {
-    const Homogenization h = homogenize(app::scene_sample(scene, std::move(packing)), scene.solver);
-    report = app::homogenization_report(h);
-    if (scene.solver_type != SolverType::static_equilibrium) report["solver"]["why"] = path.why;
-  }
-  report["scene"] = scene.source;
-  report["timings"]["packing"] = seconds_packing;
-  report["timings"]["total"] = seconds_since(start);
-  report["peak_memory_bytes"] = app::peak_memory_bytes();
-  return report.dump();
+  return app::run_scene(scene, std::move(packing), scene.source, seconds_since(start), start)
+      .report.dump();
 }
 
 struct HomogenizeChoice {

@@ -1,0 +1,33 @@
+// One run of a scene, as `dempc run` makes it.
+// SPDX-License-Identifier: MIT
+#include "apps/scene_run.hpp"
+
+#include <utility>
+
+#include "apps/explicit_report.hpp"
+#include "apps/report.hpp"
+#include "apps/sample_builder.hpp"
+#include "core/timing.hpp"
+
+namespace dem::app {
+
+SceneRun run_scene(const Scene& scene, Packing packing, const std::string& scene_name,
+                   double seconds_packing, std::chrono::steady_clock::time_point start) {
+  SceneRun run;
+  const SolverPath path = choose_solver_path(scene.solver_type, scene.explicit_solver);
+  if (path.is_explicit) {
+    run.dynamics = explicit_homogenize(scene_sample(scene, std::move(packing)), scene.explicit_solver);
+    run.report = explicit_report(*run.dynamics, scene.explicit_solver, path.why);
+  } else {
+    run.statics = homogenize(scene_sample(scene, std::move(packing)), scene.solver);
+    run.report = homogenization_report(*run.statics);
+    if (scene.solver_type != SolverType::static_equilibrium) run.report["solver"]["why"] = path.why;
+  }
+  run.report["scene"] = scene_name;
+  run.report["timings"]["packing"] = seconds_packing;
+  run.report["timings"]["total"] = seconds_since(start);
+  run.report["peak_memory_bytes"] = peak_memory_bytes();
+  return run;
+}
+
+}  // namespace dem::app
