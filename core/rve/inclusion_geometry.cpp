@@ -173,13 +173,15 @@ Inclusions place_inclusions(const Cell& cell, const InclusionSpec& spec,
   const double min_distance = (2.0 + spec.min_gap) * inc.radius;
   const std::size_t max_attempts = 200000 * spec.count;
   RsaResult placed =
-      random_sequential_addition(cell, spec.count, min_distance, spec.seed, max_attempts, progress);
+      random_sequential_addition(cell, spec.count, min_distance, spec.seed, max_attempts,
+                                 kRsaMaxMissesInARow, progress);
   if (placed.centre.size() < spec.count) {
     std::ostringstream msg;
     msg << "inclusions: random sequential addition placed only " << placed.centre.size() << " of "
         << spec.count << " (inclusions.count) non-overlapping spheres of inclusions.fraction "
         << spec.fraction << " with inclusions.min_gap " << spec.min_gap << " R after "
-        << placed.attempts << " attempts; as hard spheres they fill f (1 + min_gap/2)^3 = "
+        << placed.attempts << " attempts (the last " << placed.longest_miss_run
+        << " in a row placed nothing); as hard spheres they fill f (1 + min_gap/2)^3 = "
         << effective_fraction(spec.fraction, spec.min_gap)
         << ", and random sequential addition jams near " << kRsaJammingFraction
         << ": lower the fraction or the gap";

@@ -144,6 +144,7 @@ double effective_fraction(double fraction, double min_gap) {
 
 RsaResult random_sequential_addition(const Cell& cell, std::size_t count, double min_distance,
                                      std::uint64_t seed, std::size_t max_attempts,
+                                     std::size_t max_misses_in_a_row,
                                      const std::function<void(const std::string&)>& progress) {
   RsaResult result;
   CellList near(cell, min_distance, count);
@@ -156,7 +157,9 @@ RsaResult random_sequential_addition(const Cell& cell, std::size_t count, double
   using clock = std::chrono::steady_clock;
   const clock::time_point start = clock::now();
   clock::time_point last_report = start;
-  while (result.centre.size() < count && result.attempts < max_attempts) {
+  std::size_t last_placed = 0;  // attempts when the last centre was kept
+  while (result.centre.size() < count && result.attempts < max_attempts &&
+         result.attempts - last_placed < max_misses_in_a_row) {
     ++result.attempts;
     const Eigen::Vector3d u(unit(rng), unit(rng), unit(rng));
     const Eigen::Vector3d x = cell.h() * u;
@@ -186,9 +189,14 @@ RsaResult random_sequential_addition(const Cell& cell, std::size_t count, double
       return detail::any_image_nearer(cell, c, x, min_distance);
     });
     if (is_taken) continue;
+    result.longest_miss_run = std::max(result.longest_miss_run, result.attempts - 1 - last_placed);
+    last_placed = result.attempts;
     near.insert(u, static_cast<std::uint32_t>(result.centre.size()));
     excluded.exclude_around(u);
     result.centre.push_back(x);
+  }
+  if (result.centre.size() < count) {
+    result.longest_miss_run = std::max(result.longest_miss_run, result.attempts - last_placed);
   }
   return result;
 }

@@ -42,7 +42,7 @@ void check_same_as_brute_force(const dem::Cell& cell, std::size_t count, double 
   const double R = dem::radius_from_fraction(fraction, count, cell.volume());
   const double d = (2.0 + gap) * R;
   const std::vector<Eigen::Vector3d> expected = brute_force_rsa(cell, count, d, seed, budget);
-  const dem::RsaResult got = dem::random_sequential_addition(cell, count, d, seed, budget);
+  const dem::RsaResult got = dem::random_sequential_addition(cell, count, d, seed, budget, budget);
   INFO("count " << count << " fraction " << fraction << " gap " << gap << " seed " << seed);
   REQUIRE(got.centre.size() == expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
@@ -96,4 +96,25 @@ TEST_CASE("An infeasible random layout between jamming and close packing fails w
   CHECK_THROWS_WITH(dem::place_inclusions(dem::Cell::cube(1.0), spec, {}),
                     Catch::Matchers::Contains("placed only") &&
                         Catch::Matchers::Contains("inclusions.count"));
+}
+
+TEST_CASE("Random sequential addition stops after a run of misses, keeping what it placed",
+          "[core][rve][errors]") {
+  // Above RSA jamming (f_eff = 0.409 > 0.384): the placement jams and a run of misses ends it
+  // long before the total budget; the centres kept up to then are the all-pairs placer's.
+  const dem::Cell cube = dem::Cell::cube(1.0);
+  const std::size_t count = 50;
+  const double d = 2.05 * dem::radius_from_fraction(0.38, count, cube.volume());
+  const std::size_t misses = 20000;
+  const dem::RsaResult got = dem::random_sequential_addition(cube, count, d, 3, 200000 * count,
+                                                             misses);
+  REQUIRE(got.centre.size() < count);
+  CHECK(got.longest_miss_run == misses);
+  CHECK(got.attempts < 200000 * count);
+  const std::vector<Eigen::Vector3d> expected =
+      brute_force_rsa(cube, got.centre.size(), d, 3, got.attempts);
+  REQUIRE(expected.size() == got.centre.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    CHECK((got.centre[i].array() == expected[i].array()).all());
+  }
 }
