@@ -221,6 +221,33 @@ TEST_CASE("Two threads with their own connections compute each key once",
   CHECK(RunCache(path, 1).size() == 12);
 }
 
+namespace {
+
+// Another SQLite client holds BEGIN IMMEDIATE on `path` for `hold`, while this thread opens the
+// cache there and stores one key; returns the error that escaped, "" if none.
+std::string open_while_peer_holds_write_lock(const std::string& path,
+                                             std::chrono::milliseconds hold) {
+  sqlite3* peer = nullptr;
+  REQUIRE(sqlite3_open(path.c_str(), &peer) == SQLITE_OK);
+  REQUIRE(sqlite3_exec(peer, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) == SQLITE_OK);
+  std::thread release([peer, hold] {
+    std::this_thread::sleep_for(hold);
+    sqlite3_exec(peer, "COMMIT", nullptr, nullptr, nullptr);
+  });
+  std::string error;
+  try {
+    RunCache cache(path, 1);
+    CHECK(cache.get_or_compute(key(1), [] { return std::string("one"); }) == "one");
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  release.join();
+  sqlite3_close(peer);
+  return error;
+}
+
+}  // namespace
+
 TEST_CASE("Opening a cache waits for a writer that blocks the switch to WAL",
           "[calibrate][cache][concurrency]") {
   // The switch to WAL takes a read lock and then upgrades it to a write lock; SQLite fails that
@@ -231,23 +258,7 @@ TEST_CASE("Opening a cache waits for a writer that blocks the switch to WAL",
   const std::string path = dir.file("runs.sqlite");
   { RunCache create(path, 1); }
   tamper(path, "PRAGMA journal_mode = DELETE");
-  sqlite3* writer = nullptr;
-  REQUIRE(sqlite3_open(path.c_str(), &writer) == SQLITE_OK);
-  REQUIRE(sqlite3_exec(writer, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) == SQLITE_OK);
-  std::thread release([writer] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    sqlite3_exec(writer, "COMMIT", nullptr, nullptr, nullptr);
-  });
-  std::string error;
-  try {
-    RunCache cache(path, 1);
-    CHECK(cache.get_or_compute(key(1), [] { return std::string("one"); }) == "one");
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
-  release.join();
-  sqlite3_close(writer);
-  CHECK(error == "");
+  CHECK(open_while_peer_holds_write_lock(path, std::chrono::milliseconds(200)) == "");
 }
 
 TEST_CASE("Two processes writing one cache compute each key once",
@@ -361,23 +372,7 @@ TEST_CASE("Opening a fresh cache waits for a peer holding BEGIN IMMEDIATE on the
   // client (not dempc) created the file and holds its write lock for 0.5 s.
   ScratchFolder dir;
   const std::string path = dir.file("runs.sqlite");
-  sqlite3* peer = nullptr;
-  REQUIRE(sqlite3_open(path.c_str(), &peer) == SQLITE_OK);
-  REQUIRE(sqlite3_exec(peer, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) == SQLITE_OK);
-  std::thread release([peer] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    sqlite3_exec(peer, "COMMIT", nullptr, nullptr, nullptr);
-  });
-  std::string error;
-  try {
-    RunCache cache(path, 1);
-    CHECK(cache.get_or_compute(key(1), [] { return std::string("one"); }) == "one");
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
-  release.join();
-  sqlite3_close(peer);
-  CHECK(error == "");
+  CHECK(open_while_peer_holds_write_lock(path, std::chrono::milliseconds(500)) == "");
 }
 
 TEST_CASE("Another program's SQLite database is refused and left untouched",
