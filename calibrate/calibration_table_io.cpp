@@ -348,10 +348,6 @@ CalibrationTable merge_into_table_file(const std::string& path,
   if (ec) throw InputError(path + ": cannot create folder (" + ec.message() + ")");
   const std::string folder_name = folder.empty() ? std::string(".") : folder.string();
   FolderLock lock(folder_name);
-  // Under the lock no writer of this table is between its write and its rename: what is left
-  // of a killed one goes (only temporaries of processes that no longer run).
-  const std::string name = std::filesystem::path(path).filename().string();
-  remove_orphaned_temporaries(folder_name, name + ".tmp.");
   CalibrationTable table;
   if (std::filesystem::exists(path)) table = load_calibration_table(path);
   for (const PhaseCalibration& p : phases) merge_phase(table, p);

@@ -125,6 +125,10 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     throw InputError(path + ": write failed (" + std::strerror(error) +
                      "; disk full, file too large or not writable)");
   }
+  // What a writer of this file killed before its rename left behind goes with the next write.
+  const std::filesystem::path target(path);
+  remove_orphaned_temporaries(target.has_parent_path() ? target.parent_path().string() : ".",
+                              target.filename().string() + ".tmp.");
 }
 
 std::size_t remove_orphaned_temporaries(const std::string& folder, const std::string& prefix) {

@@ -19,7 +19,8 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes = kMax
 /// Writes text to `path` atomically: a temporary file `path.tmp.<pid>` in the same folder,
 /// flushed, then renamed over the target, so a reader sees the old or the new file, never a
 /// partial one. A file-size limit (RLIMIT_FSIZE) is reported like a full disk rather than
-/// killing the process with SIGXFSZ.
+/// killing the process with SIGXFSZ. Temporaries of this path left by killed writers are removed
+/// after the rename (remove_orphaned_temporaries).
 /// @throws InputError naming the path if the folder is not writable or the disk is full.
 void write_file_atomically(const std::string& path, const std::string& text);
 

@@ -127,6 +127,21 @@ TEST_CASE("Only temporaries of processes that no longer run are removed", "[core
   CHECK(dem::remove_orphaned_temporaries(dir.path.string(), "z.json") == 1);
 }
 
+TEST_CASE("An atomic write removes what killed writers of the same file left", "[core][io][kill]") {
+  Folder dir;
+  pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string gone = std::to_string(dead), me = std::to_string(::getpid());
+  for (const std::string& name : {"out.json.tmp." + gone, "other.json.tmp." + gone})
+    std::ofstream(dir.file(name)) << "{";
+  dem::write_file_atomically(dir.file("out.json"), "{}\n");
+  CHECK(dem::read_text_file(dir.file("out.json")) == "{}\n");
+  CHECK_FALSE(fs::exists(dir.file("out.json.tmp." + gone)));
+  CHECK(fs::exists(dir.file("other.json.tmp." + gone)));  // another file's: not this writer's
+  CHECK_FALSE(fs::exists(dir.file("out.json.tmp." + me)));
+}
+
 TEST_CASE("A file-size limit makes a write fail with the path instead of killing the process",
           "[core][io][disk]") {
   Folder dir;
