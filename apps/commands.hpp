@@ -15,5 +15,6 @@ void add_calibrate_command(CLI::App& app);  ///< dempc calibrate --name N --E E 
 void add_batch_command(CLI::App& app);      ///< dempc batch PHASES.json
 void add_surrogate_command(CLI::App& app);  ///< dempc surrogate build|show
 void add_table_command(CLI::App& app);      ///< dempc table list|show
+void add_export_command(CLI::App& app);     ///< dempc export TABLE PHASE --to CODE
 
 }  // namespace dem::app

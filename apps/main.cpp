@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   dem::app::add_batch_command(app);
   dem::app::add_surrogate_command(app);
   dem::app::add_table_command(app);
+  dem::app::add_export_command(app);
   dem::app::add_continuum_command(app);
   // CLI11 reads an unknown first word as a stray argument and says only that a subcommand is
   // required: name the word and the subcommand it was probably meant to be.

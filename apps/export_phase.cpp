@@ -1,0 +1,106 @@
+// Reads the law block of one phase of a calibration table for `dempc export`.
+// SPDX-License-Identifier: MIT
+#include "apps/export_phase.hpp"
+
+#include "core/error.hpp"
+#include "core/io/json_fields.hpp"
+
+namespace dem::app {
+namespace {
+
+constexpr double kHuge = 1e300;
+
+FlatJointLaw flat_joint_law(JsonFields f) {
+  FlatJointLaw law;
+  law.E_star = f.number("E_star", 1e-300, kHuge);
+  law.K_star = f.number("K_star", 1e-3, 1e6);
+  law.gap_ratio = f.number("gap_ratio", 0.0, 10.0);
+  law.radius_factor = f.number_or("radius_factor", 1.0, 1e-3, 10.0);
+  f.text_or("interface_rule", "matrix");  // one phase is exported: no interfaces
+  f.finish();
+  return law;
+}
+
+YadeCohFrictLaw yade_law(JsonFields f) {
+  YadeCohFrictLaw law;
+  law.young = f.number("young", 1e-300, kHuge);
+  law.poisson = f.number("poisson", 1e-6, 1e6);
+  law.alpha_kr = f.number("alphaKr", 0.0, 1e6);
+  law.alpha_ktw = f.number("alphaKtw", 0.0, 1e6);
+  law.detection_factor = f.number("interactionDetectionFactor", 1.0, 10.0);
+  law.avoid_granular_ratcheting = f.flag_or("avoidGranularRatcheting", true);
+  f.finish();
+  return law;
+}
+
+LammpsBpmLaw lammps_law(JsonFields f) {
+  LammpsBpmLaw law;
+  law.Kr = f.number("Kr", 1e-300, kHuge);
+  law.Ks = f.number("Ks", 0.0, kHuge);
+  law.Kt = f.number("Kt", 0.0, kHuge);
+  law.Kb = f.number("Kb", 0.0, kHuge);
+  law.normalize = f.flag_or("normalize", false);
+  law.rmin = f.number("rmin", 0.0, kHuge);
+  law.rmax = f.number("rmax", 1e-300, kHuge);
+  if (!(law.rmax > law.rmin))
+    throw InputError(f.path("rmax") + " must exceed rmin (" + std::to_string(law.rmin) + ")");
+  f.finish();
+  return law;
+}
+
+}  // namespace
+
+ExportPhase read_export_phase(const std::string& path, const std::string& name) {
+  const nlohmann::json doc = read_json_file(path);
+  JsonFields table(doc, path);
+  table.expect("format", "dempc-calibration");
+  const nlohmann::json& phases = table.member("phases");
+  if (!phases.is_array()) throw InputError(path + ": phases must be an array");
+  const nlohmann::json* found = nullptr;
+  for (const nlohmann::json& p : phases)
+    if (p.is_object() && p.value("name", "") == name) found = &p;
+  if (!found) throw InputError(path + ": no phase named \"" + name + "\" (dempc table list)");
+  const std::string where = path + ": phase " + name;
+  ExportPhase out;
+  out.table = path;
+  out.name = name;
+  JsonFields phase(*found, where);
+  JsonFields targets(phase.member("targets"), where + ".targets");
+  out.E_target = targets.number("E", 1e-300, kHuge);
+  out.nu_target = targets.number("nu", -1.0, 0.5);
+  if (phase.has("law")) {
+    JsonFields law(phase.member("law"), where + ".law");
+    out.law = law.text("name");
+    JsonFields parameters(law.member("parameters"), where + ".law.parameters");
+    if (out.law == "yade_cohfrict") {
+      out.yade_cohfrict = yade_law(parameters);
+    } else if (out.law == "lammps_bpm_rotational") {
+      out.lammps_bpm = lammps_law(parameters);
+    } else if (out.law == "flat_joint") {
+      out.flat_joint = flat_joint_law(parameters);
+    } else {
+      throw InputError(where + ".law.name must be flat_joint, yade_cohfrict or "
+                       "lammps_bpm_rotational, got \"" + out.law + "\"");
+    }
+  } else {
+    out.law = "flat_joint";
+    out.flat_joint = flat_joint_law(JsonFields(phase.member("local"), where + ".local"));
+  }
+  if (phase.has("packing")) {
+    const nlohmann::json& p = phase.member("packing");
+    if (p.is_object() && p.value("origin", "") == "generated") {
+      JsonFields spec(p, where + ".packing");
+      spec.text("origin");
+      PackingSpec s;
+      s.particles = static_cast<std::size_t>(spec.integer("particles", 1, 100000000));
+      s.mean_radius = spec.number("mean_radius", 1e-300, kHuge);
+      s.radius_ratio = spec.number("radius_ratio", 1.0, 100.0);
+      s.packing_fraction = spec.number("packing_fraction", 0.01, 0.75);
+      s.seed = static_cast<std::uint64_t>(spec.integer("seed", 0, INT64_MAX));
+      out.generated_packing = s;
+    }
+  }
+  return out;
+}
+
+}  // namespace dem::app

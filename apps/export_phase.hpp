@@ -1,0 +1,60 @@
+// One phase of a calibration table as `dempc export` needs it: its contact law, the law's
+// parameters under the target code's names, and the packing the calibration belongs to.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <optional>
+#include <string>
+
+#include "core/packing/packing.hpp"
+
+namespace dem::app {
+
+/// PFC's flat joint, elastic part (today's "local" block): k_n = E*/(R1 + R2) per area,
+/// k_s = k_n/K*, R_b = radius_factor * min(R1, R2); bonds where gap <= gap_ratio * mean radius.
+struct FlatJointLaw {
+  double E_star = 0.0;         ///< [Pa]
+  double K_star = 0.0;         ///< k_n / k_s [-]
+  double gap_ratio = 0.0;      ///< of the MEAN radius [-]
+  double radius_factor = 1.0;  ///< PFC fj_rmul [-]
+};
+
+/// Yade 2023.02a CohFrictMat + Ip2_CohFrictMat_CohFrictMat_CohFrictPhys +
+/// Law2_ScGeom6D_CohFrictPhys_CohesionMoment (Ip2 source): kn = 2 Ea Ra Eb Rb / (Ea Ra + Eb Rb),
+/// ks = poisson kn, kr = alphaKr ks Ra Rb, ktw = alphaKtw ks Ra Rb; a bond where the centre
+/// distance d < interactionDetectionFactor (Ra + Rb) (Ig2_Sphere_Sphere_ScGeom6D).
+struct YadeCohFrictLaw {
+  double young = 0.0;               ///< CohFrictMat.young [Pa]
+  double poisson = 0.0;             ///< CohFrictMat.poisson = ks/kn [-] (not Poisson's ratio)
+  double alpha_kr = 0.0;            ///< CohFrictMat.alphaKr [-]
+  double alpha_ktw = 0.0;           ///< CohFrictMat.alphaKtw [-]
+  double detection_factor = 1.0;    ///< interactionDetectionFactor = aabbEnlargeFactor [-]
+  bool avoid_granular_ratcheting = true;  ///< Ig2_Sphere_Sphere_ScGeom6D option
+};
+
+/// LAMMPS (>= 4 May 2022, BPM package) bond_style bpm/rotational: bond_coeff Kr Ks Kt Kb;
+/// bonds from `create_bonds many all all 1 rmin rmax` on centre distance.
+struct LammpsBpmLaw {
+  double Kr = 0.0, Ks = 0.0;  ///< [N/m], or [N] with normalize (divided by r0)
+  double Kt = 0.0, Kb = 0.0;  ///< [N m/rad]
+  bool normalize = false;     ///< bond_style bpm/rotational normalize yes
+  double rmin = 0.0, rmax = 0.0;  ///< [m]
+};
+
+struct ExportPhase {
+  std::string table, name;
+  std::string law;  ///< "flat_joint", "yade_cohfrict" or "lammps_bpm_rotational"
+  std::optional<FlatJointLaw> flat_joint;
+  std::optional<YadeCohFrictLaw> yade_cohfrict;
+  std::optional<LammpsBpmLaw> lammps_bpm;
+  double E_target = 0.0, nu_target = 0.0;  ///< the calibration's targets [Pa, -]
+  std::optional<PackingSpec> generated_packing;  ///< when the table's packing was generated
+};
+
+/// Reads phase `name` of the table at `path`: its "law" block {"name", "parameters"} (the layout
+/// of calibrate --law), or, without one, its "local" block as the flat joint. Only the keys
+/// export needs are read here; the lead unifies this with calibration_table_io at merge.
+/// @throws InputError naming the table, the phase and the key for a missing phase, an unknown
+/// law, or a parameter missing, unknown or out of range.
+ExportPhase read_export_phase(const std::string& path, const std::string& name);
+
+}  // namespace dem::app
