@@ -21,8 +21,20 @@ struct ExportOptions {
   std::string table, phase, to, packing, out;
 };
 
+// Parameters are valid only for the law they were calibrated with: each code takes its own.
+void require_law_of_target(const ExportPhase& phase, const std::string& to) {
+  const std::string needed = to == "yade"     ? "yade_cohfrict"
+                             : to == "lammps" ? "lammps_bpm_rotational"
+                                              : "flat_joint";
+  if (phase.law != needed)
+    throw InputError("export --to " + to + ": phase " + phase.name + " of " + phase.table +
+                     " was calibrated with law " + phase.law + "; " + to +
+                     " takes a " + needed + " calibration (calibrate --law " + needed + ")");
+}
+
 void run_export(const ExportOptions& o) {
   const ExportPhase phase = read_export_phase(o.table, o.phase);
+  require_law_of_target(phase, o.to);
   Packing packing;
   if (!o.packing.empty()) {
     packing = load_packing(o.packing);

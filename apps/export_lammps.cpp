@@ -41,17 +41,12 @@ std::string data_file(const ExportPhase& phase, const Packing& packing) {
 }  // namespace
 
 ExportFiles lammps_export(const ExportPhase& phase, const Packing& packing) {
-  if (!phase.lammps_bpm)
-    throw InputError("export --to lammps: phase " + phase.name + " of " + phase.table +
-                     " was calibrated with law " + phase.law +
-                     "; LAMMPS takes a lammps_bpm_rotational calibration "
-                     "(calibrate --law lammps_bpm_rotational)");
   const Eigen::Matrix3d& h = packing.cell.h();
   if (h(1, 0) != 0.0 || h(2, 0) != 0.0 || h(2, 1) != 0.0)
     throw InputError(
         "export --to lammps: the cell is not upper triangular (LAMMPS' triclinic box has edge a "
         "along x and edge b in the xy plane)");
-  const LammpsBpmLaw& law = *phase.lammps_bpm;
+  const LammpsBpmLaw& law = phase.lammps_bpm.value();  // law checked by export_command
   const double r_min = *std::min_element(packing.radius.begin(), packing.radius.end());
   const double r_max = *std::max_element(packing.radius.begin(), packing.radius.end());
   // Critical step of the stiffest bond on the lightest sphere, with 12 bonds: dt = 0.1 of

@@ -18,15 +18,11 @@ std::string number(double value) {
 }  // namespace
 
 ExportFiles pfc_export(const ExportPhase& phase, const Packing& packing) {
-  if (!phase.flat_joint)
-    throw InputError("export --to pfc: phase " + phase.name + " of " + phase.table +
-                     " was calibrated with law " + phase.law +
-                     "; PFC takes a flat_joint calibration");
   const Eigen::Matrix3d& h = packing.cell.h();
   if (!h.isDiagonal(0.0))
     throw InputError("export --to pfc: the packing's cell is not orthogonal (PFC's periodic "
                      "domain is a box)");
-  const FlatJointLaw& law = *phase.flat_joint;
+  const FlatJointLaw& law = phase.flat_joint.value();  // law checked by export_command
   // dempc bonds where the surface gap <= gap_ratio * MEAN radius; PFC's bond gap is a length.
   const double gap = law.gap_ratio * mean_radius(packing);
   // PFC ball export CSV (id, x, y, z, radius); to be unified with the `formats` branch.

@@ -21,18 +21,19 @@ constexpr double kExportDensity = 2500.0;
 /// diagonal cell), uniaxial_yade.py (peers/yade/export_uniaxial.py with the phase's parameters)
 /// and, for avoidGranularRatcheting=False, dempc_prediction.json (dempc's C, E, nu of the same
 /// network, which the script prints next to its own).
-/// @throws InputError if the phase's law is not yade_cohfrict or the cell is not diagonal.
+/// @pre phase.law is yade_cohfrict (export_command checks it).
+/// @throws InputError if the cell is not diagonal.
 ExportFiles yade_export(const ExportPhase& phase, const Packing& packing);
 
 /// LAMMPS (>= 4 May 2022, BPM package): packing.data (atom_style bpm/sphere, orthogonal or
 /// triclinic box) and in.uniaxial (bond_style bpm/rotational, create_bonds many, fix deform).
-/// @throws InputError if the law is not lammps_bpm_rotational or the cell is not upper
-/// triangular (LAMMPS' restricted triclinic form).
+/// @pre phase.law is lammps_bpm_rotational.
+/// @throws InputError if the cell is not upper triangular (LAMMPS' restricted triclinic form).
 ExportFiles lammps_export(const ExportPhase& phase, const Packing& packing);
 
 /// PFC 7/9: balls.csv (id, x, y, z, radius) and uniaxial_pfc.py (itasca Python: flat-joint
 /// cmat with emod = E*, kratio = K*, fj_rmul = radius factor, bond gap = gap ratio * mean radius).
-/// @throws InputError if the law is not flat_joint or the cell is not diagonal.
+/// @pre phase.law is flat_joint.  @throws InputError if the cell is not diagonal.
 ExportFiles pfc_export(const ExportPhase& phase, const Packing& packing);
 
 /// Packing rows "x y z r" (or with `separator`) at full precision (%.17g), one per line.

@@ -72,12 +72,8 @@ std::string sphere_rows(const Packing& packing, const std::string& separator, bo
 }
 
 ExportFiles yade_export(const ExportPhase& phase, const Packing& packing) {
-  if (!phase.yade_cohfrict)
-    throw InputError("export --to yade: phase " + phase.name + " of " + phase.table +
-                     " was calibrated with law " + phase.law +
-                     "; Yade takes a yade_cohfrict calibration (calibrate --law yade_cohfrict)");
   require_diagonal_cell(packing, "yade");
-  const YadeCohFrictLaw& law = *phase.yade_cohfrict;
+  const YadeCohFrictLaw& law = phase.yade_cohfrict.value();  // law checked by export_command
   const Eigen::Matrix3d& h = packing.cell.h();
   // Yade SpherePack text; to be unified with the `formats` branch's writer at merge.
   char header[160];

@@ -57,3 +57,25 @@ add_test(NAME peer_yade_bad_columns
                  --peer-out ${CMAKE_CURRENT_BINARY_DIR}/peer_bad.json)
 set_tests_properties(peer_yade_bad_columns PROPERTIES LABELS peer
                      PASS_REGULAR_EXPRESSION "--peer-columns: '7' is not a column 1..6")
+
+# dempc export --to lammps|pfc: the inputs carry the table's numbers and the packing exactly;
+# a law the target does not take, an unknown phase or law, a parameter out of range are refused
+# by name with nothing written.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME apps_export_files
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_export_files.py
+                   $<TARGET_FILE:dempc> ${CMAKE_CURRENT_SOURCE_DIR}/data
+                   ${CMAKE_CURRENT_BINARY_DIR}/export_files)
+  set_tests_properties(apps_export_files PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive"
+                                                    TIMEOUT 300)
+  # The Yade judge (tests/apps/peer_yade_export.py): dempc export -> yade on a 2k packing, and a
+  # Yade-made packing and law -> dempc; Yade's converged C, E, nu within 1e-4 of dempc's both
+  # ways. Exit 77 (skipped) where yade is not installed (.ci/install --peers installs it).
+  add_test(NAME peer_yade_export
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/peer_yade_export.py
+                   $<TARGET_FILE:dempc> ${CMAKE_CURRENT_SOURCE_DIR}/data/yade_cohfrict_2k.json
+                   glass_yade ${CMAKE_CURRENT_BINARY_DIR}/peer_yade_export)
+  set_tests_properties(peer_yade_export PROPERTIES LABELS peer SKIP_RETURN_CODE 77 TIMEOUT 900
+                                                   ENVIRONMENT "OMP_WAIT_POLICY=passive")
+endif()
