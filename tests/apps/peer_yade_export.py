@@ -27,8 +27,11 @@ TOLERANCE = 1e-4
 
 
 def yade_executable():
-    given = os.environ.get("DEMPC_YADE")
-    return given if given and os.path.exists(given) else shutil.which("yade")
+    """$DEMPC_YADE if set (None if it does not exist, as apps/peer_yade.cpp), else PATH's."""
+    if "DEMPC_YADE" in os.environ:
+        given = os.environ["DEMPC_YADE"]
+        return given if os.path.exists(given) else None
+    return shutil.which("yade")
 
 
 def run(command, log, timeout=900):
