@@ -7,6 +7,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/export_writers.hpp"
+#include "calibrate/packing_source.hpp"
 #include "core/error.hpp"
 #include "core/io/packing_io.hpp"
 #include "core/io/text_file.hpp"
@@ -32,21 +33,46 @@ void require_law_of_target(const ExportPhase& phase, const std::string& to) {
                      " takes a " + needed + " calibration (calibrate --law " + needed + ")");
 }
 
-void run_export(const ExportOptions& o) {
-  const ExportPhase phase = read_export_phase(o.table, o.phase);
-  require_law_of_target(phase, o.to);
+// The packing the phase belongs to: --packing, else the file the table names (as given, or
+// next to the table), else the table's generated packing, made again. A packing whose content
+// hash differs from the table's is refused when it is the table's own (the file changed since
+// the calibration) and warned about when the user gave it.
+Packing export_packing(const ExportPhase& phase, const std::string& given) {
   Packing packing;
-  if (!o.packing.empty()) {
-    packing = load_packing(o.packing);
+  if (!given.empty()) {
+    packing = load_packing(given);
+  } else if (!phase.packing_file.empty()) {
+    fs::path file = phase.packing_file;
+    if (!fs::exists(file)) file = fs::path(phase.table).parent_path() / phase.packing_file;
+    if (!fs::exists(file))
+      throw InputError("export: phase " + phase.name + " of " + phase.table +
+                       " was calibrated on " + phase.packing_file +
+                       ", which is not there (nor next to the table); give it with --packing");
+    packing = load_packing(file.string());
   } else if (phase.generated_packing) {
     std::fprintf(stderr, "export: generating the table's packing (%zu spheres, seed %llu)...\n",
                  phase.generated_packing->particles,
                  static_cast<unsigned long long>(phase.generated_packing->seed));
     packing = generate_packing(*phase.generated_packing);
   } else {
-    throw InputError("export: phase " + o.phase + " of " + o.table +
-                     " was not calibrated on a generated packing; give it with --packing");
+    throw InputError("export: phase " + phase.name + " of " + phase.table +
+                     " names no packing; give it with --packing");
   }
+  const std::string hash = calibrate::packing_content_hash(packing);
+  if (!phase.packing_hash.empty() && hash != phase.packing_hash) {
+    const std::string what = "the packing (content hash " + hash + ") is not the one phase " +
+                             phase.name + " was calibrated on (" + phase.packing_hash + ")";
+    if (given.empty()) throw InputError("export: " + what);
+    std::fprintf(stderr, "export: warning: %s; its parameters may not hold there\n",
+                 what.c_str());
+  }
+  return packing;
+}
+
+void run_export(const ExportOptions& o) {
+  const ExportPhase phase = read_export_phase(o.table, o.phase);
+  require_law_of_target(phase, o.to);
+  const Packing packing = export_packing(phase, o.packing);
   ExportFiles files;
   if (o.to == "yade") files = yade_export(phase, packing);
   if (o.to == "lammps") files = lammps_export(phase, packing);

@@ -88,9 +88,14 @@ ExportPhase read_export_phase(const std::string& path, const std::string& name) 
   }
   if (phase.has("packing")) {
     const nlohmann::json& p = phase.member("packing");
-    if (p.is_object() && p.value("origin", "") == "generated") {
+    if (!p.is_object()) throw InputError(where + ".packing must be an object");
+    const std::string origin = p.value("origin", "");
+    if (p.contains("content_hash") && p["content_hash"].is_string())
+      out.packing_hash = p["content_hash"].get<std::string>();
+    if (origin == "file" && p.contains("file") && p["file"].is_string())
+      out.packing_file = p["file"].get<std::string>();
+    if (origin == "generated" || origin == "packing-cache") {
       JsonFields spec(p, where + ".packing");
-      spec.text("origin");
       PackingSpec s;
       s.particles = static_cast<std::size_t>(spec.integer("particles", 1, 100000000));
       s.mean_radius = spec.number("mean_radius", 1e-300, kHuge);

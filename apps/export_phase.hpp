@@ -48,6 +48,8 @@ struct ExportPhase {
   std::optional<LammpsBpmLaw> lammps_bpm;
   double E_target = 0.0, nu_target = 0.0;  ///< the calibration's targets [Pa, -]
   std::optional<PackingSpec> generated_packing;  ///< when the table's packing was generated
+  std::string packing_file;  ///< when it came from a file: the path the table records
+  std::string packing_hash;  ///< packing_content_hash of it, when the table records one
 };
 
 /// Reads phase `name` of the table at `path`: its "law" block {"name", "parameters"} (the layout

@@ -113,6 +113,17 @@ def check_refusals(dempc, data, work):
     bad2 = os.path.join(work, "bad2.json")
     json.dump(doc, open(bad2, "w"))
     cases.append((bad2, "glass_yade", "yade", "law.name must be flat_joint"))
+    # A table whose packing file is not the one it was calibrated on, or is gone.
+    paper_doc = json.load(open(paper))
+    paper_doc["phases"][0]["packing"] = {"origin": "file", "file": "p2k.json",
+                                         "content_hash": "0123456789abcdef"}
+    changed = os.path.join(work, "changed.json")
+    json.dump(paper_doc, open(changed, "w"))
+    cases.append((changed, "glass", "pfc", "is not the one phase glass was calibrated on"))
+    paper_doc["phases"][0]["packing"]["file"] = "gone.json"
+    gone = os.path.join(work, "gone.json.table")
+    json.dump(paper_doc, open(gone, "w"))
+    cases.append((gone, "glass", "pfc", "was calibrated on gone.json, which is not there"))
     for table, phase, target, message in cases:
         out = os.path.join(work, "refused")
         err = export(dempc, table, phase, target, out, expect_ok=False)
