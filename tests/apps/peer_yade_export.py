@@ -11,6 +11,7 @@
 # The SpherePack text -> dempc packing conversion below stands in for `dempc pack convert
 # --from yade` (the `formats` branch) until it is merged.
 #
+# Also: the generated script's at-rest check stops a run whose bonds start in tension.
 # Tolerance: 1e-4 relative on E, nu, C11, C12, C44 (cubic means) and on each of the 36 entries
 # relative to the largest diagonal entry. Both codes run the same linear network, so the
 # difference is Yade's residual (settled to 1e-5 over 100 steps) plus the O(strain) = 1e-6
@@ -130,6 +131,24 @@ def main():
     worst_forward = compare("forward (dempc export -> yade)", load(forward, "yade_result.json"),
                             load(forward, "dempc_prediction.json"))
     print("  yade process %.1f s" % process_s)
+
+    # The at-rest check can fail: the same script with unp left at 0 (bonds across a gap in
+    # tension, the kick the reset prevents) must stop before its first test.
+    kick = os.path.join(work, "kick")
+    shutil.copytree(forward, kick)
+    script_path = os.path.join(kick, "uniaxial_yade.py")
+    reset_line = "i.phys.unp = i.geom.penetrationDepth"
+    text = open(script_path).read()
+    if reset_line not in text:
+        raise SystemExit("the generated script has no unp reset line")
+    open(script_path, "w").write(text.replace(reset_line, "pass"))
+    log = os.path.join(work, "yade_kick.log")
+    with open(log, "w") as out:
+        code = subprocess.call([yade, "-n", "-x", "-j", "1", script_path], stdout=out,
+                               stderr=subprocess.STDOUT, timeout=900)
+    if code == 0 or "not at rest before the strain step" not in open(log).read():
+        raise SystemExit("FAILED: a script without the unp reset was not stopped by its check")
+    print("kick check: without the unp reset the script stops before its first test")
 
     reverse = os.path.join(work, "reverse")
     os.makedirs(reverse)
