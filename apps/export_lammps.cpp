@@ -98,8 +98,10 @@ ExportFiles lammps_export(const ExportPhase& phase, const Packing& packing) {
       "thermo_style    custom step v_exx v_eyy v_ezz v_sxx c_p[2] c_p[3]\n"
       "thermo          1000\n" +
       format("fix             load all deform 1 x scale %.17g remap x\n", 1.0 + strain) +
+      "# modulus: Berendsen's bulk-modulus estimate (its default 10 is for LJ units).\n"
       "fix             lateral all press/berendsen y 0.0 0.0 $(1000*dt) z 0.0 0.0 $(1000*dt) "
-      "couple none dilate all\n"
+      "couple none dilate all" +
+      format(" modulus %.17g\n", phase.E_target) +
       "run             20000\n"
       "unfix           load\n"
       "run             20000\n"
