@@ -29,8 +29,8 @@ void require_law_of_target(const ExportPhase& phase, const std::string& to) {
                                               : "flat_joint";
   if (phase.law != needed)
     throw InputError("export --to " + to + ": phase " + phase.name + " of " + phase.table +
-                     " was calibrated with law " + phase.law + "; " + to +
-                     " takes a " + needed + " calibration (calibrate --law " + needed + ")");
+                     " was calibrated with law " + phase.law + "; " + to + " takes a " + needed +
+                     " calibration (calibrate --law " + needed + ")");
 }
 
 // The packing the phase belongs to: --packing, else the file the table names (as given, or
@@ -63,8 +63,7 @@ Packing export_packing(const ExportPhase& phase, const std::string& given) {
     const std::string what = "the packing (content hash " + hash + ") is not the one phase " +
                              phase.name + " was calibrated on (" + phase.packing_hash + ")";
     if (given.empty()) throw InputError("export: " + what);
-    std::fprintf(stderr, "export: warning: %s; its parameters may not hold there\n",
-                 what.c_str());
+    std::fprintf(stderr, "export: warning: %s; its parameters may not hold there\n", what.c_str());
   }
   return packing;
 }
@@ -78,7 +77,8 @@ void run_export(const ExportOptions& o) {
   if (o.to == "lammps") files = lammps_export(phase, packing);
   if (o.to == "pfc") files = pfc_export(phase, packing);
   fs::create_directories(o.out);
-  for (const auto& [name, text] : files) write_file_atomically((fs::path(o.out) / name).string(), text);
+  for (const auto& [name, text] : files)
+    write_file_atomically((fs::path(o.out) / name).string(), text);
   std::printf("export: phase %s (law %s, %zu spheres) for %s in %s:", o.phase.c_str(),
               phase.law.c_str(), packing.x.size(), o.to.c_str(), o.out.c_str());
   for (const auto& file : files) std::printf(" %s", file.first.c_str());
@@ -90,10 +90,12 @@ void run_export(const ExportOptions& o) {
 void add_export_command(CLI::App& app) {
   auto options = std::make_shared<ExportOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "export", "Write a calibrated phase as a Yade, LAMMPS or PFC input running a periodic "
-                "uniaxial test");
-  cmd->add_option("table", options->table, "Calibration table")->required()->check(
-      CLI::ExistingFile);
+      "export",
+      "Write a calibrated phase as a Yade, LAMMPS or PFC input running a periodic "
+      "uniaxial test");
+  cmd->add_option("table", options->table, "Calibration table")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("phase", options->phase, "Phase name in the table")->required();
   cmd->add_option("--to", options->to, "Target code")
       ->required()

@@ -20,8 +20,9 @@ std::string number(double value) {
 ExportFiles pfc_export(const ExportPhase& phase, const Packing& packing) {
   const Eigen::Matrix3d& h = packing.cell.h();
   if (!h.isDiagonal(0.0))
-    throw InputError("export --to pfc: the packing's cell is not orthogonal (PFC's periodic "
-                     "domain is a box)");
+    throw InputError(
+        "export --to pfc: the packing's cell is not orthogonal (PFC's periodic "
+        "domain is a box)");
   const FlatJointLaw& law = phase.flat_joint.value();  // law checked by export_command
   // dempc bonds where the surface gap <= gap_ratio * MEAN radius; PFC's bond gap is a length.
   const double gap = law.gap_ratio * mean_radius(packing);
@@ -33,8 +34,7 @@ ExportFiles pfc_export(const ExportPhase& phase, const Packing& packing) {
       "# Run inside PFC3D: program call 'uniaxial_pfc.py' (balls.csv next to it).\n"
       "# dempc's law: k_n = emod / (R1 + R2) per area, k_s = k_n / kratio, flat-joint radius\n"
       "# fj_rmul * min(R1, R2), bonds where the surface gap <= " +
-      number(law.gap_ratio) +
-      " * mean radius = " + number(gap) +
+      number(law.gap_ratio) + " * mean radius = " + number(gap) +
       " m.\n"
       "# Periodic uniaxial test, strain controlled. Not run or checked against PFC here (no PFC\n"
       "# licence): check the domain strain-rate, measure and solve commands and the stress sign\n"
@@ -47,12 +47,23 @@ ExportFiles pfc_export(const ExportPhase& phase, const Packing& packing) {
       "import numpy as np\n"
       "import itasca as it\n"
       "\n"
-      "EMOD = " + number(law.E_star) + "  # E* [Pa]\n"
-      "KRATIO = " + number(law.K_star) + "  # K* = k_n / k_s [-]\n"
-      "RMUL = " + number(law.radius_factor) + "  # flat-joint radius multiplier [-]\n"
-      "GAP = " + number(gap) + "  # bond gap [m]\n"
-      "DENSITY = " + number(kExportDensity) + "  # [kg/m^3]; statics do not depend on it\n"
-      "BOX = (" + number(h(0, 0)) + ", " + number(h(1, 1)) + ", " + number(h(2, 2)) +
+      "EMOD = " +
+      number(law.E_star) +
+      "  # E* [Pa]\n"
+      "KRATIO = " +
+      number(law.K_star) +
+      "  # K* = k_n / k_s [-]\n"
+      "RMUL = " +
+      number(law.radius_factor) +
+      "  # flat-joint radius multiplier [-]\n"
+      "GAP = " +
+      number(gap) +
+      "  # bond gap [m]\n"
+      "DENSITY = " +
+      number(kExportDensity) +
+      "  # [kg/m^3]; statics do not depend on it\n"
+      "BOX = (" +
+      number(h(0, 0)) + ", " + number(h(1, 1)) + ", " + number(h(2, 2)) +
       ")  # periodic cell [m]\n"
       "STRAIN = 1e-6  # per test [-]\n"
       "CYCLES = 1000  # cycles over which the strain is applied\n"
@@ -88,8 +99,8 @@ ExportFiles pfc_export(const ExportPhase& phase, const Packing& packing) {
       "E = [1.0 / S[i, i] for i in range(3)]\n"
       "nu = [-S[i, j] / S[i, i] for i in range(3) for j in range(3) if i != j]\n"
       "print('E = {} Pa, nu = {} (means over the axes)'.format(np.mean(E), np.mean(nu)))\n"
-      "print('targets: E = " + number(phase.E_target) + " Pa, nu = " + number(phase.nu_target) +
-      "')\n";
+      "print('targets: E = " +
+      number(phase.E_target) + " Pa, nu = " + number(phase.nu_target) + "')\n";
   return {{"balls.csv", csv}, {"uniaxial_pfc.py", script}};
 }
 

@@ -79,8 +79,10 @@ ExportPhase read_export_phase(const std::string& path, const std::string& name) 
     } else if (out.law == "flat_joint") {
       out.flat_joint = flat_joint_law(parameters);
     } else {
-      throw InputError(where + ".law.name must be flat_joint, yade_cohfrict or "
-                       "lammps_bpm_rotational, got \"" + out.law + "\"");
+      throw InputError(where +
+                       ".law.name must be flat_joint, yade_cohfrict or "
+                       "lammps_bpm_rotational, got \"" +
+                       out.law + "\"");
     }
   } else {
     out.law = "flat_joint";

@@ -23,20 +23,20 @@ struct FlatJointLaw {
 /// ks = poisson kn, kr = alphaKr ks Ra Rb, ktw = alphaKtw ks Ra Rb; a bond where the centre
 /// distance d < interactionDetectionFactor (Ra + Rb) (Ig2_Sphere_Sphere_ScGeom6D).
 struct YadeCohFrictLaw {
-  double young = 0.0;               ///< CohFrictMat.young [Pa]
-  double poisson = 0.0;             ///< CohFrictMat.poisson = ks/kn [-] (not Poisson's ratio)
-  double alpha_kr = 0.0;            ///< CohFrictMat.alphaKr [-]
-  double alpha_ktw = 0.0;           ///< CohFrictMat.alphaKtw [-]
-  double detection_factor = 1.0;    ///< interactionDetectionFactor = aabbEnlargeFactor [-]
+  double young = 0.0;                     ///< CohFrictMat.young [Pa]
+  double poisson = 0.0;                   ///< CohFrictMat.poisson = ks/kn [-] (not Poisson's ratio)
+  double alpha_kr = 0.0;                  ///< CohFrictMat.alphaKr [-]
+  double alpha_ktw = 0.0;                 ///< CohFrictMat.alphaKtw [-]
+  double detection_factor = 1.0;          ///< interactionDetectionFactor = aabbEnlargeFactor [-]
   bool avoid_granular_ratcheting = true;  ///< Ig2_Sphere_Sphere_ScGeom6D option
 };
 
 /// LAMMPS (>= 4 May 2022, BPM package) bond_style bpm/rotational: bond_coeff Kr Ks Kt Kb;
 /// bonds from `create_bonds many all all 1 rmin rmax` on centre distance.
 struct LammpsBpmLaw {
-  double Kr = 0.0, Ks = 0.0;  ///< [N/m], or [N] with normalize (divided by r0)
-  double Kt = 0.0, Kb = 0.0;  ///< [N m/rad]
-  bool normalize = false;     ///< bond_style bpm/rotational normalize yes
+  double Kr = 0.0, Ks = 0.0;      ///< [N/m], or [N] with normalize (divided by r0)
+  double Kt = 0.0, Kb = 0.0;      ///< [N m/rad]
+  bool normalize = false;         ///< bond_style bpm/rotational normalize yes
   double rmin = 0.0, rmax = 0.0;  ///< [m]
 };
 
@@ -46,7 +46,7 @@ struct ExportPhase {
   std::optional<FlatJointLaw> flat_joint;
   std::optional<YadeCohFrictLaw> yade_cohfrict;
   std::optional<LammpsBpmLaw> lammps_bpm;
-  double E_target = 0.0, nu_target = 0.0;  ///< the calibration's targets [Pa, -]
+  double E_target = 0.0, nu_target = 0.0;        ///< the calibration's targets [Pa, -]
   std::optional<PackingSpec> generated_packing;  ///< when the table's packing was generated
   std::string packing_file;  ///< when it came from a file: the path the table records
   std::string packing_hash;  ///< packing_content_hash of it, when the table records one

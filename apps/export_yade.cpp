@@ -48,7 +48,8 @@ nlohmann::json prediction(const Packing& packing, const YadeCohFrictLaw& law) {
           {"C_Pa", matrix_json(h.solution.C)},
           {"E_Pa", {t.E[0], t.E[1], t.E[2]}},
           {"nu",
-           {{0.0, t.nu(0, 1), t.nu(0, 2)}, {t.nu(1, 0), 0.0, t.nu(1, 2)},
+           {{0.0, t.nu(0, 1), t.nu(0, 2)},
+            {t.nu(1, 0), 0.0, t.nu(1, 2)},
             {t.nu(2, 0), t.nu(2, 1), 0.0}}},
           {"G_Pa", {t.G[0], t.G[1], t.G[2]}},
           {"E_mean_Pa", h.isotropic.E},
@@ -99,8 +100,7 @@ ExportFiles yade_export(const ExportPhase& phase, const Packing& packing) {
   const std::size_t at = script.find(marker);
   if (at == std::string::npos)
     throw std::runtime_error("peers/yade/export_uniaxial.py lacks its PARAMETERS line");
-  script.replace(at, marker.size(),
-                 "PARAMETERS = json.loads(r'''" + parameters.dump(1) + "''')");
+  script.replace(at, marker.size(), "PARAMETERS = json.loads(r'''" + parameters.dump(1) + "''')");
 
   ExportFiles files{{"packing.txt", packing_text}, {"uniaxial_yade.py", script}};
   if (!law.avoid_granular_ratcheting)
