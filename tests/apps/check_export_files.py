@@ -131,6 +131,26 @@ def check_refusals(dempc, data, work):
         expect(not os.path.exists(out), "nothing written for a refused export")
 
 
+def check_yade_prediction(dempc, data, work, packing_path):
+    """dempc_prediction.json comes with avoidGranularRatcheting=False only, and a later export
+    with True into the same folder removes the earlier one (the script would print it)."""
+    table = os.path.join(data, "yade_cohfrict_2k.json")
+    out = os.path.join(work, "yade")
+    export(dempc, table, "glass_yade", "yade", out, packing=packing_path)
+    prediction = json.load(open(os.path.join(out, "dempc_prediction.json")))
+    expect(prediction["format"] == "dempc-export-prediction" and prediction["bonds"] > 0,
+           "prediction written for avoidGranularRatcheting=False")
+    doc = json.load(open(table))
+    doc["phases"][0]["law"]["parameters"]["avoidGranularRatcheting"] = True
+    ratcheting = os.path.join(work, "ratcheting.json")
+    json.dump(doc, open(ratcheting, "w"))
+    export(dempc, ratcheting, "glass_yade", "yade", out, packing=packing_path)
+    expect(not os.path.exists(os.path.join(out, "dempc_prediction.json")),
+           "no stale prediction after an avoidGranularRatcheting=True export")
+    script = open(os.path.join(out, "uniaxial_yade.py")).read()
+    expect('"avoidGranularRatcheting": true' in script, "the script sets the table's kinematics")
+
+
 def main():
     dempc, data, work = sys.argv[1:4]
     shutil.rmtree(work, ignore_errors=True)
@@ -138,6 +158,7 @@ def main():
     packing = packing_of(dempc, work)
     check_lammps(dempc, data, work, packing)
     check_pfc(dempc, work, packing, os.path.join(work, "p2k.json"))
+    check_yade_prediction(dempc, data, work, os.path.join(work, "p2k.json"))
     check_refusals(dempc, data, work)
     print("export files: LAMMPS and PFC inputs carry the table's numbers; refusals named")
 
