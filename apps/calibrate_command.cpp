@@ -27,7 +27,8 @@ struct CalibrateOptions {
   double gap = BondingOptions{}.gap_ratio;
   bool is_free_gap = false;
   double coordination = 0.0;
-  double modulus_ratio = 1.0;
+  double modulus_ratio = 0.0;  ///< 0: not imposed (the free-gap rule)
+  double K_max = calibrate::CalibrationOptions{}.K_max;
   bool is_gap_kept = false;
   std::string table;
   std::string phases;
@@ -68,6 +69,7 @@ void run(const CalibrateOptions& o, CLI::App* cmd) {
   calibrate::CalibrationOptions base;
   base.gap_ratio = o.gap;
   base.modulus_ratio = o.modulus_ratio;
+  base.K_max = o.K_max;
   base.is_gap_move_allowed = !o.is_gap_kept;
   if (o.is_free_gap) base.gap_mode = calibrate::GapMode::free;
   if (cmd->count("--coordination")) {
@@ -182,17 +184,23 @@ void add_calibrate_command(CLI::App& app) {
   auto* gap = cmd->add_option("--gap", o->gap, "Bonding gap / MEAN sphere radius [-]")
                   ->capture_default_str()
                   ->check(in_range(ranges::kGapRatio));
-  auto* free_gap =
-      cmd->add_flag("--free-gap", o->is_free_gap,
-                    "Fit the gap too, with E* = (modulus ratio) * E as the extra condition");
+  auto* free_gap = cmd->add_flag(
+      "--free-gap", o->is_free_gap,
+      "Fit the gap too: the given (default) gap if nu is reachable there, else the gap nearest "
+      "to it that reaches nu with K* <= --K-max (for a high nu: the largest such gap)");
   auto* coordination = cmd->add_option("--coordination", o->coordination,
                                        "Choose the gap that gives this coordination number")
                           ->check(in_range(ranges::kCoordination));
   gap->excludes(free_gap)->excludes(coordination);
   free_gap->excludes(coordination);
-  cmd->add_option("--modulus-ratio", o->modulus_ratio, "E* / E imposed with --free-gap [-]")
-      ->capture_default_str()
+  cmd->add_option("--modulus-ratio", o->modulus_ratio,
+                  "With --free-gap: impose E* = (this) * E instead of the gap rule [-]")
       ->check(in_range(ranges::kModulusRatio));
+  cmd->add_option("--K-max", o->K_max,
+                  "Upper end of the K* = k_n/k_s box [-]; a lower bound makes --free-gap pick a "
+                  "smaller gap for a high nu")
+      ->capture_default_str()
+      ->check(in_range(ranges::kStiffnessRatio));
   cmd->add_flag("--keep-gap", o->is_gap_kept,
                 "Refuse a target out of reach at the given gap instead of moving the gap");
   cmd->add_option("--table", o->table, "Calibration table to add the phases to (JSON)");

@@ -19,6 +19,10 @@ void print_phase(const calibrate::PhaseCalibration& p, std::ostream& os) {
                 p.E / 1e9, p.E_error, p.nu, p.nu_error, p.G / 1e9, p.evaluations, p.computed,
                 p.cache_hits, p.wall_seconds, p.is_converged ? "" : "  ** NOT within tolerance **");
   os << line;
+  if (p.material.K_star < 1.0) {
+    os << "  note: K* < 1, shear stiffer than normal (k_s = k_n / K* > k_n, as PFC's kratio "
+          "allows)\n";
+  }
 }
 
 }  // namespace dem::app

@@ -27,13 +27,37 @@ struct Shared {
   const Progress& progress;
 };
 
-// Free gap: the (K*, gap) where nu and E*/E = modulus_ratio both hold.
-double free_gap(const PhaseSurrogate& s, double nu, double modulus_ratio) {
+// Free gap with E*/E = modulus_ratio imposed: the (K*, gap) where nu and it both hold.
+double modulus_ratio_gap(const PhaseSurrogate& s, double nu, double modulus_ratio) {
   surrogate::InversionTarget target;
   target.outputs = {0, 1};
   target.values = Eigen::Vector2d(nu, -std::log(modulus_ratio));
   const surrogate::InversionResult r = surrogate::invert(s.model(), target);
   return r.inputs[1];  // the best compromise if not exact: the K* search at this gap fixes nu
+}
+
+// Free gap by the calibrator's rule, on the surrogate: the given gap if nu is reachable there,
+// else the gap nearest to it whose reach on the K* bound the target lies beyond passes nu by
+// `margin` (nu falls with the gap on both bounds, so bisection); none if the surrogate's box
+// has no such gap.
+std::optional<double> rule_gap(const PhaseSurrogate& s, double nu, double gap, double margin) {
+  gap = std::clamp(gap, s.gap_min(), s.gap_max());
+  const bool is_high = nu > s.predict(s.K_max(), gap).nu;
+  const bool is_low = nu < s.predict(s.K_min(), gap).nu;
+  if (!is_high && !is_low) return gap;
+  const double K = is_high ? s.K_max() : s.K_min();
+  const double goal = is_high ? nu + margin : nu - margin;
+  auto passes = [&](double g) {
+    const double reach = s.predict(K, g).nu;
+    return is_high ? reach >= goal : reach <= goal;
+  };
+  double near = gap, far = is_high ? s.gap_min() : s.gap_max();  // fails at near
+  if (!passes(far)) return std::nullopt;
+  for (int k = 0; k < 40; ++k) {
+    const double mid = 0.5 * (near + far);
+    (passes(mid) ? far : near) = mid;
+  }
+  return far;
 }
 
 BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator& evaluator) {
@@ -42,11 +66,12 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
   const PhaseSurrogate& s = shared.surrogate;
   const CalibrationTarget& t = phase.target;
   CalibrationOptions o = options_for(phase, shared.options.base);
+  o.radius_factor = s.radius_factor();
+  const CalibrationOptions calibrator_box = o;  // for a phase beyond the surrogate's reach
   o.K_min = s.K_min();
   o.K_max = s.K_max();
   o.gap_min = s.gap_min();
   o.gap_max = s.gap_max();
-  o.radius_factor = s.radius_factor();
   check_calibration(t, o);
   auto note = [&](const std::string& line) {
     if (shared.progress) shared.progress(t.name + ": " + line);
@@ -54,20 +79,39 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
 
   BatchPhase result;
   result.name = t.name;
-  if (t.nu < shared.nu_range.min - shared.nu_margin ||
-      t.nu > shared.nu_range.max + shared.nu_margin) {
-    throw InputError(fmt("phase %s: target nu = %.5g is out of reach: K* in [%g, %g] and gap "
-                         "ratio in [%g, %g] (of the mean radius) give nu in [%.4f, %.4f] "
-                         "(surrogate estimate, within %.1e)",
-                         t.name.c_str(), t.nu, o.K_min, o.K_max, o.gap_min, o.gap_max,
-                         shared.nu_range.min, shared.nu_range.max, shared.nu_margin));
-  }
+  // The calibrator over its own box: the way for a phase the surrogate's box does not reach
+  // (it refuses, quoting the reach of its box, what no box gap reaches either).
+  auto calibrate_beyond = [&](const std::string& why) {
+    note(why + "; calibrating with DEM over K* in " +
+         fmt("[%g, %g], gap ratio in [%g, %g]", calibrator_box.K_min, calibrator_box.K_max,
+             calibrator_box.gap_min, calibrator_box.gap_max));
+    result.method = "calibrator";
+    return calibrate_phase(t, calibrator_box, evaluator, shared.progress);
+  };
+  const bool is_beyond = t.nu < shared.nu_range.min - shared.nu_margin ||
+                         t.nu > shared.nu_range.max + shared.nu_margin;
+  const std::string beyond_text =
+      fmt("the surrogate's box, K* in [%g, %g] and gap ratio in [%g, %g], gives nu in "
+          "[%.4f, %.4f] (estimate, within %.1e)",
+          o.K_min, o.K_max, o.gap_min, o.gap_max, shared.nu_range.min, shared.nu_range.max,
+          shared.nu_margin);
 
   double gap = o.gap_ratio;
-  if (o.gap_mode == GapMode::coordination) {
+  std::optional<PhaseCalibration> found;
+  if (is_beyond) {
+    found = calibrate_beyond(fmt("nu = %.5g is beyond the surrogate's reach: ", t.nu) +
+                             beyond_text);
+  } else if (o.gap_mode == GapMode::coordination) {
     gap = cached_gap_for_coordination(evaluator, o.coordination, o.gap_min, o.gap_max).gap_ratio;
+  } else if (o.gap_mode == GapMode::free && o.modulus_ratio > 0.0) {
+    gap = modulus_ratio_gap(s, t.nu, o.modulus_ratio);
   } else if (o.gap_mode == GapMode::free) {
-    gap = free_gap(s, t.nu, o.modulus_ratio);
+    const std::optional<double> g = rule_gap(s, t.nu, o.gap_ratio, o.gap_move_margin);
+    if (g) {
+      gap = *g;
+    } else {
+      found = calibrate_beyond(fmt("no gap of the surrogate's box reaches nu = %.5g", t.nu));
+    }
   }
   result.surrogate_gap_ratio = gap;
   PhaseCalibration row = phase_record(t, o, evaluator);
@@ -86,8 +130,9 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
     return c;
   };
 
-  std::optional<PhaseCalibration> found;
-  if (!s.is_inside(o.K_min, gap)) {
+  if (found) {
+    // Designed by the calibrator over its box.
+  } else if (!s.is_inside(o.K_min, gap)) {
     found = fall_back(fmt("gap ratio %.4g lies outside the surrogate's [%g, %g]", gap,
                           o.gap_min, o.gap_max));
   } else {

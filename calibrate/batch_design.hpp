@@ -14,8 +14,9 @@
 namespace dem::calibrate {
 
 struct BatchOptions {
-  /// Gap choice, tolerances, lambda and interface rule as for calibrate_phase(); the K* and gap
-  /// ranges are those of the surrogate's box (the batch never leaves what it was trained on).
+  /// Gap choice, tolerances, lambda and interface rule as for calibrate_phase(). Its K* and gap
+  /// box serves only phases the surrogate's box does not reach (calibrated by DEM there); the
+  /// others use the surrogate's box (the surrogate is never used beyond what it was trained on).
   CalibrationOptions base;
   /// DEM runs per phase guided by the surrogate (secant steps on ln K*, E* in closed form)
   /// before calibrate_phase() takes over [-], >= 1.
@@ -48,14 +49,17 @@ struct BatchRun {
 
 /// Designs every phase on the pool's packing, phases in parallel (one per pool job).
 ///
-/// Per phase: (1) the gap: the phase's or the base gap, the gap of its coordination number, or
-/// (free gap) the surrogate's solution of nu and E*/E = modulus_ratio; (2) K* from the
+/// Per phase: (0) a target nu beyond the surrogate's reachable range over its whole box by more
+/// than three times its largest cross-validation error (+ the tolerance) goes to
+/// calibrate_phase() with base's box at once; (1) the gap: the phase's or the base gap, the gap
+/// of its coordination number, or (free gap) the calibrator's rule on the surrogate (the given
+/// gap if nu is reachable there, else the nearest gap that reaches nu with gap_move_margin;
+/// calibrate_phase() over base's box if no gap of the surrogate's box does), or with a
+/// modulus_ratio the surrogate's solution of nu and E*/E = modulus_ratio; (2) K* from the
 /// surrogate's nu at that gap, E* = E_target / (E/E*)(K*, gap); (3) a DEM run with all six load
 /// cases at those values; while it misses the tolerances, a secant step on ln K* (the
 /// surrogate's slope first, then the DEM runs') and E* rescaled by E_target / E, up to
-/// max_dem_runs runs; (4) otherwise calibrate_phase() at that gap. A target nu beyond the
-/// surrogate's reachable range over its whole box by more than three times its largest
-/// cross-validation error is refused at once, naming the range; a phase refused (InputError)
+/// max_dem_runs runs; (4) otherwise calibrate_phase() at that gap. A phase refused (InputError)
 /// or broken (NumericalError) is recorded and the others still run. When `table_path` is not
 /// empty the phases within tolerance are merged into that table at the end (atomically).
 /// @throws InputError if the surrogate was built on another packing or for another lambda.

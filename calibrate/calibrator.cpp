@@ -94,17 +94,55 @@ std::string range_text(const Context& c, const GapSearch& s) {
              c.options.K_min, c.options.K_max, s.gap, s.nu_min, s.nu_max);
 }
 
+// The reach of the whole box: nu is lowest at (K_min, gap_max) and highest at (K_max,
+// gap_min) (nu rises with K* at every gap, and falls with the gap at both K* ends on the
+// bundled and the test packings: fewer bonds per sphere couple the lateral strain more).
+std::string box_range_text(Context& c) {
+  const CalibrationOptions& o = c.options;
+  const double lo = c.probe(o.K_min, o.gap_max).nu, hi = c.probe(o.K_max, o.gap_min).nu;
+  return fmt("over the whole box, K* in [%g, %g] and gap ratio in [%g, %g], nu spans "
+             "[%.5f, %.5f]",
+             o.K_min, o.K_max, o.gap_min, o.gap_max, lo, hi);
+}
+
+// A gap whose network is near isostatic is refused, naming the smallest gap that is not.
+void require_rigid_network(Context& c, const Evaluation& e) {
+  const CalibrationOptions& o = c.options;
+  if (e.coordination >= o.min_coordination) return;
+  std::string edge;
+  try {
+    const CoordinationGap g =
+        cached_gap_for_coordination(c.evaluator, o.min_coordination, 0.0, o.gap_max);
+    edge = fmt("; gap ratios from %.4g (Z = %.4f) up are allowed on this packing", g.gap_ratio,
+               g.coordination);
+  } catch (const InputError&) {
+  }
+  throw InputError(fmt("phase %s: gap ratio %.4g gives coordination Z = %.4f < %g on this "
+                       "packing: the network is near isostatic (Z -> 6), its E vanishes and the "
+                       "solve is ill-conditioned%s",
+                       c.target.name.c_str(), e.point.gap_ratio, e.coordination,
+                       o.min_coordination, edge.c_str()));
+}
+
 GapSearch search_at_gap(Context& c, double gap) {
   const CalibrationOptions& o = c.options;
   const double target = c.target.nu;
   GapSearch s;
   s.gap = gap;
-  const Evaluation lo = c.probe(o.K_min, gap);
-  const Evaluation hi = c.probe(o.K_max, gap);
-  s.nu_min = lo.nu;
-  s.nu_max = hi.nu;
-  s.is_reachable = target >= s.nu_min - c.tol_nu && target <= s.nu_max + c.tol_nu;
-  if (!s.is_reachable) return s;
+  // The first bracket; a box end only on the side the target lies beyond.
+  const double K_lo = std::clamp(o.K_start_min, o.K_min, o.K_max);
+  const double K_hi = std::clamp(o.K_start_max, K_lo, o.K_max);
+  Evaluation lo = c.probe(K_lo, gap);
+  require_rigid_network(c, lo);
+  Evaluation hi = c.probe(K_hi, gap);
+  if (target < lo.nu - c.tol_nu && K_lo > o.K_min) lo = c.probe(o.K_min, gap);
+  if (target > hi.nu + c.tol_nu && K_hi < o.K_max) hi = c.probe(o.K_max, gap);
+  s.is_reachable = target >= lo.nu - c.tol_nu && target <= hi.nu + c.tol_nu;
+  if (!s.is_reachable) {
+    s.nu_min = lo.point.material.K_star == o.K_min ? lo.nu : c.probe(o.K_min, gap).nu;
+    s.nu_max = hi.point.material.K_star == o.K_max ? hi.nu : c.probe(o.K_max, gap).nu;
+    return s;
+  }
 
   StiffnessRatioSearch search(target, o.K_min, o.K_max, StiffnessRatioSearch::prior_curvature(gap));
   double best_error = INFINITY;
@@ -131,6 +169,10 @@ GapSearch search_at_gap(Context& c, double gap) {
     consider(c.probe(search.propose(), gap));
   }
   s.is_found = best_error <= c.tol_nu;
+  // The reach of this gap over the whole K* box, for the record (after the search, so the
+  // search sees the same runs whatever the box).
+  s.nu_min = c.probe(o.K_min, gap).nu;
+  s.nu_max = c.probe(o.K_max, gap).nu;
   return s;
 }
 
@@ -160,10 +202,11 @@ struct NloptGuard {
   }
 };
 
-// Fixed mode, target out of reach at the given gap: the smallest move of the gap that brings
-// it gap_move_margin inside the reachable range. On the K* bound the target lies beyond, nu is
-// monotonic in the gap over most of the range (at K* = 100 it falls from 0.34 at gap 0.1 to
-// 0.25 at 1.0), so this is a bounded 1-D problem: BOBYQA on ((nu(K_bound, gap) - goal)/h)^2,
+// Target out of reach at the given gap: the smallest move of the gap that brings it
+// gap_move_margin inside the reachable range (for a nu above it, the largest gap that reaches
+// nu). On the K* bound the target lies beyond, nu is monotonic in the gap over most of the
+// range (at K* = 1e4 on the bundled 20k packing it falls from 0.400 at gap 0.05 to 0.251 at
+// 1.0; at K* = 0.2 from -0.304 to -0.420), so this is a bounded 1-D problem: BOBYQA on ((nu(K_bound, gap) - goal)/h)^2,
 // h = margin/2, stopping once within h.
 double move_gap(Context& c, const GapSearch& given) {
   const CalibrationOptions& o = c.options;
@@ -219,9 +262,9 @@ double move_gap(Context& c, const GapSearch& given) {
   if (is_inside) return extreme_gap;
   throw InputError(
       fmt("phase %s: target nu = %.5g is out of reach: %s; moving the gap within "
-          "[%g, %g] reaches at best nu = %.5f (at gap ratio %.4g, K* = %g)",
+          "[%g, %g] reaches at best nu = %.5f (at gap ratio %.4g, K* = %g); %s",
           c.target.name.c_str(), c.target.nu, range_text(c, given).c_str(), o.gap_min, o.gap_max,
-          extreme_nu, extreme_gap, K_bound));
+          extreme_nu, extreme_gap, K_bound, box_range_text(c).c_str()));
 }
 
 // Free mode: the square system F(t, g) = 0 in t = log K*, g = gap, with
@@ -331,8 +374,12 @@ void check_calibration(const CalibrationTarget& t, const CalibrationOptions& o) 
       !(o.coordination > 0.0 && std::isfinite(o.coordination))) {
     fail(fmt("coordination number must be > 0, got %g", o.coordination));
   }
-  if (o.gap_mode == GapMode::free && !(o.modulus_ratio > 0.0 && std::isfinite(o.modulus_ratio))) {
-    fail(fmt("modulus ratio E*/E must be > 0, got %g", o.modulus_ratio));
+  if (o.gap_mode == GapMode::free && !(o.modulus_ratio >= 0.0 && std::isfinite(o.modulus_ratio))) {
+    fail(fmt("modulus ratio E*/E must be > 0 (or 0: not imposed), got %g", o.modulus_ratio));
+  }
+  if (!(o.min_coordination >= 0.0) || !(o.K_start_min > 0.0) ||
+      !(o.K_start_max > o.K_start_min)) {
+    fail("the minimum coordination must be >= 0 and the first K* bracket 0 < min < max");
   }
   if (!(o.nu_tolerance > 0.0) || !(o.E_tolerance > 0.0) || !(o.search_fraction > 0.0) ||
       !(o.search_fraction <= 1.0) || !(o.gap_move_margin > 0.0) ||
@@ -354,7 +401,7 @@ PhaseCalibration phase_record(const CalibrationTarget& target, const Calibration
   r.gap_requested = options.gap_ratio;
   r.gap_mode = to_string(options.gap_mode);
   r.coordination_target = options.gap_mode == GapMode::coordination ? options.coordination : 0.0;
-  r.modulus_ratio = options.gap_mode == GapMode::free ? options.modulus_ratio : 0.0;
+  r.modulus_ratio = options.gap_mode == GapMode::free ? options.modulus_ratio : 0.0;  // 0: the rule
   r.K_min = options.K_min;
   r.K_max = options.K_max;
   r.gap_min = options.gap_min;
@@ -413,23 +460,21 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
   PhaseCalibration r = phase_record(target, options, evaluator);
 
   std::optional<Evaluation> found;  // the normal run whose K* and gap are the answer
+  auto refuse = [&](const GapSearch& s) {
+    throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s", target.name.c_str(),
+                         target.nu, range_text(c, s).c_str()));
+  };
   try {
-    if (options.gap_mode == GapMode::free) {
+    if (options.gap_mode == GapMode::free && options.modulus_ratio > 0.0) {
       // Start on the nu curve of the given gap (moved first if the target is out of reach).
       GapSearch s =
           search_at_gap(c, std::clamp(options.gap_ratio, options.gap_min, options.gap_max));
       if (!s.is_reachable) s = search_at_gap(c, move_gap(c, s));
-      if (!s.is_reachable) {
-        throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s", target.name.c_str(),
-                             target.nu, range_text(c, s).c_str()));
-      }
+      if (!s.is_reachable) refuse(s);
       const Evaluation close = free_search(c, s);
       // nu exactly, at the gap found (continuous in K*); it also brackets the range there.
       GapSearch final_search = search_at_gap(c, close.point.gap_ratio);
-      if (!final_search.is_found) {
-        throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s", target.name.c_str(),
-                             target.nu, range_text(c, final_search).c_str()));
-      }
+      if (!final_search.is_found) refuse(final_search);
       found = final_search.best;
       r.reachable_nu_min = final_search.nu_min;
       r.reachable_nu_max = final_search.nu_max;
@@ -449,18 +494,25 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
                    g.gap_ratio, options.coordination));
         gap = g.gap_ratio;
       }
+      if (options.gap_mode == GapMode::free) {
+        gap = std::clamp(options.gap_ratio, options.gap_min, options.gap_max);
+      }
       GapSearch s = search_at_gap(c, gap);
       if (!s.is_reachable) {
-        if (options.gap_mode == GapMode::coordination || !options.is_gap_move_allowed) {
-          throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s",
-                               target.name.c_str(), target.nu, range_text(c, s).c_str()));
+        const bool is_move_allowed = options.gap_mode == GapMode::free ||
+                                     (options.gap_mode == GapMode::fixed &&
+                                      options.is_gap_move_allowed);
+        // The gap that would reach it (move_gap refuses, quoting the whole box, if none does).
+        const double moved = move_gap(c, s);
+        if (!is_move_allowed) {
+          throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s; it is reachable "
+                               "at gap ratio %.4g (%s)",
+                               target.name.c_str(), target.nu, range_text(c, s).c_str(), moved,
+                               box_range_text(c).c_str()));
         }
-        s = search_at_gap(c, move_gap(c, s));
-        r.gap_mode = "moved";
-        if (!s.is_reachable) {  // only if nu is not monotonic in the gap near the bound
-          throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s",
-                               target.name.c_str(), target.nu, range_text(c, s).c_str()));
-        }
+        s = search_at_gap(c, moved);
+        if (options.gap_mode == GapMode::fixed) r.gap_mode = "moved";
+        if (!s.is_reachable) refuse(s);  // only if nu is not monotonic in the gap near the bound
       }
       r.reachable_nu_min = s.nu_min;
       r.reachable_nu_max = s.nu_max;

@@ -12,8 +12,12 @@ namespace dem::calibrate {
 enum class GapMode {
   fixed,  ///< the given gap; moved (see CalibrationOptions::is_gap_move_allowed) only when the
           ///< target nu is out of reach there
-  free,   ///< gap and K* both design variables; the extra freedom is fixed by requiring
-          ///< E* = modulus_ratio * E_target (nu alone leaves a one-parameter family of answers)
+  /// gap and K* both design variables. nu alone leaves a one-parameter family of answers; the
+  /// rule that picks one: the given (default) gap when nu is reachable there with K* in
+  /// [K_min, K_max], otherwise the gap nearest to it that reaches nu (for a nu above the
+  /// reach, the largest such gap: the highest coordination). With modulus_ratio > 0 instead:
+  /// the (K*, gap) where nu holds and E* = modulus_ratio * E_target.
+  free,
   coordination,  ///< the gap whose network has the target coordination number, then K*
 };
 
@@ -36,13 +40,25 @@ struct CalibrationOptions {
   /// (bounded 1-D NLopt search) just far enough that the target lies gap_move_margin inside
   /// the reachable range; otherwise refuse.
   bool is_gap_move_allowed = true;
-  double modulus_ratio = 1.0;  ///< free mode: E* / E_target to reach [-]
+  /// free mode: E* / E_target to impose instead of the gap rule [-]; 0 = not imposed.
+  double modulus_ratio = 0.0;
   /// free mode: accepted relative miss of modulus_ratio [-]. It selects one answer from the
   /// family that meets nu; the gap changes nu and E in steps (one pair joining the network),
   /// so it cannot be met as tightly as the targets.
   double modulus_ratio_tolerance = 1.0e-3;
-  double K_min = 1.0, K_max = 100.0;    ///< K* search range [-]
-  double gap_min = 0.1, gap_max = 1.0;  ///< gap range of moved / free / coordination gaps [-]
+  /// K* box [-]. K* < 1 (shear stiffer than normal, as PFC's kratio allows) reaches nu < 0;
+  /// K* = 1e4 is a nearly central-force network and reaches the highest nu of a gap.
+  double K_min = 0.2, K_max = 1.0e4;
+  /// First bracket of the K* search, clamped to the box [-]: widened to the box end on the
+  /// target's side only when the target lies beyond it. Targets inside it (every ceramic of
+  /// nu in about [0.01, 0.28] at the default gap) are found by the same runs as with the
+  /// former box [1, 100].
+  double K_start_min = 1.0, K_start_max = 100.0;
+  double gap_min = 0.05, gap_max = 1.0;  ///< gap range of moved / free / coordination gaps [-]
+  /// A gap whose network has a lower coordination is refused [-]: as Z falls to 6 (the
+  /// isostatic count of a central-force network, which K* = 1e4 nearly is) E vanishes and the
+  /// solve is ill-conditioned. On the bundled 20k packing Z = 6.5 is reached at gap 0.040.
+  double min_coordination = 6.5;
   double radius_factor = 1.0;           ///< lambda, kept fixed [-]
   InterfaceRule interface_rule = InterfaceRule::matrix;
   double nu_tolerance = 1.0e-4;  ///< accepted |nu - nu_target| of the verification run [-]

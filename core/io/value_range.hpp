@@ -38,7 +38,7 @@ inline constexpr ValueRange kPoissonRatio{-1.0, 0.5, true, true, ""};
 /// (1e-300 ended in a non-finite stiffness); every real solid lies well inside.
 inline constexpr ValueRange kBondModulus{1e-6, 1e18, false, false, "Pa"};
 /// Local stiffness ratio K* = k_n / k_s [-], bounded for the same reason (k_s = k_n / K*); the
-/// calibrator searches [1, 100].
+/// calibrator searches [0.2, 1e4].
 inline constexpr ValueRange kStiffnessRatio{1e-6, 1e6, false, false, ""};
 /// Static solver tolerance: relative residual of the conjugate-gradient solve [-].
 inline constexpr ValueRange kSolverTolerance{1e-14, 0.1, false, false, ""};

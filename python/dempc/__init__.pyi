@@ -136,7 +136,7 @@ class Table:
 def calibrate(name: str, E: float, nu: float, packing: PackingArg = None,
               gap: Optional[float] = None, table: Optional[Path] = None, seed: int = 1,
               coordination: Optional[float] = None, free_gap: bool = False,
-              modulus_ratio: float = 1.0, keep_gap: bool = False, cache: CacheArg = True,
+              modulus_ratio: float = 0.0, keep_gap: bool = False, cache: CacheArg = True,
               solver_tolerance: float = 1e-5, progress: Progress = None) -> Phase:
     """Local (E* [Pa], K*, gap) for apparent E [Pa] and nu [-], as `dempc calibrate`."""
 

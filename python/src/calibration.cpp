@@ -18,7 +18,7 @@ struct CalibrateChoice {
   double E = 0.0, nu = 0.0;
   std::optional<double> gap, coordination;
   bool is_free_gap = false;
-  double modulus_ratio = 1.0;
+  double modulus_ratio = 0.0;  // 0: not imposed (the free-gap rule)
   bool is_gap_kept = false;
   std::string table;
 };
@@ -186,7 +186,7 @@ atomically.)")
       py::arg("name"), py::arg("E"), py::arg("nu"), py::arg("packing") = py::none(),
       py::arg("gap") = py::none(), py::arg("table") = py::none(),
       py::arg("seed") = PackingSpec{}.seed, py::arg("coordination") = py::none(),
-      py::arg("free_gap") = false, py::arg("modulus_ratio") = 1.0, py::arg("keep_gap") = false,
+      py::arg("free_gap") = false, py::arg("modulus_ratio") = 0.0, py::arg("keep_gap") = false,
       py::arg("cache") = true, py::arg("solver_tolerance") = StaticSolverOptions{}.tolerance,
       py::arg("progress") = py::none(),
       R"(Local bond parameters (E*, K*, gap) giving a phase its apparent E [Pa] and nu [-].
@@ -194,7 +194,8 @@ atomically.)")
 The same calibration as `dempc calibrate --name NAME --E E --nu NU`: packing as the command's
 --packing (a dempc.Packing or a file) or --particles (an int; with seed); default 20000
 spheres, seed 1. gap: bonding gap / MEAN radius [-] (default 0.4), or coordination=Z, or
-free_gap=True (with modulus_ratio = E*/E). keep_gap: refuse a target out of reach at the gap.
+free_gap=True (the given gap if nu is reachable there, else the nearest gap that is; with
+modulus_ratio > 0, E* = modulus_ratio E imposed instead). keep_gap: refuse a target out of reach at the gap.
 table: a table file the phase is merged into (atomically) when within tolerance. cache: True
 (the command line's run cache, $XDG_CACHE_HOME/dempc/runs.sqlite), False, or a cache file.
 progress: optional callable, one line per DEM evaluation.
