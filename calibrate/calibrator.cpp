@@ -82,7 +82,8 @@ struct Context {
 // Outcome of the K* search at one gap.
 struct GapSearch {
   double gap = 0.0;
-  double nu_min = 0.0, nu_max = 0.0;  // at K_min, K_max
+  double K_lo = 0.0, K_hi = 0.0;      // the bracket probed: the first one, widened to the box
+  double nu_min = 0.0, nu_max = 0.0;  // at K_lo, K_hi
   bool is_reachable = false;
   bool is_found = false;
   Evaluation best;                  // the normal run nearest the target
@@ -91,7 +92,7 @@ struct GapSearch {
 
 std::string range_text(const Context& c, const GapSearch& s) {
   return fmt("K* in [%g, %g] at gap ratio %.4g (of the mean radius) gives nu in [%.5f, %.5f]",
-             c.options.K_min, c.options.K_max, s.gap, s.nu_min, s.nu_max);
+             s.K_lo, s.K_hi, s.gap, s.nu_min, s.nu_max);
 }
 
 // The reach of the whole box: nu is lowest at (K_min, gap_max) and highest at (K_max,
@@ -137,12 +138,12 @@ GapSearch search_at_gap(Context& c, double gap) {
   Evaluation hi = c.probe(K_hi, gap);
   if (target < lo.nu - c.tol_nu && K_lo > o.K_min) lo = c.probe(o.K_min, gap);
   if (target > hi.nu + c.tol_nu && K_hi < o.K_max) hi = c.probe(o.K_max, gap);
-  s.is_reachable = target >= lo.nu - c.tol_nu && target <= hi.nu + c.tol_nu;
-  if (!s.is_reachable) {
-    s.nu_min = lo.point.material.K_star == o.K_min ? lo.nu : c.probe(o.K_min, gap).nu;
-    s.nu_max = hi.point.material.K_star == o.K_max ? hi.nu : c.probe(o.K_max, gap).nu;
-    return s;
-  }
+  s.K_lo = lo.point.material.K_star;
+  s.K_hi = hi.point.material.K_star;
+  s.nu_min = lo.nu;
+  s.nu_max = hi.nu;
+  s.is_reachable = target >= s.nu_min - c.tol_nu && target <= s.nu_max + c.tol_nu;
+  if (!s.is_reachable) return s;
 
   StiffnessRatioSearch search(target, o.K_min, o.K_max, StiffnessRatioSearch::prior_curvature(gap));
   double best_error = INFINITY;
@@ -169,11 +170,15 @@ GapSearch search_at_gap(Context& c, double gap) {
     consider(c.probe(search.propose(), gap));
   }
   s.is_found = best_error <= c.tol_nu;
-  // The reach of this gap over the whole K* box, for the record (after the search, so the
-  // search sees the same runs whatever the box).
-  s.nu_min = c.probe(o.K_min, gap).nu;
-  s.nu_max = c.probe(o.K_max, gap).nu;
   return s;
+}
+
+// The reach the record states: nu over the K* bracket the search measured at its gap.
+void record_reach(PhaseCalibration& r, const GapSearch& s) {
+  r.K_min = s.K_lo;
+  r.K_max = s.K_hi;
+  r.reachable_nu_min = s.nu_min;
+  r.reachable_nu_max = s.nu_max;
 }
 
 // Runs NLopt, turning exceptions thrown by the objective back into themselves (NLopt would
@@ -476,8 +481,7 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
       GapSearch final_search = search_at_gap(c, close.point.gap_ratio);
       if (!final_search.is_found) refuse(final_search);
       found = final_search.best;
-      r.reachable_nu_min = final_search.nu_min;
-      r.reachable_nu_max = final_search.nu_max;
+      record_reach(r, final_search);
       const double ratio = found->point.material.E_star / found->E;  // E*/E_target after scaling
       if (std::abs(ratio / options.modulus_ratio - 1.0) > options.modulus_ratio_tolerance) {
         c.note(
@@ -514,8 +518,7 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
         if (options.gap_mode == GapMode::fixed) r.gap_mode = "moved";
         if (!s.is_reachable) refuse(s);  // only if nu is not monotonic in the gap near the bound
       }
-      r.reachable_nu_min = s.nu_min;
-      r.reachable_nu_max = s.nu_max;
+      record_reach(r, s);
       found = s.best;
       if (!s.is_found) c.note("K* search used up the evaluation budget");
     }

@@ -49,8 +49,10 @@ struct PhaseCalibration {
       BondingOptions{}.gap_ratio;       ///< the given gap (fixed, moved, free start) [-]
   double coordination_target = 0.0;     ///< for "coordination" [-]
   double modulus_ratio = 0.0;           ///< for "free": the E* / E_target imposed [-]
-  double K_min = 1.0, K_max = 100.0;    ///< K* search range [-]
-  double gap_min = 0.1, gap_max = 1.0;  ///< gap range for "moved" and "free" [-]
+  /// K* bracket the reach below was measured over: the search's first bracket, widened to the
+  /// box end the target lay beyond (batch: the surrogate's box) [-].
+  double K_min = 1.0, K_max = 100.0;
+  double gap_min = 0.05, gap_max = 1.0;  ///< gap range for "moved" and "free" [-]
   double reachable_nu_min = 0.0, reachable_nu_max = 0.0;  ///< nu at K_min, K_max, final gap [-]
 
   // Provenance.

@@ -125,18 +125,30 @@ TEST_CASE("An unreachable Poisson ratio is refused with the reachable range; not
   SECTION("the gap kept as given") {
     CalibrationOptions o;
     o.is_gap_move_allowed = false;
+    // The first bracket widened to K* = 1e4, then the whole box: no gap reaches 0.45.
     CHECK_THROWS_WITH(calibrate_phase({"rubber", 1e9, 0.45}, o, evaluator),
-                      Catch::Contains("out of reach") && Catch::Contains("K* in [1, 100]") &&
-                          Catch::Contains("gives nu in [0.0"));
-    CHECK(evaluator.cache()->size() == 2);  // the two valid bracket runs, nothing else
+                      Catch::Contains("out of reach") &&
+                          Catch::Contains("K* in [1, 10000] at gap ratio 0.4") &&
+                          Catch::Contains("gives nu in [0.0") &&
+                          Catch::Contains("over the whole box, K* in [0.2, 10000] and gap ratio "
+                                          "in [0.05, 1], nu spans [-0.4"));
+    CHECK(evaluator.cache()->size() == evaluator.stats().computed);  // every valid run, no other
+  }
+  SECTION("the gap kept, but another gap reaches it") {
+    CalibrationOptions o;
+    o.is_gap_move_allowed = false;
+    CHECK_THROWS_WITH(calibrate_phase({"zirconia", 200e9, 0.31}, o, evaluator),
+                      Catch::Contains("out of reach") &&
+                          Catch::Contains("it is reachable at gap ratio 0.") &&
+                          Catch::Contains("over the whole box"));
   }
   SECTION("even after moving the gap") {
     const CalibrationRun run = calibrate_phases({{{"rubber", 1e9, 0.45}, {}, {}, false, {}}},
                                                 CalibrationOptions{}, evaluator, table);
     REQUIRE(run.failures.size() == 1);
     CHECK_THAT(run.failures[0].error, Catch::Contains("out of reach") &&
-                                          Catch::Contains("moving the gap within [0.1, 1]") &&
-                                          Catch::Contains("reaches at best nu = 0.3"));
+                                          Catch::Contains("moving the gap within [0.05, 1]") &&
+                                          Catch::Contains("reaches at best nu = 0.4"));
     CHECK(run.phases.empty());
     CHECK_FALSE(run.is_table_written);
     CHECK_FALSE(std::filesystem::exists(table));
@@ -186,7 +198,77 @@ TEST_CASE("A target coordination number fixes the gap before K* is fitted",
                     Catch::Contains("coordination number 30 is out of reach"));
 }
 
-TEST_CASE("A free gap also imposes E* = E", "[calibrate][physics]") {
+TEST_CASE("A free gap keeps the given gap where nu is reachable there",
+          "[calibrate][physics]") {
+  Evaluator evaluator(PackingSource::memory(test_packing()), EvaluatorOptions{});
+  const PhaseCalibration fixed = calibrate_phase(kGlass, CalibrationOptions{}, evaluator);
+  CalibrationOptions o;
+  o.gap_mode = GapMode::free;
+  const PhaseCalibration p = calibrate_phase(kGlass, o, evaluator);
+  CHECK(p.gap_mode == "free");
+  CHECK(p.gap_ratio == 0.4);
+  CHECK(p.material.K_star == fixed.material.K_star);  // the same search at the same gap
+  CHECK(p.modulus_ratio == 0.0);                      // nothing imposed on E*
+}
+
+TEST_CASE("A free gap for a nu beyond the default gap takes the largest gap reaching it",
+          "[calibrate][physics]") {
+  Evaluator evaluator(PackingSource::memory(test_packing()), EvaluatorOptions{});
+  CalibrationOptions o;
+  o.gap_mode = GapMode::free;
+  const CalibrationTarget zirconia{"zirconia", 200e9, 0.31};
+  const PhaseCalibration p = calibrate_phase(zirconia, o, evaluator);
+  CHECK(p.is_converged);
+  CHECK(p.gap_ratio < 0.4);  // fewer bonds per sphere reach a higher nu
+  CHECK(p.material.K_star > 100.0);
+  CHECK(p.material.K_star <= o.K_max);
+  const dem::Homogenization h = homogenize_test_packing(p.material, p.gap_ratio);
+  CHECK(std::abs(h.isotropic.nu - 0.31) <= 1e-4);
+  CHECK(std::abs(h.isotropic.E - 200e9) <= 1e-4 * 200e9);
+  // Largest: a gap 0.03 larger (about 0.006 less nu at the K* bound) no longer reaches 0.31.
+  const dem::BondMaterial bound{1e9, o.K_max, 1.0};
+  CHECK(homogenize_test_packing(bound, p.gap_ratio + 0.03).isotropic.nu < 0.31);
+  CHECK(homogenize_test_packing(bound, p.gap_ratio).isotropic.nu > 0.31);
+
+  // A bound on K* is the alternative: it takes a smaller gap.
+  o.K_max = 1000.0;
+  const PhaseCalibration bounded = calibrate_phase(zirconia, o, evaluator);
+  CHECK(bounded.is_converged);
+  CHECK(bounded.material.K_star <= 1000.0);
+  CHECK(bounded.gap_ratio < p.gap_ratio);
+}
+
+TEST_CASE("A negative nu is reached with K* < 1: shear stiffer than normal",
+          "[calibrate][physics]") {
+  Evaluator evaluator(PackingSource::memory(test_packing()), EvaluatorOptions{});
+  const PhaseCalibration p = calibrate_phase({"auxetic", 50e9, -0.05}, CalibrationOptions{}, evaluator);
+  CHECK(p.is_converged);
+  CHECK(p.gap_ratio == 0.4);  // reachable at the default gap
+  CHECK(p.material.K_star < 1.0);
+  CHECK(p.material.K_star >= CalibrationOptions{}.K_min);
+  CHECK(p.K_min == CalibrationOptions{}.K_min);  // the bracket was widened to the box end
+  const dem::Homogenization h = homogenize_test_packing(p.material, p.gap_ratio);
+  CHECK(std::abs(h.isotropic.nu + 0.05) <= 1e-4);
+  CHECK(std::abs(h.isotropic.E - 50e9) <= 1e-4 * 50e9);
+}
+
+TEST_CASE("A near-isostatic gap is refused, naming the smallest gap allowed",
+          "[calibrate][errors]") {
+  Evaluator evaluator(PackingSource::memory(test_packing()), EvaluatorOptions{});
+  CalibrationOptions o;
+  o.gap_ratio = 0.01;
+  const double Z = coordination_at(test_packing(), 0.01);
+  REQUIRE(Z < o.min_coordination);
+  CHECK_THROWS_WITH(calibrate_phase(kGlass, o, evaluator),
+                    Catch::Contains("near isostatic") && Catch::Contains("gap ratios from 0.0") &&
+                        Catch::Contains("up are allowed"));
+  // The edge it names is where Z reaches the minimum.
+  const CoordinationGap edge = gap_for_coordination(test_packing(), o.min_coordination, 0.0, 1.0);
+  CHECK(coordination_at(test_packing(), edge.gap_ratio) >= o.min_coordination - 2.0 / 1000.0);
+  CHECK(edge.gap_ratio > 0.01);
+}
+
+TEST_CASE("A free gap can impose E* = E instead", "[calibrate][physics]") {
   Evaluator evaluator(PackingSource::memory(test_packing()), EvaluatorOptions{});
   CalibrationOptions o;
   o.gap_mode = GapMode::free;
