@@ -57,3 +57,14 @@ add_test(NAME peer_yade_bad_columns
                  --peer-out ${CMAKE_CURRENT_BINARY_DIR}/peer_bad.json)
 set_tests_properties(peer_yade_bad_columns PROPERTIES LABELS peer
                      PASS_REGULAR_EXPRESSION "--peer-columns: '7' is not a column 1..6")
+
+# The ceramic range on the bundled 20k packing: nu = 0.31, 0.33 and -0.05 by calibrate
+# --free-gap, each verified by an independent dempc run (about 15 s on 2 cores).
+add_test(NAME apps_ceramic_reach
+         COMMAND ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc>
+                 -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+                 -DPACKING=${PROJECT_SOURCE_DIR}/data/packings/random_20k_seed1.json
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/ceramic_reach
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reach.cmake)
+set_tests_properties(apps_ceramic_reach
+                     PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
