@@ -118,3 +118,37 @@ TEST_CASE("A batch refuses a surrogate of another packing", "[calibrate][batch]"
       design_phases({phase("glass", 78e9, 0.206)}, BatchOptions{}, batch_surrogate(), pool, ""),
       Catch::Contains("another packing") || Catch::Contains("not on this"));
 }
+
+TEST_CASE("Batch free gaps follow the calibrator's rule, beyond the surrogate's box too",
+          "[calibrate][batch]") {
+  // 0.29: above the reach of gap 0.4 (about 0.275 at the surrogate's K* = 50), inside the
+  // surrogate's box at a smaller gap; 0.31: beyond the whole surrogate box (K* <= 50).
+  std::vector<PhaseTarget> phases{phase("kept", 78e9, 0.206), phase("smaller_gap", 150e9, 0.29),
+                                  phase("zirconia", 200e9, 0.31)};
+  for (PhaseTarget& p : phases) p.is_free_gap = true;
+  EvaluatorPool pool(PackingSource::memory(test_packing()), EvaluatorOptions{}, 2);
+  const BatchRun run = design_phases(phases, BatchOptions{}, batch_surrogate(), pool, "");
+  REQUIRE(run.is_complete());
+  const PhaseCalibration& kept = *run.phases[0].calibration;
+  CHECK(kept.gap_ratio == 0.4);  // reachable at the default gap: kept
+  const PhaseCalibration& smaller = *run.phases[1].calibration;
+  CHECK(run.phases[1].method != "calibrator");
+  CHECK(smaller.gap_ratio < 0.4);
+  CHECK(smaller.gap_ratio >= batch_surrogate().gap_min());
+  CHECK(run.phases[2].method == "calibrator");
+  // The same answer as calibrate --free-gap, verified independently.
+  CalibrationOptions free;
+  free.gap_mode = GapMode::free;
+  Evaluator evaluator(PackingSource::memory(test_packing()), EvaluatorOptions{});
+  const PhaseCalibration alone = calibrate_phase(phases[2].target, free, evaluator);
+  const PhaseCalibration& zirconia = *run.phases[2].calibration;
+  CHECK(zirconia.gap_ratio == alone.gap_ratio);
+  CHECK(zirconia.material.K_star == alone.material.K_star);
+  CHECK(zirconia.material.K_star > batch_surrogate().K_max());
+  for (const BatchPhase& p : run.phases) {
+    const dem::Homogenization h = homogenize_test_packing(p.calibration->material,
+                                                          p.calibration->gap_ratio);
+    CHECK(std::abs(h.isotropic.nu - p.calibration->nu_target) <= 1e-4);
+    CHECK(std::abs(h.isotropic.E - p.calibration->E_target) <= 1e-4 * p.calibration->E_target);
+  }
+}
