@@ -6,6 +6,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/evaluation_options.hpp"
+#include "apps/plot_reach.hpp"
 #include "apps/surrogate_options.hpp"
 #include "core/error.hpp"
 #include "surrogate/input_space.hpp"
@@ -22,6 +23,7 @@ struct ShowOptions {
   std::string path;
   double K_star = 0.0;
   double gap = 0.0;
+  std::string plot;  ///< reachability map SVG
 };
 
 void build(const BuildOptions& o) {
@@ -45,6 +47,10 @@ void show(const ShowOptions& o, CLI::App* cmd) {
   std::cout << "packing: " << s.packing_identity() << "\nsolver tolerance: " << s.solver_tolerance()
             << ", lambda: " << s.radius_factor() << "\n";
   print_surrogate_report(s, std::cout);
+  if (!o.plot.empty()) {
+    write_reach_plot(s, o.plot);
+    std::cout << "reachability map: " << o.plot << "\n";
+  }
   const bool has_K = cmd->count("--K") > 0, has_gap = cmd->count("--gap") > 0;
   if (has_K != has_gap) throw InputError("--K and --gap go together");
   if (!has_K) return;
@@ -76,6 +82,9 @@ void add_surrogate_command(CLI::App& app) {
   show_cmd->add_option("file", s->path, "Surrogate file")->required()->check(CLI::ExistingFile);
   show_cmd->add_option("--K", s->K_star, "Also predict at this K* [-]");
   show_cmd->add_option("--gap", s->gap, "... and this gap ratio (of the mean radius) [-]");
+  show_cmd->add_option("--plot", s->plot,
+                       "Draw the reachability map: nu over (K*, gap) with nu and coordination "
+                       "contours, as this SVG file (needs gnuplot)");
   show_cmd->callback([s, show_cmd]() { show(*s, show_cmd); });
 }
 

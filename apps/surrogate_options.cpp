@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "apps/range_check.hpp"
+#include "core/io/value_range.hpp"
 #include "core/parallel.hpp"
 
 namespace dem::app {
@@ -18,6 +20,25 @@ void add_surrogate_options(CLI::App* cmd, SurrogateChoice& choice) {
                   "Highest polynomial degree cross-validation may choose")
       ->capture_default_str()
       ->check(CLI::Range(1, 12));
+  cmd->add_option_function<std::vector<double>>(
+         "--surrogate-K",
+         [&choice](const std::vector<double>& v) {
+           choice.design.K_min = v[0];
+           choice.design.K_max = v[1];
+         },
+         "K* box of the surrogate's design, sampled in ln K* [-] (default 1 50; the "
+         "calibrator's box is 0.2 1e4)")
+      ->expected(2)
+      ->check(in_range(ranges::kStiffnessRatio));
+  cmd->add_option_function<std::vector<double>>(
+         "--surrogate-gap",
+         [&choice](const std::vector<double>& v) {
+           choice.design.gap_min = v[0];
+           choice.design.gap_max = v[1];
+         },
+         "Gap ratio box of the surrogate's design, of the mean radius [-] (default 0.2 0.8)")
+      ->expected(2)
+      ->check(in_range(ranges::kGapRatio));
   cmd->add_option("--surrogate", choice.path,
                   "Surrogate file (default: surrogates/<hash>.json next to the table or cache)");
   cmd->add_flag("--rebuild-surrogate", choice.is_rebuild,

@@ -16,7 +16,8 @@ struct SurrogateChoice {
   int jobs = 0;  ///< parallel evaluations; 0 = one per OpenMP thread
 };
 
-/// Adds --samples, --max-degree, --surrogate, --rebuild-surrogate and --jobs.
+/// Adds --samples, --max-degree, --surrogate-K, --surrogate-gap, --surrogate,
+/// --rebuild-surrogate and --jobs.
 void add_surrogate_options(CLI::App* cmd, SurrogateChoice& choice);
 
 /// The surrogate file: --surrogate, else phase_surrogate_path() in `folder`.
