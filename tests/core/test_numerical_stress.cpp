@@ -343,3 +343,50 @@ TEST_CASE("Porosity up to 74 %: a correct, monotone answer with fragments counte
   CHECK(answered + refused_total == tried);
   CHECK(answered >= 9);
 }
+
+TEST_CASE("Near-isostatic networks and K* = 1e4: SPD C and an honest error estimate",
+          "[core][stress][isostatic]") {
+  // The calibrator's edges: K* = 1e4 (k_s = 1e-4 k_n, nearly a central-force network) on a
+  // network whose coordination falls towards Z = 6, where a central-force network loses its
+  // rigidity and E/E* vanishes; and K* = 0.2 (shear 5 times stiffer than normal). Inside the
+  // calibrator's edge (Z >= 6.5) a 1e-5 solve must stay within 1e-5 of a 1e-12 solve. Its error
+  // estimate (the geometric tail of the CG energy decreases) reads low as CG slows down: true /
+  // estimated error 0.50, 1.25, 1.02, 0.67 for the four such cases here (1000 spheres), at most
+  // 0.96 on the bundled 20k packing down to gap 0.05 (Z = 6.65), but 1.74 (true 1.4e-5) at gap
+  // 0.03 (Z = 6.33) there: why gaps of Z < 6.5 are refused. The check holds the small cell to
+  // its measured 1.3, so any further drift fails.
+  struct Case {
+    double gap, K_star;
+  };
+  double previous_E = INFINITY;
+  for (const Case c : {Case{0.4, 1e4}, Case{0.1, 1e4}, Case{0.05, 1e4}, Case{0.03, 1e4},
+                       Case{0.05, 0.2}}) {
+    dem::Sample s;
+    s.packing = small_packing();
+    s.phase.assign(s.packing.x.size(), 0);
+    s.materials = {{1e11, c.K_star, 1.0}};
+    s.bonding.gap_ratio = c.gap;
+    dem::StaticSolverOptions loose, tight;
+    loose.tolerance = 1e-5;
+    tight.tolerance = 1e-12;
+    const dem::Homogenization h = dem::homogenize(s, loose);
+    const dem::Homogenization t = dem::homogenize(s, tight);
+    const double true_error = max_rel_diff(h.solution.C, t.solution.C);
+    INFO("gap " << c.gap << ", K* " << c.K_star << ": Z = " << t.coordination << ", iterations "
+                << h.solution.iterations << " (1e-5), " << t.solution.iterations
+                << " (1e-12); true error " << true_error << ", estimated "
+                << h.solution.estimated_error << "; nu = " << t.isotropic.nu
+                << ", E/E* = " << t.isotropic.E / 1e11);
+    check_usable(h.solution);
+    check_usable(t.solution);
+    if (t.coordination >= 6.5) {
+      CHECK(true_error <= loose.tolerance);
+      CHECK(true_error <= 1.3 * h.solution.estimated_error);
+    }
+    CHECK(std::isfinite(t.isotropic.nu));
+    if (c.K_star == 1e4) {  // fewer bonds: E falls, towards zero as Z -> 6
+      CHECK(t.isotropic.E < previous_E);
+      previous_E = t.isotropic.E;
+    }
+  }
+}
