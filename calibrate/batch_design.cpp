@@ -113,7 +113,7 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
       found = calibrate_beyond(fmt("no gap of the surrogate's box reaches nu = %.5g", t.nu));
     }
   }
-  result.surrogate_gap_ratio = gap;
+  if (!found) result.surrogate_gap_ratio = gap;  // 0: the surrogate gave no answer
   PhaseCalibration row = phase_record(t, o, evaluator);
 
   // The calibrator at this gap: the way out when the surrogate's answer does not verify.

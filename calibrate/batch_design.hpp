@@ -31,7 +31,7 @@ struct BatchPhase {
   /// "surrogate+secant": a later surrogate-guided run did; "calibrator": calibrate_phase() did.
   std::string method;
   double surrogate_K_star = 0.0;     ///< the surrogate's K* [-]
-  double surrogate_gap_ratio = 0.0;  ///< the gap used, of the MEAN radius [-]
+  double surrogate_gap_ratio = 0.0;  ///< the gap used, of the MEAN radius [-]; 0 if none
   double surrogate_E_star = 0.0;     ///< the surrogate's E* [Pa]
   double surrogate_nu_miss = 0.0;    ///< nu(first DEM run) - nu_target: the surrogate's error [-]
   int dem_runs = 0;                  ///< DEM evaluations of this phase [-]

@@ -1,5 +1,6 @@
 # `dempc batch` with one unreachable phase: the others are designed and tabled, the exit status
-# says one failed; `dempc table list|show` and `dempc surrogate show` read what it wrote.
+# says one failed; `dempc table list|show` and `dempc surrogate show` (and its --plot) read
+# what it wrote.
 # Arguments: -DDEMPC=<binary> -DDATA=<folder> -DOUT=<scratch folder>.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
@@ -54,6 +55,18 @@ run(0 ${DEMPC} surrogate show ${OUT}/surrogate.json --K 5 --gap 0.4)
 require_text("${last_output}" "nu =")
 run(2 ${DEMPC} surrogate show ${OUT}/surrogate.json --K 500 --gap 0.4)
 require_text("${last_error}" "outside the training domain")
+# The reachability map: an SVG through gnuplot, or a clear refusal without it.
+refused("must end in .svg" ${DEMPC} surrogate show ${OUT}/surrogate.json --plot ${OUT}/reach.png)
+find_program(GNUPLOT gnuplot)
+if(GNUPLOT)
+  run(0 ${DEMPC} surrogate show ${OUT}/surrogate.json --plot ${OUT}/reach.svg)
+  file(READ ${OUT}/reach.svg svg)
+  require_text("${svg}" "<svg")
+  require_text("${svg}" "nu every 0.05")
+  require_text("${svg}" "coordination Z every 1")
+else()
+  refused("needs gnuplot" ${DEMPC} surrogate show ${OUT}/surrogate.json --plot ${OUT}/reach.svg)
+endif()
 
 # A second batch reads the surrogate instead of building it.
 run(2 ${DEMPC} batch ${DATA}/batch_phases.json ${small} --surrogate ${OUT}/surrogate.json
