@@ -68,18 +68,22 @@ void write_reach_plot(const calibrate::PhaseSurrogate& s, const std::string& svg
      << "set xlabel 'K* = k_n / k_s [-] (log scale)'\nset ylabel 'gap ratio (of the mean "
         "radius) [-]'\n"
      << "set xtics (" << tics.str() << ")\n"
-     << "set xrange [" << t0 << ":" << t1 << "]\nset yrange [" << s.gap_min() << ":"
-     << s.gap_max() << "]\n"
+     << "set xrange [" << t0 << ":" << t1 << "]\nset yrange [" << s.gap_min() << ":" << s.gap_max()
+     << "]\n"
      << "set cblabel 'nu [-]'\nset palette defined (-0.5 '#2166ac', 0 '#f7f7f7', 0.5 '#b2182b')\n"
      << "set cbrange [-0.5:0.5]\nset key outside bottom center horizontal\n"
      << "plot '" << dat << "' using 1:2:3 with image notitle, \\\n"
-     << "     '" << stem << "_nu_contours.dat' using 1:2 with lines lw 1.5 lc rgb '#000000' "
+     << "     '" << stem
+     << "_nu_contours.dat' using 1:2 with lines lw 1.5 lc rgb '#000000' "
         "title 'nu every 0.05', \\\n"
-     << "     '" << stem << "_nu_contours.dat' using 1:2:(sprintf('%.2f', $3)) every 40 with "
+     << "     '" << stem
+     << "_nu_contours.dat' using 1:2:(sprintf('%.2f', $3)) every 40 with "
         "labels font ',9' notitle, \\\n"
-     << "     '" << stem << "_Z_contours.dat' using 1:2 with lines dt 2 lw 1.2 lc rgb '#006d2c' "
+     << "     '" << stem
+     << "_Z_contours.dat' using 1:2 with lines dt 2 lw 1.2 lc rgb '#006d2c' "
         "title 'coordination Z every 1', \\\n"
-     << "     '" << stem << "_Z_contours.dat' using 1:2:(sprintf('Z=%.0f', $3)) every 60 with "
+     << "     '" << stem
+     << "_Z_contours.dat' using 1:2:(sprintf('Z=%.0f', $3)) every 60 with "
         "labels font ',9' tc rgb '#006d2c' notitle\n";
   const std::string script = (dir / (stem + ".gp")).string();
   write_file_atomically(script, gp.str());

@@ -101,9 +101,10 @@ std::string range_text(const Context& c, const GapSearch& s) {
 std::string box_range_text(Context& c) {
   const CalibrationOptions& o = c.options;
   const double lo = c.probe(o.K_min, o.gap_max).nu, hi = c.probe(o.K_max, o.gap_min).nu;
-  return fmt("over the whole box, K* in [%g, %g] and gap ratio in [%g, %g], nu spans "
-             "[%.5f, %.5f]",
-             o.K_min, o.K_max, o.gap_min, o.gap_max, lo, hi);
+  return fmt(
+      "over the whole box, K* in [%g, %g] and gap ratio in [%g, %g], nu spans "
+      "[%.5f, %.5f]",
+      o.K_min, o.K_max, o.gap_min, o.gap_max, lo, hi);
 }
 
 // A gap whose network is near isostatic is refused, naming the smallest gap that is not.
@@ -118,11 +119,11 @@ void require_rigid_network(Context& c, const Evaluation& e) {
                g.coordination);
   } catch (const InputError&) {
   }
-  throw InputError(fmt("phase %s: gap ratio %.4g gives coordination Z = %.4f < %g on this "
-                       "packing: the network is near isostatic (Z -> 6), its E vanishes and the "
-                       "solve is ill-conditioned%s",
-                       c.target.name.c_str(), e.point.gap_ratio, e.coordination,
-                       o.min_coordination, edge.c_str()));
+  throw InputError(fmt(
+      "phase %s: gap ratio %.4g gives coordination Z = %.4f < %g on this "
+      "packing: the network is near isostatic (Z -> 6), its E vanishes and the "
+      "solve is ill-conditioned%s",
+      c.target.name.c_str(), e.point.gap_ratio, e.coordination, o.min_coordination, edge.c_str()));
 }
 
 GapSearch search_at_gap(Context& c, double gap) {
@@ -211,8 +212,8 @@ struct NloptGuard {
 // gap_move_margin inside the reachable range (for a nu above it, the largest gap that reaches
 // nu). On the K* bound the target lies beyond, nu is monotonic in the gap over most of the
 // range (at K* = 1e4 on the bundled 20k packing it falls from 0.400 at gap 0.05 to 0.251 at
-// 1.0; at K* = 0.2 from -0.304 to -0.420), so this is a bounded 1-D problem: BOBYQA on ((nu(K_bound, gap) - goal)/h)^2,
-// h = margin/2, stopping once within h.
+// 1.0; at K* = 0.2 from -0.304 to -0.420), so this is a bounded 1-D problem: BOBYQA on
+// ((nu(K_bound, gap) - goal)/h)^2, h = margin/2, stopping once within h.
 double move_gap(Context& c, const GapSearch& given) {
   const CalibrationOptions& o = c.options;
   const bool is_high = c.target.nu > given.nu_max;
@@ -382,8 +383,7 @@ void check_calibration(const CalibrationTarget& t, const CalibrationOptions& o) 
   if (o.gap_mode == GapMode::free && !(o.modulus_ratio >= 0.0 && std::isfinite(o.modulus_ratio))) {
     fail(fmt("modulus ratio E*/E must be > 0 (or 0: not imposed), got %g", o.modulus_ratio));
   }
-  if (!(o.min_coordination >= 0.0) || !(o.K_start_min > 0.0) ||
-      !(o.K_start_max > o.K_start_min)) {
+  if (!(o.min_coordination >= 0.0) || !(o.K_start_min > 0.0) || !(o.K_start_max > o.K_start_min)) {
     fail("the minimum coordination must be >= 0 and the first K* bracket 0 < min < max");
   }
   if (!(o.nu_tolerance > 0.0) || !(o.E_tolerance > 0.0) || !(o.search_fraction > 0.0) ||
@@ -406,7 +406,8 @@ PhaseCalibration phase_record(const CalibrationTarget& target, const Calibration
   r.gap_requested = options.gap_ratio;
   r.gap_mode = to_string(options.gap_mode);
   r.coordination_target = options.gap_mode == GapMode::coordination ? options.coordination : 0.0;
-  r.modulus_ratio = options.gap_mode == GapMode::free ? options.modulus_ratio : 0.0;  // 0: the rule
+  // 0 for "free": the free-gap rule chose the gap, no E*/E was imposed.
+  r.modulus_ratio = options.gap_mode == GapMode::free ? options.modulus_ratio : 0.0;
   r.K_min = options.K_min;
   r.K_max = options.K_max;
   r.gap_min = options.gap_min;
@@ -503,16 +504,17 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
       }
       GapSearch s = search_at_gap(c, gap);
       if (!s.is_reachable) {
-        const bool is_move_allowed = options.gap_mode == GapMode::free ||
-                                     (options.gap_mode == GapMode::fixed &&
-                                      options.is_gap_move_allowed);
+        const bool is_move_allowed =
+            options.gap_mode == GapMode::free ||
+            (options.gap_mode == GapMode::fixed && options.is_gap_move_allowed);
         // The gap that would reach it (move_gap refuses, quoting the whole box, if none does).
         const double moved = move_gap(c, s);
         if (!is_move_allowed) {
-          throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s; it is reachable "
-                               "at gap ratio %.4g (%s)",
-                               target.name.c_str(), target.nu, range_text(c, s).c_str(), moved,
-                               box_range_text(c).c_str()));
+          throw InputError(
+              fmt("phase %s: target nu = %.5g is out of reach: %s; it is reachable "
+                  "at gap ratio %.4g (%s)",
+                  target.name.c_str(), target.nu, range_text(c, s).c_str(), moved,
+                  box_range_text(c).c_str()));
         }
         s = search_at_gap(c, moved);
         if (options.gap_mode == GapMode::fixed) r.gap_mode = "moved";

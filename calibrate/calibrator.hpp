@@ -59,7 +59,7 @@ struct CalibrationOptions {
   /// isostatic count of a central-force network, which K* = 1e4 nearly is) E vanishes and the
   /// solve is ill-conditioned. On the bundled 20k packing Z = 6.5 is reached at gap 0.040.
   double min_coordination = 6.5;
-  double radius_factor = 1.0;           ///< lambda, kept fixed [-]
+  double radius_factor = 1.0;  ///< lambda, kept fixed [-]
   InterfaceRule interface_rule = InterfaceRule::matrix;
   double nu_tolerance = 1.0e-4;  ///< accepted |nu - nu_target| of the verification run [-]
   double E_tolerance = 1.0e-4;   ///< accepted |E - E_target| / E_target [-]
@@ -91,16 +91,19 @@ void record_verification(PhaseCalibration& row, const Evaluation& v, const Evalu
 
 /// Calibrates one phase on the evaluator's packing.
 ///
-/// Order: (1) the gap: given, from the coordination number (gap_for_coordination), or free;
-/// (2) reachability: nu at K* = K_min and K_max brackets what the gap can reach; a target
-/// outside is refused (or the gap moved, fixed mode); (3) K* from nu by StiffnessRatioSearch
-/// on LoadCases::normal runs at E* = kTrialModulus, from this calibration's own runs only: the
-/// cache saves computing them, but what else it holds never changes the answer, which is
-/// bitwise the same cold or warm (free mode: first Broyden's method on (log K*, gap) for both
-/// conditions, then the K* search at the gap found); (4)
-/// E* = E_target kTrialModulus / E_apparent from the last search run, no search; (5) an
-/// independent run with all six load cases at the found (E*, K*, gap) measures E, nu and G,
-/// and E* is rescaled once more if E misses its tolerance.
+/// Order: (1) the gap: given (fixed, free), or from the coordination number
+/// (gap_for_coordination); a gap of Z < min_coordination is refused; (2) reachability: nu at
+/// K* = K_start_min and K_start_max, widened to K_min or K_max on the side the target lies
+/// beyond, brackets what the gap can reach; a target outside is refused (quoting the whole
+/// box's range and, with --keep-gap or a coordination, the gap that would reach it) or the gap
+/// moved (fixed mode with moves allowed, free mode: the free-gap rule); (3) K* from nu by
+/// StiffnessRatioSearch on LoadCases::normal runs at E* = kTrialModulus, from this
+/// calibration's own runs only: the cache saves computing them, but what else it holds never
+/// changes the answer, which is bitwise the same cold or warm (free mode with a modulus ratio:
+/// first Broyden's method on (log K*, gap) for both conditions, then the K* search at the gap
+/// found); (4) E* = E_target kTrialModulus / E_apparent from the last search run, no search;
+/// (5) an independent run with all six load cases at the found (E*, K*, gap) measures E, nu
+/// and G, and E* is rescaled once more if E misses its tolerance.
 /// @param progress optional; one line per evaluation (number, K*, gap, nu, error, cache).
 /// @throws InputError for bad targets or options, or a target out of reach (the message
 /// gives the reachable range); NumericalError from the DEM runs. Nothing is returned (and so

@@ -146,8 +146,8 @@ TEST_CASE("Batch free gaps follow the calibrator's rule, beyond the surrogate's 
   CHECK(zirconia.material.K_star == alone.material.K_star);
   CHECK(zirconia.material.K_star > batch_surrogate().K_max());
   for (const BatchPhase& p : run.phases) {
-    const dem::Homogenization h = homogenize_test_packing(p.calibration->material,
-                                                          p.calibration->gap_ratio);
+    const dem::Homogenization h =
+        homogenize_test_packing(p.calibration->material, p.calibration->gap_ratio);
     CHECK(std::abs(h.isotropic.nu - p.calibration->nu_target) <= 1e-4);
     CHECK(std::abs(h.isotropic.E - p.calibration->E_target) <= 1e-4 * p.calibration->E_target);
   }

@@ -198,8 +198,7 @@ TEST_CASE("A target coordination number fixes the gap before K* is fitted",
                     Catch::Contains("coordination number 30 is out of reach"));
 }
 
-TEST_CASE("A free gap keeps the given gap where nu is reachable there",
-          "[calibrate][physics]") {
+TEST_CASE("A free gap keeps the given gap where nu is reachable there", "[calibrate][physics]") {
   Evaluator evaluator(PackingSource::memory(test_packing()), EvaluatorOptions{});
   const PhaseCalibration fixed = calibrate_phase(kGlass, CalibrationOptions{}, evaluator);
   CalibrationOptions o;
@@ -241,7 +240,8 @@ TEST_CASE("A free gap for a nu beyond the default gap takes the largest gap reac
 TEST_CASE("A negative nu is reached with K* < 1: shear stiffer than normal",
           "[calibrate][physics]") {
   Evaluator evaluator(PackingSource::memory(test_packing()), EvaluatorOptions{});
-  const PhaseCalibration p = calibrate_phase({"auxetic", 50e9, -0.05}, CalibrationOptions{}, evaluator);
+  const PhaseCalibration p =
+      calibrate_phase({"auxetic", 50e9, -0.05}, CalibrationOptions{}, evaluator);
   CHECK(p.is_converged);
   CHECK(p.gap_ratio == 0.4);  // reachable at the default gap
   CHECK(p.material.K_star < 1.0);

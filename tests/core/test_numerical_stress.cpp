@@ -359,8 +359,8 @@ TEST_CASE("Near-isostatic networks and K* = 1e4: SPD C and an honest error estim
     double gap, K_star;
   };
   double previous_E = INFINITY;
-  for (const Case c : {Case{0.4, 1e4}, Case{0.1, 1e4}, Case{0.05, 1e4}, Case{0.03, 1e4},
-                       Case{0.05, 0.2}}) {
+  for (const Case c :
+       {Case{0.4, 1e4}, Case{0.1, 1e4}, Case{0.05, 1e4}, Case{0.03, 1e4}, Case{0.05, 0.2}}) {
     dem::Sample s;
     s.packing = small_packing();
     s.phase.assign(s.packing.x.size(), 0);
