@@ -7,6 +7,8 @@
 
 #include "apps/preflight.hpp"
 #include "apps/range_check.hpp"
+#include "core/error.hpp"
+#include "core/io/contact_law_io.hpp"
 #include "core/io/value_range.hpp"
 
 namespace dem::app {
@@ -30,6 +32,25 @@ void add_evaluation_options(CLI::App* cmd, EvaluationChoice& choice) {
   cmd->add_option("--solver-tolerance", choice.solver_tolerance, "Static solver tolerance [-]")
       ->capture_default_str()
       ->check(in_range(ranges::kSolverTolerance));
+  cmd->add_option("--law", choice.law,
+                  "Contact law: flat_joint, yade_cohfrict or lammps_bpm_rotational")
+      ->capture_default_str();
+  cmd->add_option("--law-parameters", choice.law_parameters,
+                  "JSON object of the law's common parameters, e.g. "
+                  "'{\"alphaKr\": 2, \"interactionDetectionFactor\": 1.2}' (README \"Contact "
+                  "laws\")");
+}
+
+ContactLaw contact_law(const EvaluationChoice& choice) {
+  contact_law_name_from_string(choice.law, "--law");  // names --law, not the JSON, if unknown
+  nlohmann::json object = choice.law_parameters.empty()
+                              ? nlohmann::json::object()
+                              : parse_json_text(choice.law_parameters, "--law-parameters");
+  if (!object.is_object() || object.contains("name")) {
+    throw InputError("--law-parameters must be a JSON object without \"name\" (the law is --law)");
+  }
+  object["name"] = choice.law;
+  return read_contact_law(object, "--law-parameters");
 }
 
 calibrate::PackingSource packing_source(const EvaluationChoice& choice) {
@@ -48,6 +69,7 @@ calibrate::EvaluatorOptions evaluator_options(const EvaluationChoice& choice) {
         choice.cache.empty() ? calibrate::RunCache::default_path() : choice.cache;
   }
   options.solver_tolerance = choice.solver_tolerance;
+  options.law = contact_law(choice);
   options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
   return options;
 }

@@ -18,15 +18,23 @@ struct EvaluationChoice {
   std::string cache;    ///< run-cache file; empty = the default path
   bool is_cache_off = false;
   double solver_tolerance = StaticSolverOptions{}.tolerance;
+  std::string law = "flat_joint";  ///< --law: contact law name (contact_law.hpp)
+  std::string law_parameters;      ///< --law-parameters: JSON object of the law's common keys
 };
 
-/// Adds --particles, --seed, --packing, --cache, --no-cache and --solver-tolerance.
+/// Adds --particles, --seed, --packing, --cache, --no-cache, --solver-tolerance, --law and
+/// --law-parameters.
 void add_evaluation_options(CLI::App* cmd, EvaluationChoice& choice);
 
 /// The packing the options name.
 calibrate::PackingSource packing_source(const EvaluationChoice& choice);
 
-/// Evaluator options (cache path resolved) with progress lines to stderr.
+/// The law --law and --law-parameters name.
+/// @throws InputError naming the option and the key.
+ContactLaw contact_law(const EvaluationChoice& choice);
+
+/// Evaluator options (cache path resolved, law read) with progress lines to stderr.
+/// @throws InputError naming --law or --law-parameters for a bad law.
 calibrate::EvaluatorOptions evaluator_options(const EvaluationChoice& choice);
 
 /// Folder for files derived from the cache (surrogates): the cache's folder, or the current

@@ -14,6 +14,7 @@
 
 #include "calibrate/fnv_hash.hpp"
 #include "core/error.hpp"
+#include "core/io/contact_law_io.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/io/text_file.hpp"
 
@@ -46,7 +47,7 @@ ordered to_json(const PhaseCalibration& p) {
                      {"seed", p.packing.spec.seed}};
   if (!p.packing.file.empty()) packing["file"] = p.packing.file;
   if (!p.packing.content_hash.empty()) packing["content_hash"] = p.packing.content_hash;
-  return ordered{
+  ordered row{
       {"name", p.name},
       {"targets", {{"E", p.E_target}, {"nu", p.nu_target}}},
       {"local",
@@ -54,7 +55,12 @@ ordered to_json(const PhaseCalibration& p) {
         {"K_star", p.material.K_star},
         {"gap_ratio", p.gap_ratio},
         {"radius_factor", p.material.radius_factor},
-        {"interface_rule", dem::to_string(p.interface_rule)}}},
+        {"interface_rule", dem::to_string(p.interface_rule)}}}};
+  // Flat-joint rows stay as they were; other laws add theirs in the target code's names.
+  if (p.law.name != ContactLawName::flat_joint) {
+    row["law"] = ordered::parse(law_json(p.law, p.material).dump());
+  }
+  const ordered rest{
       {"achieved",
        {{"E", p.E},
         {"nu", p.nu},
@@ -90,6 +96,8 @@ ordered to_json(const PhaseCalibration& p) {
         {"wall_seconds", p.wall_seconds},
         {"code_version", p.code_version},
         {"date", p.date}}}};
+  for (const auto& item : rest.items()) row[item.key()] = item.value();
+  return row;
 }
 
 // A pair [a, b] of finite numbers with min <= a <= b <= max.
@@ -146,6 +154,7 @@ PhaseCalibration parse_phase(const nlohmann::json& doc, const std::string& where
         interface_rule_from_string(l.text("interface_rule"), l.path("interface_rule"));
     l.finish();
   }
+  if (f.has("law")) p.law = read_table_law(f.member("law"), f.path("law"), p.material);
   {
     JsonFields a(f.member("achieved"), f.path("achieved"));
     p.E = a.number("E", 0.0, kHuge);

@@ -378,6 +378,7 @@ void record_verification(PhaseCalibration& r, const Evaluation& v, const Evaluat
   r.coordination = v.coordination;
   r.C = v.C;
   r.is_converged = std::abs(r.nu_error) <= r.nu_tolerance && std::abs(r.E_error) <= r.E_tolerance;
+  r.law = evaluator.options().law;
   const PackingSource& source = evaluator.packing_source();
   r.packing.spec = source.spec();
   r.packing.origin = source.origin() == PackingOrigin::file     ? "file"
@@ -405,6 +406,14 @@ std::string to_string(GapMode mode) {
 PhaseCalibration calibrate_phase(const CalibrationTarget& target, const CalibrationOptions& options,
                                  Evaluator& evaluator, const Progress& progress) {
   check_calibration(target, options);
+  // Other laws install by their own rule (interactionDetectionFactor, rmin/rmax): no gap to move.
+  const bool is_flat_joint = evaluator.options().law.name == ContactLawName::flat_joint;
+  if (!is_flat_joint && options.gap_mode != GapMode::fixed) {
+    throw InputError("phase " + target.name + ": gap mode \"" + to_string(options.gap_mode) +
+                     "\" needs the flat_joint law; law " +
+                     dem::to_string(evaluator.options().law.name) +
+                     " bonds by its own installation rule (use the fixed gap mode)");
+  }
   const auto start = std::chrono::steady_clock::now();
   const EvaluatorStats before = evaluator.stats();
   Context c{target, options, evaluator, progress, 0, 0.0, 0.0, {}};
@@ -451,7 +460,8 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
       }
       GapSearch s = search_at_gap(c, gap);
       if (!s.is_reachable) {
-        if (options.gap_mode == GapMode::coordination || !options.is_gap_move_allowed) {
+        if (options.gap_mode == GapMode::coordination || !options.is_gap_move_allowed ||
+            !is_flat_joint) {
           throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s",
                                target.name.c_str(), target.nu, range_text(c, s).c_str()));
         }

@@ -34,6 +34,7 @@ Evaluator::Evaluator(PackingSource packing, EvaluatorOptions options)
   if (!(options_.solver_tolerance > 0.0) || options_.max_iterations < 1) {
     throw std::invalid_argument("Evaluator: solver tolerance must be > 0, max_iterations >= 1");
   }
+  validate(options_.law, "law");
   if (!options_.cache_path.empty()) {
     cache_ = std::make_unique<RunCache>(options_.cache_path, kEvaluationFormat);
     for (const std::string& note : cache_->notes())
@@ -49,6 +50,7 @@ std::string Evaluator::key_text(const EvaluationPoint& p, bool with_moduli) cons
     << " core=" << core_fingerprint() << " packing=" << packing_.identity() << " phases=1"
     << " gap_ratio=" << exact(p.gap_ratio) << " interface_rule=" << dem::to_string(p.interface_rule)
     << " radius_factor=" << exact(p.material.radius_factor);
+  if (options_.law.name != ContactLawName::flat_joint) s << " " << dem::key_text(options_.law);
   if (with_moduli) {
     s << " E_star=" << exact(p.material.E_star) << " K_star=" << exact(p.material.K_star);
   }
@@ -69,6 +71,7 @@ Evaluation Evaluator::compute(const EvaluationPoint& point) {
     sample_->packing = packing();
     sample_->phase.assign(sample_->packing.x.size(), 0);
     sample_->phase_names = {"phase"};
+    sample_->bonding.law = options_.law;
   }
   // The bond list depends only on the packing and the gap (and the rule, which one phase does not
   // use): kept while they stay, a new point only restiffens it. A restiffened network solves

@@ -25,6 +25,9 @@ struct EvaluatorOptions {
   /// every cache key.
   double solver_tolerance = StaticSolverOptions{}.tolerance;
   int max_iterations = 20000;  ///< StaticSolverOptions::max_iterations, keyed as well
+  /// Contact law of every evaluation (EvaluationPoint's E* and K* are the law's modulus and
+  /// ratio, contact_law.hpp); keyed when it is not flat_joint, so flat-joint keys stay as before.
+  ContactLaw law;
   Progress progress;           ///< packing generation and cache notes
 };
 

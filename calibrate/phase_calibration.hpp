@@ -32,6 +32,10 @@ struct PhaseCalibration {
   BondMaterial material;                          ///< E* [Pa], K* [-], radius factor lambda [-]
   double gap_ratio = BondingOptions{}.gap_ratio;  ///< bonding gap / MEAN sphere radius [-]
   InterfaceRule interface_rule = InterfaceRule::matrix;
+  /// The contact law: material.E_star and K_star are its modulus and k_n/k_s ratio
+  /// (contact_law.hpp); gap_ratio is unused by laws other than flat_joint, which install by
+  /// their own rule.
+  ContactLaw law;
 
   // Achieved by the independent verification run (all six load cases) with those parameters.
   double E = 0.0, nu = 0.0, G = 0.0;  ///< [Pa], [-], [Pa]

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/io/contact_law_io.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/io/scene.hpp"
 #include "core/packing/generator.hpp"
@@ -21,14 +22,6 @@ PackingSpec read_packing_spec(JsonFields& f) {
       f.number_or("packing_fraction", spec.packing_fraction, 1e-6, kMaxPackingFraction);
   spec.seed = static_cast<std::uint64_t>(f.integer_or("seed", 1, 0, INT64_MAX));
   return spec;
-}
-
-BondMaterial read_material(JsonFields& f) {
-  BondMaterial m;
-  m.E_star = f.number("E_star", ranges::kBondModulus);
-  m.K_star = f.number("K_star", ranges::kStiffnessRatio);
-  m.radius_factor = f.number_or("radius_factor", 1.0, 1e-6, 1.0);
-  return m;
 }
 
 // The explicit path's keys of "solver" (types "explicit" and "auto").
@@ -177,6 +170,14 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     reference.finish();
   }
 
+  if (top.has("law")) {
+    scene.bonding.law = read_contact_law(top.member("law"), top.path("law"));
+    if (scene.rve && scene.bonding.law.name != ContactLawName::flat_joint) {
+      throw InputError(top.path("law") + ".name = \"" + to_string(scene.bonding.law.name) +
+                       "\" cannot be used with \"inclusions\": the RVE builder installs "
+                       "flat-joint bonds only (use \"flat_joint\" or drop the inclusions)");
+    }
+  }
   JsonFields materials(top.member("materials"), top.path("materials"));
   for (const auto& item : top.member("materials").items()) {
     JsonFields m(materials.member(item.key()), materials.path(item.key()));
@@ -193,7 +194,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       m.finish();
       continue;
     }
-    scene.materials[item.key()] = read_material(m);
+    scene.materials[item.key()] = read_law_material(m, scene.bonding.law);
     if (m.has("E") || m.has("nu")) {
       const double E = m.number("E", ranges::kYoungModulus);
       const double nu = m.number("nu", ranges::kPoissonRatio);

@@ -47,24 +47,44 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
         << options.gap_ratio;
     throw InputError(msg.str());
   }
+  validate(options.law, "law");
+  const bool is_flat_joint = options.law.name == ContactLawName::flat_joint;
   const double max_gap = options.gap_ratio * mean_radius(packing);
+  const auto [r_small, r_large] = std::minmax_element(packing.radius.begin(), packing.radius.end());
+  const double search = packing.radius.empty()
+                            ? max_gap
+                            : search_gap(options.law, *r_small, *r_large, max_gap);
   const std::vector<NeighbourPair> pairs =
-      find_neighbour_pairs(packing.cell, packing.x, packing.radius, max_gap);
-  // One bond per pair, in pair order, then the stiffness law on each.
-  std::vector<Bond> bonds(pairs.size());
-  std::transform(pairs.begin(), pairs.end(), bonds.begin(), [](const NeighbourPair& pair) {
+      find_neighbour_pairs(packing.cell, packing.x, packing.radius, search);
+  // One bond per pair the law installs, in pair order, then the stiffness law on each.
+  std::vector<Bond> bonds;
+  bonds.reserve(pairs.size());
+  for (const NeighbourPair& pair : pairs) {
     Bond b;
     b.i = pair.i;
     b.j = pair.j;
     b.image = pair.image;
-    return b;
-  });
-  restiffen_bonds(packing.radius, phase, materials, options.interface_rule, bonds);
+    if (is_flat_joint ||
+        is_bonded(options.law, packing.radius[b.i], packing.radius[b.j],
+                  packing.cell.branch(packing.x[b.i], packing.x[b.j], b.image).norm(), max_gap)) {
+      bonds.push_back(b);
+    }
+  }
+  const std::vector<double> lengths =
+      is_flat_joint ? std::vector<double>{} : bond_lengths(packing, bonds);
+  restiffen_bonds(packing.radius, phase, materials, options.interface_rule, options.law, lengths,
+                  bonds);
   if (bonds.empty()) {
     std::ostringstream msg;
-    msg << options.gap_ratio_name << " = " << options.gap_ratio
-        << " bonds nothing: no two spheres are within " << max_gap
-        << " m of each other; raise the gap ratio or densify the packing";
+    if (is_flat_joint) {
+      msg << options.gap_ratio_name << " = " << options.gap_ratio
+          << " bonds nothing: no two spheres are within " << max_gap
+          << " m of each other; raise the gap ratio or densify the packing";
+    } else {
+      msg << "law " << key_text(options.law)
+          << " bonds nothing: no pair meets its installation rule (interactionDetectionFactor, "
+             "or rmin/rmax); widen it or densify the packing";
+    }
     throw InputError(msg.str());
   }
   return bonds;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/network/bond_material.hpp"
+#include "core/network/contact_law.hpp"
 #include "core/packing/packing.hpp"
 
 namespace dem {
@@ -33,6 +34,9 @@ struct BondingOptions {
   std::string gap_ratio_name = "gap ratio";
   /// For samples built with several phases directly; a scene's RVE keeps its rule in RveRules.
   InterfaceRule interface_rule = InterfaceRule::matrix;
+  /// The contact law: its stiffness formulas and, for laws other than flat_joint, its own
+  /// installation rule in place of gap_ratio (contact_law.hpp).
+  ContactLaw law;
 };
 
 /// Flat-joint stiffness of a bond between radii r1 (material m1) and r2 (material m2) [m].
@@ -45,7 +49,8 @@ Bond flat_joint_bond(double r1, const BondMaterial& m1, double r2, const BondMat
 /// A = pi R_b^2, I = pi R_b^4 / 4, J = 2 I. Sphere indices and image are left zero.
 Bond bond_from_moduli(double normal_per_area, double shear_per_area, double interface_radius);
 
-/// Bonds of a packing: one for each neighbour pair with surface gap <= gap_ratio * mean radius.
+/// Bonds of a packing: one for each neighbour pair with surface gap <= gap_ratio * mean radius
+/// (flat_joint), or each pair the law's installation rule bonds (is_bonded, contact_law.hpp).
 /// Sphere p belongs to phase `phase[p]` (0 = matrix) and phase k uses `materials[k]`; an
 /// interface bond takes its stiffness per `options.interface_rule` (for `matrix`, the material of
 /// the lower phase index).

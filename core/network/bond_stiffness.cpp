@@ -13,6 +13,17 @@ namespace dem {
 void restiffen_bonds(const std::vector<double>& radius, const std::vector<int>& phase,
                      const std::vector<BondMaterial>& materials, InterfaceRule rule,
                      std::vector<Bond>& bonds) {
+  restiffen_bonds(radius, phase, materials, rule, ContactLaw{}, {}, bonds);
+}
+
+void restiffen_bonds(const std::vector<double>& radius, const std::vector<int>& phase,
+                     const std::vector<BondMaterial>& materials, InterfaceRule rule,
+                     const ContactLaw& law, const std::vector<double>& length,
+                     std::vector<Bond>& bonds) {
+  const bool is_flat_joint = law.name == ContactLawName::flat_joint;
+  if (!is_flat_joint && length.size() != bonds.size()) {
+    throw std::invalid_argument("restiffen_bonds: the contact law needs one length per bond");
+  }
   if (phase.size() != radius.size()) {
     throw std::invalid_argument("restiffen_bonds: one phase per sphere is required");
   }
@@ -41,7 +52,8 @@ void restiffen_bonds(const std::vector<double>& radius, const std::vector<int>& 
     const int pi = phase[b.i], pj = phase[b.j];
     const BondMaterial& mi = materials[as_matrix ? std::min(pi, pj) : pi];
     const BondMaterial& mj = materials[as_matrix ? std::min(pi, pj) : pj];
-    const Bond stiff = flat_joint_bond(radius[b.i], mi, radius[b.j], mj);
+    const Bond stiff = is_flat_joint ? flat_joint_bond(radius[b.i], mi, radius[b.j], mj)
+                                     : law_bond(law, radius[b.i], mi, radius[b.j], mj, length[k]);
     b.normal = stiff.normal;
     b.shear = stiff.shear;
     b.bending = stiff.bending;

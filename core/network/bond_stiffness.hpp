@@ -22,4 +22,13 @@ void restiffen_bonds(const std::vector<double>& radius, const std::vector<int>& 
                      const std::vector<BondMaterial>& materials, InterfaceRule rule,
                      std::vector<Bond>& bonds);
 
+/// The same under any contact law (law_bond in contact_law.hpp); `length` holds each bond's
+/// centre distance [m] (bond_lengths), needed by laws other than flat_joint (may be empty for
+/// flat_joint, which is then bitwise the overload above).
+/// @throws std::invalid_argument if a law other than flat_joint gets no length per bond.
+void restiffen_bonds(const std::vector<double>& radius, const std::vector<int>& phase,
+                     const std::vector<BondMaterial>& materials, InterfaceRule rule,
+                     const ContactLaw& law, const std::vector<double>& length,
+                     std::vector<Bond>& bonds);
+
 }  // namespace dem

@@ -19,6 +19,9 @@ StaticNetwork::StaticNetwork(const Sample& sample)
   validate_materials(materials_);
   const auto start = std::chrono::steady_clock::now();
   bonds_ = build_bonds(sample.packing, phase_, materials_, bonding_);
+  if (bonding_.law.name != ContactLawName::flat_joint) {
+    length_ = bond_lengths(sample.packing, bonds_);
+  }
   const double seconds_bonds = seconds_since(start);
   build_operator(sample.packing);
   seconds_bonding_ += seconds_bonds;
@@ -31,6 +34,9 @@ StaticNetwork::StaticNetwork(const Sample& sample, std::vector<Bond> bonds)
       bonding_(sample.bonding),
       materials_(sample.materials),
       bonds_(std::move(bonds)) {
+  if (bonding_.law.name != ContactLawName::flat_joint) {
+    length_ = bond_lengths(sample.packing, bonds_);
+  }
   build_operator(sample.packing);
 }
 
@@ -59,7 +65,8 @@ void StaticNetwork::restiffen(const std::vector<BondMaterial>& materials) {
   auto start = std::chrono::steady_clock::now();
   // In place: restiffen_bonds checks everything before it changes a bond, and the operator
   // accepts any stiffnesses on the geometry it was built from.
-  restiffen_bonds(radius_, phase_, materials, bonding_.interface_rule, bonds_);
+  restiffen_bonds(radius_, phase_, materials, bonding_.interface_rule, bonding_.law, length_,
+                  bonds_);
   seconds_bonding_ = seconds_since(start);
   start = std::chrono::steady_clock::now();
   operator_->restiffen(bonds_);

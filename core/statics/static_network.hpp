@@ -58,6 +58,7 @@ class StaticNetwork {
   void validate_materials(const std::vector<BondMaterial>& materials) const;
 
   std::vector<double> radius_;  // sphere radii the stiffnesses are recomputed from [m]
+  std::vector<double> length_;  // bond centre distances, for laws other than flat_joint [m]
   std::vector<int> phase_;
   std::vector<std::string> phase_names_;
   BondingOptions bonding_;
