@@ -111,9 +111,11 @@ Bond law_bond(const ContactLaw& law, double r1, const BondMaterial& m1, double r
       return b;
     }
     case ContactLawName::lammps_bpm_rotational: {
-      // One material: Kr and Ks as given; two: the bond types' springs in series.
-      const double Kr = 1.0 / (0.5 / m1.E_star + 0.5 / m2.E_star);
-      const double Ks = 1.0 / (0.5 * m1.K_star / m1.E_star + 0.5 * m2.K_star / m2.E_star);
+      // One material: Kr and Ks as given; two: their half-springs in series.
+      const bool is_one = m1.E_star == m2.E_star && m1.K_star == m2.K_star;
+      const double Kr = is_one ? m1.E_star : 1.0 / (0.5 / m1.E_star + 0.5 / m2.E_star);
+      const double Ks = is_one ? m1.E_star / m1.K_star
+                               : 1.0 / (0.5 * m1.K_star / m1.E_star + 0.5 * m2.K_star / m2.E_star);
       const double per_length = law.normalize ? 1.0 / length : 1.0;
       b.normal = Kr * per_length;
       b.shear = Ks * per_length;

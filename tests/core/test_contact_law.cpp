@@ -148,8 +148,11 @@ TEST_CASE("Under yade_cohfrict E is proportional to young and nu depends on pois
   kept.restiffen(std::vector<dem::BondMaterial>{{3e9, 5.0, 1.0}});
   dem::StaticNetwork fresh(sample_with(p, {3e9, 5.0, 1.0}, yade(1.2)));
   REQUIRE(kept.bonds().size() == fresh.bonds().size());
-  CHECK(std::memcmp(kept.bonds().data(), fresh.bonds().data(),
-                    kept.bonds().size() * sizeof(dem::Bond)) == 0);
+  for (std::size_t k = 0; k < kept.bonds().size(); ++k) {
+    const dem::Bond &u = kept.bonds()[k], &v = fresh.bonds()[k];
+    REQUIRE((u.i == v.i && u.j == v.j && u.image == v.image));
+    REQUIRE(std::memcmp(&u.normal, &v.normal, 4 * sizeof(double)) == 0);
+  }
 }
 
 TEST_CASE("Bad law parameters are refused naming the field and the range", "[core][law][errors]") {
