@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "core/io/contact_law_io.hpp"
+
 namespace dem::app {
 
 void print_phase(const calibrate::PhaseCalibration& p, std::ostream& os) {
@@ -19,6 +21,12 @@ void print_phase(const calibrate::PhaseCalibration& p, std::ostream& os) {
                 p.E / 1e9, p.E_error, p.nu, p.nu_error, p.G / 1e9, p.evaluations, p.computed,
                 p.cache_hits, p.wall_seconds, p.is_converged ? "" : "  ** NOT within tolerance **");
   os << line;
+  if (p.law.name != ContactLawName::flat_joint) {
+    // E* and K* above are the law's modulus and k_n/k_s; here in the target code's names.
+    const nlohmann::json law = law_json(p.law, p.material);
+    os << "  law " << law.at("name").get<std::string>() << ": " << law.at("parameters").dump()
+       << "\n";
+  }
 }
 
 }  // namespace dem::app

@@ -7,6 +7,7 @@
 #include "apps/explicit_report.hpp"
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
+#include "core/io/contact_law_io.hpp"
 #include "core/timing.hpp"
 
 namespace dem::app {
@@ -24,6 +25,10 @@ SceneRun run_scene(const Scene& scene, Packing packing, const std::string& scene
     if (scene.solver_type != SolverType::static_equilibrium) run.report["solver"]["why"] = path.why;
   }
   run.report["scene"] = scene_name;
+  // Flat-joint reports stay as they were; another law is named with the matrix's parameters.
+  if (scene.bonding.law.name != ContactLawName::flat_joint) {
+    run.report["law"] = law_json(scene.bonding.law, scene.materials.at(scene.matrix));
+  }
   run.report["timings"]["packing"] = seconds_packing;
   run.report["timings"]["total"] = seconds_since(start);
   run.report["peak_memory_bytes"] = peak_memory_bytes();

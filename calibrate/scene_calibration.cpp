@@ -52,6 +52,12 @@ void resolve_calibrated_materials(Scene& scene, const NoteFn& note) {
   for (const auto& [name, ref] : scene.calibrations) {
     const CalibrationTable table = load_calibration_table(ref.file);
     const PhaseCalibration& phase = find_phase(table, ref.phase);
+    // E* and K* mean the law's modulus and ratio: only under the law they were fitted with.
+    if (key_text(phase.law) != key_text(scene.bonding.law)) {
+      throw InputError(scene.source + ": materials." + name + " was calibrated under " +
+                       key_text(phase.law) + " (" + ref.file + "), the scene bonds under " +
+                       key_text(scene.bonding.law) + ": give the scene that \"law\"");
+    }
     adopt_gap(scene, name, ref, phase, gap_owner, note);
     scene.materials[name] = phase.material;
     scene.moduli[name] = target_moduli(phase);
