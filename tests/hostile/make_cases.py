@@ -371,6 +371,38 @@ case("packing.radius_zero", "packing", HOM, ["radius"],
 case("packing.centre_nan_string", "packing", HOM, ["x"],
      [{"file": K, "set": {"spheres.x.0": ["nan", 0, 0]}}], into=P2)
 
+# ---- contact laws (scene "law", calibrate --law / --law-parameters) ------------------------------
+YADE = {"name": "yade_cohfrict", "interactionDetectionFactor": 1.2}
+case("law.scene.unknown_name", "law", HOM, ["law.name", "yade_cohfrict"],
+     [{"file": S, "set": {"law": {"name": "pfc_linearpbond"}}}])
+case("law.scene.with_inclusions", "law", HOM, ["inclusions", "flat_joint"],
+     [{"file": S, "set": {"law": YADE}}])
+case("law.scene.unknown_key", "law", HOM, ["law.alpha_kr"],
+     [{"file": S, "set": {"law": dict(YADE, alpha_kr=2)}}])
+case("law.scene.factor_below_one", "law", HOM, ["interactionDetectionFactor"],
+     [{"file": S, "set": {"law": dict(YADE, interactionDetectionFactor=0.5)}}])
+case("law.scene.ratcheting_true", "law", HOM, ["avoidGranularRatcheting"],
+     [{"file": S, "set": {"law": dict(YADE, avoidGranularRatcheting=True)}}])
+case("law.scene.not_object", "law", HOM, ["law"], [{"file": S, "set": {"law": [1]}}])
+case("law.calibrate.unknown", "law", CAL + ["--law", "pfc"], ["--law"])
+case("law.calibrate.alpha_negative", "law",
+     CAL + ["--law", "yade_cohfrict", "--law-parameters", '{"alphaKr": -1}'], ["alphaKr"])
+case("law.calibrate.parameters_not_json", "law",
+     CAL + ["--law", "yade_cohfrict", "--law-parameters", "{alphaKr"], ["--law-parameters"])
+case("law.calibrate.name_in_parameters", "law",
+     CAL + ["--law", "yade_cohfrict", "--law-parameters", '{"name": "flat_joint"}'],
+     ["--law-parameters"])
+case("law.calibrate.lammps_rmax_missing", "law",
+     CAL + ["--law", "lammps_bpm_rotational", "--law-parameters",
+            '{"rmin": 0, "Kb_per_Kr": 1e-9, "Kt_per_Ks": 1e-9}'], ["rmax"])
+case("law.calibrate.lammps_rmax_below_rmin", "law",
+     CAL + ["--law", "lammps_bpm_rotational", "--law-parameters",
+            '{"rmin": 3e-4, "rmax": 2e-4, "Kb_per_Kr": 1e-9, "Kt_per_Ks": 1e-9}'], ["rmax"])
+case("law.calibrate.free_gap", "law",
+     CAL + ["--law", "yade_cohfrict", "--law-parameters", '{"interactionDetectionFactor": 1.2}',
+            "--free-gap"], ["flat_joint"])
+case("law.batch.other_law", "law", BATCH + ["--law", "yade_cohfrict"], ["--law"])
+
 for name, items in [("cases.json", cases), ("cases_packing.json", packing_cases)]:
     with open(os.path.join(HERE, name), "w") as f:
         json.dump({"format": "dempc-hostile-cases", "version": 1, "cases": items}, f, indent=1)
