@@ -63,7 +63,6 @@ void run(const BatchCommandOptions& o) {
   // be found at the final merge, after the surrogate file had been written).
   require_valid_table(o.table, "--table");
   require_writable_file(o.out, "--out");
-  require_flat_joint_law(o.evaluation, "batch");
   const calibrate::EvaluatorOptions eval_options = evaluator_options(o.evaluation);
   calibrate::EvaluatorPool pool(packing_source(o.evaluation), eval_options, job_count(o.surrogate));
   const std::string folder = o.table.empty()

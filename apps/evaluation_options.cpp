@@ -62,14 +62,6 @@ calibrate::PackingSource packing_source(const EvaluationChoice& choice) {
   return calibrate::PackingSource::generated(spec);
 }
 
-void require_flat_joint_law(const EvaluationChoice& choice, const std::string& command) {
-  if (contact_law(choice).name != ContactLawName::flat_joint) {
-    throw InputError("--law " + choice.law + ": " + command +
-                     " works with flat_joint only so far (its surrogate files do not record a "
-                     "law); calibrate each phase with dempc calibrate --law " + choice.law);
-  }
-}
-
 calibrate::EvaluatorOptions evaluator_options(const EvaluationChoice& choice) {
   calibrate::EvaluatorOptions options;
   if (!choice.is_cache_off) {

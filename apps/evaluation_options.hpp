@@ -33,11 +33,6 @@ calibrate::PackingSource packing_source(const EvaluationChoice& choice);
 /// @throws InputError naming the option and the key.
 ContactLaw contact_law(const EvaluationChoice& choice);
 
-/// Refuses a --law other than flat_joint for `command` (batch, surrogate build): a surrogate
-/// file does not record its law yet, so one of another law could be reused.
-/// @throws InputError naming --law.
-void require_flat_joint_law(const EvaluationChoice& choice, const std::string& command);
-
 /// Evaluator options (cache path resolved, law read) with progress lines to stderr.
 /// @throws InputError naming --law or --law-parameters for a bad law.
 calibrate::EvaluatorOptions evaluator_options(const EvaluationChoice& choice);

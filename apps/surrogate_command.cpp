@@ -25,7 +25,6 @@ struct ShowOptions {
 };
 
 void build(const BuildOptions& o) {
-  require_flat_joint_law(o.evaluation, "surrogate build");
   const calibrate::EvaluatorOptions eval_options = evaluator_options(o.evaluation);
   calibrate::EvaluatorPool pool(packing_source(o.evaluation), eval_options,
                                 job_count(o.surrogate));

@@ -31,7 +31,8 @@ std::string surrogate_path(const SurrogateChoice& choice, const std::string& fol
   if (!choice.path.empty()) return choice.path;
   const calibrate::Evaluator& e = pool.primary();
   return calibrate::phase_surrogate_path(folder, e.packing_source().identity(),
-                                         e.options().solver_tolerance, choice.design);
+                                         e.options().solver_tolerance, choice.design,
+                                         e.options().law);
 }
 
 int job_count(const SurrogateChoice& choice) {

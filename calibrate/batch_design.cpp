@@ -63,6 +63,12 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
                          shared.nu_range.min, shared.nu_range.max, shared.nu_margin));
   }
 
+  if (evaluator.options().law.name != ContactLawName::flat_joint && o.gap_mode != GapMode::fixed) {
+    throw InputError("phase " + t.name + ": gap mode \"" + to_string(o.gap_mode) +
+                     "\" needs the flat_joint law; law " +
+                     dem::to_string(evaluator.options().law.name) +
+                     " bonds by its own installation rule (use the fixed gap mode)");
+  }
   double gap = o.gap_ratio;
   if (o.gap_mode == GapMode::coordination) {
     gap = cached_gap_for_coordination(evaluator, o.coordination, o.gap_min, o.gap_max).gap_ratio;
@@ -183,6 +189,10 @@ BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOption
     throw InputError("the surrogate was built on packing " + surrogate.packing_identity() +
                      ", not on this batch's packing " + primary.packing_source().identity() +
                      "; build one for this packing");
+  }
+  if (surrogate.law() != key_text(primary.options().law)) {
+    throw InputError("the surrogate was built under " + surrogate.law() + ", not under this "
+                     "batch's " + key_text(primary.options().law) + "; build one for this law");
   }
   const auto& cv = surrogate.model().report().outputs[0];
   const double cv_error = std::isfinite(cv.cv_max_abs_error) ? cv.cv_max_abs_error : 0.0;

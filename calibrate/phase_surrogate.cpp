@@ -120,6 +120,9 @@ PhaseSurrogate::PhaseSurrogate(surrogate::PolynomialModel model) : model_(std::m
   packing_identity_ = metadata(model_, "packing");
   solver_tolerance_ = metadata_number(model_, "solver_tolerance");
   radius_factor_ = metadata_number(model_, "radius_factor");
+  // Surrogates of flat joints, and those written before laws, carry no "law".
+  const auto law = model_.metadata().find("law");
+  law_ = law == model_.metadata().end() ? key_text(ContactLaw{}) : law->second;
 }
 
 double PhaseSurrogate::K_min() const { return model_.inputs()[0].lower; }
@@ -184,7 +187,7 @@ PhaseSurrogate build_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign&
   Evaluator& evaluator = pool.primary();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  model.set_metadata({
+  std::map<std::string, std::string> metadata{
       {"kind", kKind},
       {"packing", evaluator.packing_source().identity()},
       {"solver_tolerance", decimal(evaluator.options().solver_tolerance)},
@@ -200,7 +203,11 @@ PhaseSurrogate build_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign&
       {"build_seconds", decimal(seconds)},
       {"dempc_version", DEM_VERSION},
       {"core_fingerprint", core_fingerprint()},
-  });
+  };
+  if (evaluator.options().law.name != ContactLawName::flat_joint) {
+    metadata["law"] = key_text(evaluator.options().law);
+  }
+  model.set_metadata(std::move(metadata));
   if (progress) {
     const surrogate::FitReport& r = model.report();
     char line[256];
@@ -225,8 +232,12 @@ surrogate::InversionResult invert_nu(const PhaseSurrogate& s, double nu, double 
 }
 
 std::string phase_surrogate_path(const std::string& folder, const std::string& packing_identity,
-                                 double solver_tolerance, const SurrogateDesign& d) {
-  const std::string key = std::string(kKind) + " v1 packing=" + packing_identity +
+                                 double solver_tolerance, const SurrogateDesign& d,
+                                 const ContactLaw& law) {
+  // Flat-joint paths stay as before laws, so existing surrogates are found.
+  const std::string law_key =
+      law.name == ContactLawName::flat_joint ? std::string() : " " + key_text(law);
+  const std::string key = std::string(kKind) + " v1 packing=" + packing_identity + law_key +
                           " tolerance=" + exact(solver_tolerance) + " K=" + exact(d.K_min) + "," +
                           exact(d.K_max) + " gap=" + exact(d.gap_min) + "," + exact(d.gap_max) +
                           " lambda=" + exact(d.radius_factor) +
@@ -269,13 +280,14 @@ PhaseSurrogate obtain_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign
     PhaseSurrogate s = load_phase_surrogate(path);
     const bool is_same = s.packing_identity() == evaluator.packing_source().identity() &&
                          s.solver_tolerance() == evaluator.options().solver_tolerance &&
-                         s.radius_factor() == design.radius_factor;
+                         s.radius_factor() == design.radius_factor &&
+                         s.law() == key_text(evaluator.options().law);
     if (is_same) {
       if (progress) progress("surrogate: " + path);
       return s;
     }
     if (progress) {
-      progress("surrogate " + path + " was trained on another packing, tolerance or lambda: "
+      progress("surrogate " + path + " was trained on another packing, tolerance, lambda or law: "
                "rebuilding it");
     }
   }

@@ -61,6 +61,8 @@ class PhaseSurrogate {
   const std::string& packing_identity() const { return packing_identity_; }
   double solver_tolerance() const { return solver_tolerance_; }  ///< of the training runs [-]
   double radius_factor() const { return radius_factor_; }        ///< lambda [-]
+  /// key_text() of the contact law of the training runs (metadata "law"; flat_joint if absent).
+  const std::string& law() const { return law_; }
   double K_min() const;
   double K_max() const;
   double gap_min() const;
@@ -75,6 +77,7 @@ class PhaseSurrogate {
   std::string packing_identity_;
   double solver_tolerance_ = 0.0;
   double radius_factor_ = 1.0;
+  std::string law_;
 };
 
 /// Evaluates the design with LoadCases::all at E* = kTrialModulus through the pool (cached:
@@ -92,10 +95,11 @@ PhaseSurrogate build_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign&
 surrogate::InversionResult invert_nu(const PhaseSurrogate& surrogate, double nu, double gap_ratio);
 
 /// Where the surrogate of a packing lives in `folder`: <folder>/surrogates/<hash>.json, the
-/// hash (FNV-1a 64) of the packing identity, the solver tolerance and the design, so a
-/// different packing or design gets its own file.
+/// hash (FNV-1a 64) of the packing identity, the solver tolerance, the design and (other than
+/// flat_joint) the contact law, so a different packing, design or law gets its own file.
 std::string phase_surrogate_path(const std::string& folder, const std::string& packing_identity,
-                                 double solver_tolerance, const SurrogateDesign& design);
+                                 double solver_tolerance, const SurrogateDesign& design,
+                                 const ContactLaw& law);
 
 /// Writes the model file atomically (surrogate::save_model). @throws InputError naming the path.
 void save_phase_surrogate(const PhaseSurrogate& surrogate, const std::string& path);

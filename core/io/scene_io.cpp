@@ -226,6 +226,16 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     scene.solver = read_solver(solver, scene.solver_type, scene.explicit_solver);
     solver.finish();
   }
+  // Unbonded contacts default to the matrix's E* and K*, which mean something else under
+  // another law: there they must be given.
+  const ContactOptions& contacts = scene.explicit_solver.contacts;
+  if (scene.bonding.law.name != ContactLawName::flat_joint && contacts.enabled &&
+      (contacts.modulus == 0.0 || contacts.stiffness_ratio == 0.0)) {
+    throw InputError(top.path("solver.contacts") +
+                     ": give \"modulus\" and \"stiffness_ratio\" under law " +
+                     to_string(scene.bonding.law.name) +
+                     " (their defaults are the flat joint's E* and K*)");
+  }
   top.finish();
   return scene;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "calibrate/batch_design.hpp"
 #include "calibrate/calibration_table_io.hpp"
 #include "calibrate/calibrator.hpp"
 #include "calibrate/evaluator.hpp"
@@ -142,4 +143,30 @@ TEST_CASE("A law other than flat_joint refuses gap searches", "[calibrate][law][
   options.gap_mode = GapMode::free;
   CHECK_THROWS_WITH(calibrate_phase(kGlass, options, evaluator),
                     Catch::Contains("needs the flat_joint law"));
+}
+
+TEST_CASE("A batch designs phases under a law from a surrogate of that law only",
+          "[calibrate][law][batch]") {
+  SurrogateDesign d;
+  d.samples = 32;
+  d.max_degree = 4;
+  EvaluatorPool pool(PackingSource::memory(test_packing()), with_law(yade_law()), 2);
+  const PhaseSurrogate s = build_phase_surrogate(pool, d);
+  CHECK(s.law() == dem::key_text(yade_law()));
+  PhaseTarget glass;
+  glass.target = kGlass;
+  const BatchRun run = design_phases({glass}, BatchOptions{}, s, pool, "");
+  REQUIRE(run.phases.size() == 1);
+  REQUIRE(run.phases[0].calibration);
+  const PhaseCalibration& row = *run.phases[0].calibration;
+  check_hits_glass(row, rerun(test_packing(), row));
+  CHECK(row.law.name == dem::ContactLawName::yade_cohfrict);
+
+  // A flat-joint pool refuses the Yade surrogate, and the two surrogates live in two files.
+  EvaluatorPool flat(PackingSource::memory(test_packing()), EvaluatorOptions{}, 1);
+  CHECK_THROWS_WITH(design_phases({glass}, BatchOptions{}, s, flat, ""),
+                    Catch::Contains("build one for this law"));
+  const std::string id = pool.primary().packing_source().identity();
+  CHECK(phase_surrogate_path(".", id, 1e-5, d, yade_law()) !=
+        phase_surrogate_path(".", id, 1e-5, d, dem::ContactLaw{}));
 }

@@ -207,6 +207,10 @@ TEST_CASE("A scene selects its law and gives materials in the law's own names",
   refused(scene_replaced("\"avoidGranularRatcheting\": false", "\"avoidGranularRatcheting\": true"),
           "avoidGranularRatcheting");
   refused(scene_replaced("\"matrix\": \"glass\"",
+                         "\"matrix\": \"glass\", \"solver\": {\"type\": \"explicit\", "
+                         "\"contacts\": {\"friction\": 0.5}}"),
+          "solver.contacts");
+  refused(scene_replaced("\"matrix\": \"glass\"",
                          "\"matrix\": \"glass\", \"inclusions\": {\"fraction\": 0.1, "
                          "\"material\": \"glass\"}"),
           "inclusions");
