@@ -401,7 +401,11 @@ case("law.calibrate.lammps_rmax_below_rmin", "law",
 case("law.calibrate.free_gap", "law",
      CAL + ["--law", "yade_cohfrict", "--law-parameters", '{"interactionDetectionFactor": 1.2}',
             "--free-gap"], ["flat_joint"])
-case("law.batch.other_law", "law", BATCH + ["--law", "yade_cohfrict"], ["--law"])
+case("law.batch.lammps_without_parameters", "law", BATCH + ["--law", "lammps_bpm_rotational"],
+     ["Kb_per_Kr"])
+case("law.surrogate.unknown", "law",
+     ["surrogate", "build", "--packing", "packing_300.json", "--no-cache", "--law", "yade"],
+     ["--law"])
 
 for name, items in [("cases.json", cases), ("cases_packing.json", packing_cases)]:
     with open(os.path.join(HERE, name), "w") as f:
