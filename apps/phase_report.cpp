@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "core/io/contact_law_io.hpp"
+
 namespace dem::app {
 
 void print_phase(const calibrate::PhaseCalibration& p, std::ostream& os) {
@@ -22,6 +24,12 @@ void print_phase(const calibrate::PhaseCalibration& p, std::ostream& os) {
   if (p.material.K_star < 1.0) {
     os << "  note: K* < 1, shear stiffer than normal (k_s = k_n / K* > k_n, as PFC's kratio "
           "allows)\n";
+  }
+  if (p.law.name != ContactLawName::flat_joint) {
+    // E* and K* above are the law's modulus and k_n/k_s; here in the target code's names.
+    const nlohmann::json law = law_json(p.law, p.material);
+    os << "  law " << law.at("name").get<std::string>() << ": " << law.at("parameters").dump()
+       << "\n";
   }
 }
 

@@ -96,6 +96,12 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
           o.K_min, o.K_max, o.gap_min, o.gap_max, shared.nu_range.min, shared.nu_range.max,
           shared.nu_margin);
 
+  if (evaluator.options().law.name != ContactLawName::flat_joint && o.gap_mode != GapMode::fixed) {
+    throw InputError("phase " + t.name + ": gap mode \"" + to_string(o.gap_mode) +
+                     "\" needs the flat_joint law; law " +
+                     dem::to_string(evaluator.options().law.name) +
+                     " bonds by its own installation rule (use the fixed gap mode)");
+  }
   double gap = o.gap_ratio;
   std::optional<PhaseCalibration> found;
   if (is_beyond) {
@@ -228,6 +234,10 @@ BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOption
     throw InputError("the surrogate was built on packing " + surrogate.packing_identity() +
                      ", not on this batch's packing " + primary.packing_source().identity() +
                      "; build one for this packing");
+  }
+  if (surrogate.law() != key_text(primary.options().law)) {
+    throw InputError("the surrogate was built under " + surrogate.law() + ", not under this "
+                     "batch's " + key_text(primary.options().law) + "; build one for this law");
   }
   const auto& cv = surrogate.model().report().outputs[0];
   const double cv_error = std::isfinite(cv.cv_max_abs_error) ? cv.cv_max_abs_error : 0.0;
