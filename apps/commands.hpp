@@ -8,6 +8,8 @@ namespace dem::app {
 void add_run_command(CLI::App& app);    ///< dempc run SCENE.json
 void add_bench_command(CLI::App& app);  ///< dempc bench
 void add_pack_command(CLI::App& app);   ///< dempc pack --particles N --out FILE
+/// dempc pack convert IN --out FILE (under `pack`)
+void add_pack_convert_command(CLI::App& pack);
 void add_homogenize_command(CLI::App& app);  ///< dempc homogenize SCENE.json (RVEs)
 void add_sweep_command(CLI::App& app);       ///< dempc sweep SWEEP.json
 void add_continuum_command(CLI::App& app);   ///< dempc continuum SCENE.json | --sweep SWEEP.json

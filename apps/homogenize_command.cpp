@@ -14,7 +14,7 @@
 #include "apps/rve_setup.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/error.hpp"
-#include "core/io/packing_io.hpp"
+#include "core/io/foreign_packing.hpp"
 #include "core/io/vtk_export.hpp"
 
 namespace dem::app {
@@ -47,7 +47,7 @@ void apply_target_error(const HomogenizeOptions& o, Scene& scene) {
                                           {"ga_50", "static", to_string(rule)}, ErrorMeasure::all);
   scene.solver.tolerance = t.tolerance;
   const std::size_t n =
-      scene.generate ? scene.generate->particles : load_packing(scene.packing_file).x.size();
+      scene.generate ? scene.generate->particles : read_packing_file(scene.packing_file, scene.packing_read).packing.x.size();
   std::cout << t.line << "\n";
   if (n != t.particles) {
     PackingSpec spec = scene.generate.value_or(PackingSpec{});

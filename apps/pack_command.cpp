@@ -17,18 +17,25 @@ void add_pack_command(CLI::App& app) {
   auto spec = std::make_shared<PackingSpec>();
   auto out = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>("json");
-  CLI::App* cmd = app.add_subcommand("pack", "Generate a periodic packing and save it (JSON)");
-  cmd->add_option("--particles,-n", spec->particles, "Number of spheres")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "pack", "Generate a periodic packing and save it (JSON), or convert one (pack convert)");
+  // Required unless `pack convert` runs, so checked in the callback rather than by CLI11.
+  cmd->add_option("--particles,-n", spec->particles, "Number of spheres");
   cmd->add_option("--mean-radius", spec->mean_radius, "Mean radius [m]");
   cmd->add_option("--radius-ratio", spec->radius_ratio, "r_max / r_min");
   cmd->add_option("--fraction", spec->packing_fraction, "Packing fraction");
   cmd->add_option("--seed", spec->seed, "Random seed");
-  cmd->add_option("--out,-o", *out, "Packing file to write")->required();
+  cmd->add_option("--out,-o", *out, "Packing file to write");
   cmd->add_option("--format", *format,
                   "json (readable exchange format) or binary (loads in one read); scenes and "
                   "every command read either, recognised by content")
       ->check(CLI::IsMember({"json", "binary"}));
-  cmd->callback([spec, out, format]() {
+  add_pack_convert_command(*cmd);
+  cmd->callback([cmd, spec, out, format]() {
+    if (cmd->got_subcommand("convert")) return;
+    for (const char* name : {"--particles", "--out"}) {
+      if (cmd->count(name) == 0) throw CLI::RequiredError(name);
+    }
     // Generation and saving need far less than a run (kPackingBytesPerSphere, not
     // kBytesPerSphere), so pack may make packings larger than one machine can solve.
     std::ostringstream what;

@@ -6,13 +6,17 @@
 
 #include "apps/preflight.hpp"
 #include "calibrate/scene_calibration.hpp"
-#include "core/io/packing_io.hpp"
+#include "core/io/foreign_packing.hpp"
 #include "core/packing/generator.hpp"
 
 namespace dem::app {
 
 Packing scene_packing(const Scene& scene) {
-  if (!scene.generate) return load_packing(scene.packing_file);
+  if (!scene.generate) {
+    PackingReadReport read = read_packing_file(scene.packing_file, scene.packing_read);
+    if (!read.warning.empty()) std::cerr << "warning: " << read.warning << "\n";
+    return std::move(read.packing);
+  }
   require_memory_for_spheres(scene.generate->particles, scene.source + ": packing.particles");
   return generate_packing(
       *scene.generate, [](const std::string& line) { std::cerr << "packing: " << line << "\n"; });

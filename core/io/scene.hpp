@@ -7,6 +7,7 @@
 
 #include "core/elasticity/elastic_tensor.hpp"
 #include "core/explicit/options.hpp"
+#include "core/io/foreign_packing.hpp"
 #include "core/network/bond_network.hpp"
 #include "core/packing/packing.hpp"
 #include "core/rve/builder.hpp"
@@ -40,6 +41,8 @@ struct Scene {
   std::string source;                   ///< file it was read from (for messages)
   std::optional<PackingSpec> generate;  ///< packing to generate, or
   std::string packing_file;             ///< a saved packing (path resolved against the scene)
+  /// How to read packing_file: packing.format, packing.cell, packing.scale (foreign files).
+  PackingReadOptions packing_read;
   BondingOptions bonding;
   /// bonding.gap_ratio is in the file; else the default, or the gap of the scene's calibration
   /// tables (see calibrate/scene_calibration.hpp).

@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: MIT
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
@@ -21,6 +23,37 @@ PackingSpec read_packing_spec(JsonFields& f) {
       f.number_or("packing_fraction", spec.packing_fraction, 1e-6, kMaxPackingFraction);
   spec.seed = static_cast<std::uint64_t>(f.integer_or("seed", 1, 0, INT64_MAX));
   return spec;
+}
+
+// packing.format, packing.cell and packing.scale: how to read a foreign packing file.
+PackingReadOptions read_packing_read_options(JsonFields& f) {
+  PackingReadOptions o;
+  if (f.has("format")) o.format = packing_file_format(f.text("format"), f.path("format"));
+  if (f.has("cell")) {
+    const nlohmann::json& cell = f.member("cell");
+    const std::string where = f.path("cell");
+    std::vector<double> numbers;
+    const auto take = [&](const nlohmann::json& v) {
+      if (!v.is_number()) {
+        throw InputError(where + " must hold numbers: [a, b, c] (box edges) or [[ax, ay, az], "
+                                 "[bx, by, bz], [cx, cy, cz]] (edge vectors), in the file's unit");
+      }
+      numbers.push_back(v.get<double>());
+    };
+    if (cell.is_array() && cell.size() == 3 && cell[0].is_array()) {
+      for (const nlohmann::json& edge : cell) {
+        if (!edge.is_array() || edge.size() != 3) take(nullptr);
+        for (const nlohmann::json& v : edge) take(v);
+      }
+    } else if (cell.is_array() && cell.size() == 3) {
+      for (const nlohmann::json& v : cell) take(v);
+    } else {
+      take(nullptr);
+    }
+    o.cell = cell_from_numbers(numbers, where);
+  }
+  o.scale = f.number_or("scale", 1.0, 1e-300, 1e300);
+  return o;
 }
 
 BondMaterial read_material(JsonFields& f) {
@@ -152,6 +185,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       throw InputError(packing.path("file") + " is empty: give the path of a packing file");
     }
     scene.packing_file = file.is_absolute() ? file.string() : (base_dir / file).string();
+    scene.packing_read = read_packing_read_options(packing);
   } else {
     scene.generate = read_packing_spec(packing);
   }

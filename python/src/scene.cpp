@@ -15,7 +15,7 @@
 #include "apps/scene_run.hpp"
 #include "calibrate/scene_calibration.hpp"
 #include "core/error.hpp"
-#include "core/io/packing_io.hpp"
+#include "core/io/foreign_packing.hpp"
 #include "core/packing/generator.hpp"
 #include "core/timing.hpp"
 #include "python/src/bindings.hpp"
@@ -49,7 +49,7 @@ Scene make_scene(const py::object& source, const py::object& base_dir, const py:
 // The scene's packing, as apps/sample_builder.cpp scene_packing() obtains it, with the
 // generator's progress lines sent to the callback instead of stderr.
 Packing packing_of(const Scene& scene, const calibrate::Progress& progress) {
-  if (!scene.generate) return load_packing(scene.packing_file);
+  if (!scene.generate) return read_packing_file(scene.packing_file, scene.packing_read).packing;
   return generate_packing(*scene.generate, [&](const std::string& line) {
     if (progress) progress("packing: " + line);
   });
