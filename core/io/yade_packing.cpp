@@ -53,7 +53,7 @@ ForeignSpheres parse_yade_packing(std::string_view bytes, const std::string& sou
               "the sphere belongs to clump " + std::string(fields[4]) +
                   "; dempc reads single spheres only (clumpId -1 or no fifth column)");
     }
-    require_columns(fields, fields.size() == 5 ? kNamesClump : kNames, here);
+    require_columns(fields, fields.size() >= 5 ? kNamesClump : kNames, here);
     Eigen::Vector3d x;
     for (int d = 0; d < 3; ++d) {
       x[d] = finite_number(fields[d],
