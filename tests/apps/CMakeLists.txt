@@ -40,6 +40,14 @@ add_test(NAME apps_pack
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pack.cmake)
 set_tests_properties(apps_pack PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
 
+# dempc pack convert: foreign packings there and back bit for bit, scenes naming them directly.
+add_test(NAME apps_pack_convert
+         COMMAND ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc>
+                 -DPACKINGS=${PROJECT_SOURCE_DIR}/data/packings
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pack_convert
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pack_convert.cmake)
+set_tests_properties(apps_pack_convert PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 300)
+
 # dempc bench --peer yade on a 1000-sphere cell: Yade's converged C (all six columns, its own
 # convergence test) must agree with dempc's exact C within 1e-4 of the largest diagonal entry.
 # Both run the same linear network, so the difference is Yade's residual (stop at a spread of
