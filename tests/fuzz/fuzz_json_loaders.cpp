@@ -1,4 +1,5 @@
-// libFuzzer target: every JSON loader of dempc, and the binary packing reader, must refuse
+// libFuzzer target: every JSON loader of dempc, the binary and the foreign (Yade, LAMMPS, PFC,
+// CSV) packing readers, must refuse
 // malformed input with its documented
 // error type, never crash, hang, read out of bounds or throw anything else (an escaping exception
 // aborts, which libFuzzer reports as a crash). Built with ASan + UBSan (DEM_FUZZ=ON).
@@ -13,6 +14,7 @@
 #include "calibrate/evaluation.hpp"
 #include "calibrate/phase_targets_io.hpp"
 #include "core/error.hpp"
+#include "core/io/foreign_packing.hpp"
 #include "core/io/packing_io.hpp"
 #include "core/io/scene.hpp"
 #include "core/io/sweep_file.hpp"
@@ -54,6 +56,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::fwrite(text.data(), 1, text.size(), f);
     std::fclose(f);
     refuses_only_with<InputError>([&] { dem::load_packing(path); });
+  }
+  // Foreign packing files, recognised and named, without and with a cell from the caller (so that
+  // files stating no cell reach the checks after it).
+  using dem::PackingFileFormat;
+  for (PackingFileFormat format : {PackingFileFormat::automatic, PackingFileFormat::yade,
+                                   PackingFileFormat::lammps, PackingFileFormat::pfc,
+                                   PackingFileFormat::csv}) {
+    dem::PackingReadOptions options;
+    options.format = format;
+    refuses_only_with<InputError>([&] { dem::parse_packing_file(text, "fuzz-foreign", options); });
+    options.cell = Eigen::Matrix3d::Identity();
+    refuses_only_with<InputError>([&] { dem::parse_packing_file(text, "fuzz-foreign", options); });
   }
   // The same bytes as the body of a binary packing file (magic, then the input, then a valid
   // checksum), so that the header, size and value checks and the plausibility checks of
