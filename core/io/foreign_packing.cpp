@@ -204,11 +204,11 @@ Eigen::Matrix3d cell_from_numbers(const std::vector<double>& numbers, const std:
                    std::to_string(numbers.size()));
 }
 
-PackingFileFormat recognise_packing_format(std::string_view bytes, const std::string& source) {
-  if (is_binary_packing(bytes)) return PackingFileFormat::binary;
+std::optional<PackingFileFormat> foreign_packing_format(std::string_view bytes) {
+  if (is_binary_packing(bytes)) return std::nullopt;
   const std::size_t first = bytes.find_first_not_of(" \t\r\n");
-  if (first != std::string_view::npos && (bytes[first] == '{' || bytes[first] == '[')) {
-    return PackingFileFormat::json;
+  if (first == std::string_view::npos || bytes[first] == '{' || bytes[first] == '[') {
+    return std::nullopt;  // JSON (or nothing): the JSON reader explains what is wrong
   }
   if (looks_like_lammps_data(bytes)) return PackingFileFormat::lammps;
   for (const TextLine& line : text_lines(bytes)) {
@@ -231,6 +231,18 @@ PackingFileFormat recognise_packing_format(std::string_view bytes, const std::st
     if (has_commas && f.size() == 4) return PackingFileFormat::csv;
     if (!has_commas && f.size() == 4) return PackingFileFormat::yade;
     break;
+  }
+  return std::nullopt;
+}
+
+PackingFileFormat recognise_packing_format(std::string_view bytes, const std::string& source) {
+  if (is_binary_packing(bytes)) return PackingFileFormat::binary;
+  if (const std::optional<PackingFileFormat> foreign = foreign_packing_format(bytes)) {
+    return *foreign;
+  }
+  const std::size_t first = bytes.find_first_not_of(" \t\r\n");
+  if (first != std::string_view::npos && (bytes[first] == '{' || bytes[first] == '[')) {
+    return PackingFileFormat::json;
   }
   throw InputError("packing file " + source +
                    ": its format cannot be told from its content (not dempc JSON or binary, no "

@@ -64,6 +64,10 @@ struct PackingReadReport {
 /// @throws InputError naming `source` if none fits.
 PackingFileFormat recognise_packing_format(std::string_view bytes, const std::string& source);
 
+/// The foreign form of `bytes` by content as recognise_packing_format() tells it, or nullopt for
+/// the binary magic, JSON ('{' or '[' first), blank text and anything unrecognised.
+std::optional<PackingFileFormat> foreign_packing_format(std::string_view bytes);
+
 /// Reads a packing in any form. Foreign files are checked and refused with an InputError naming
 /// the file, the line and the column: malformed or non-finite numbers, radii (diameters) <= 0,
 /// missing or extra columns, a count disagreeing with the header (LAMMPS), duplicate ids, a

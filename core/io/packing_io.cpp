@@ -7,11 +7,13 @@
 #include <charconv>
 #include <cmath>
 #include <initializer_list>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/io/foreign_packing.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/io/packing_binary.hpp"
 #include "core/io/text_file.hpp"
@@ -240,6 +242,13 @@ void save_packing(const Packing& packing, const std::string& path, PackingFormat
 }
 
 Packing parse_packing(std::string_view bytes, const std::string& source) {
+  // A foreign file that states its own cell (Yade, LAMMPS, PFC, CSV) is read as such, so every
+  // command taking a packing file takes those too; one without a cell is refused saying so.
+  if (const std::optional<PackingFileFormat> foreign = foreign_packing_format(bytes)) {
+    PackingReadOptions options;
+    options.format = *foreign;
+    return parse_packing_file(bytes, source, options).packing;
+  }
   Packing packing;
   if (is_binary_packing(bytes)) {
     packing = parse_binary_packing(bytes, source);

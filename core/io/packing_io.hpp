@@ -59,7 +59,9 @@ std::string packing_to_binary(const Packing& packing);
 std::uint64_t packing_checksum(std::string_view bytes);
 
 /// Reads a packing from the bytes of a file (JSON or binary, told apart by the first byte) with
-/// every check of load_packing(); `source` names it in messages.
+/// every check of load_packing(); `source` names it in messages. Text that
+/// foreign_packing_format() recognises (Yade, LAMMPS, PFC or CSV) is read by
+/// parse_packing_file() (core/io/foreign_packing.hpp) with its checks, the cell from the file.
 /// @throws InputError as load_packing().
 Packing parse_packing(std::string_view bytes, const std::string& source);
 

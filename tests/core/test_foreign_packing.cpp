@@ -352,3 +352,15 @@ TEST_CASE("Formats are recognised from the content, or refused", "[core][io][for
   CHECK_THROWS_AS(parse(json_text, F::binary), dem::InputError);
   CHECK_THROWS_WITH(parse(json_text, F::yade, with_cell(1.0)), Contains("line 1"));
 }
+
+TEST_CASE("load_packing takes foreign files that state their cell", "[core][io][foreign]") {
+  // Every command reads packings through load_packing (calibrate --packing, bench, Python).
+  const dem::Packing lammps = dem::load_packing(kPackings + "lammps_2k.data");
+  CHECK(same_data(lammps, dem::read_packing_file(kPackings + "lammps_2k.data", {}).packing));
+  CHECK(lammps.x.size() == 2000);
+  CHECK(dem::load_packing(kPackings + "pfc_500.csv").x.size() == 500);
+  // A file without its cell is refused saying what is missing, not as broken JSON.
+  CHECK_THROWS_WITH(dem::load_packing(kPackings + "plain_500_mm.csv"),
+                    Contains("states no periodic cell"));
+  CHECK_THROWS_WITH(dem::parse_packing("][", "t"), Contains("not valid JSON"));
+}
