@@ -371,6 +371,43 @@ case("packing.radius_zero", "packing", HOM, ["radius"],
 case("packing.centre_nan_string", "packing", HOM, ["x"],
      [{"file": K, "set": {"spheres.x.0": ["nan", 0, 0]}}], into=P2)
 
+# ---- foreign packing files (pack convert, scenes naming them): line and column named ---------------
+CONVERT = ["pack", "convert", "in.txt", "--out", "out.json"]
+YADE = "##PERIODIC:: 1 1 1\n0.2 0.2 0.2 0.1\n"
+LAMMPS = ("t\n\n2 atoms\n1 atom types\n\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\n"
+          "Atoms # sphere\n\n1 1 0.2 1 0.2 0.2 0.2\n")
+PFC = "# domain extent 0 1 0 1 0 1\nid,x,y,z,radius\n1,0.2,0.2,0.2,0.1\n"
+for tag, text, names in [
+        ("yade_nan", YADE + "0.5 nan 0.5 0.1\n", ["line 3", "column 2 (y)"]),
+        ("yade_zero_radius", YADE + "0.5 0.5 0.5 0\n", ["line 3", "column 4 (r)"]),
+        ("yade_missing_column", YADE + "0.5 0.5 0.5\n", ["line 3", "column 4 (r) is missing"]),
+        ("yade_outside_cell", YADE + "0.5 1.5 0.5 0.1\n", ["line 3", "column 2 (y)", "outside"]),
+        ("lammps_count", LAMMPS, ["line 12", "states 2 atoms"]),
+        ("lammps_extra_column", LAMMPS + "2 1 0.2 1 0.6 0.6 0.6 0 0 0 1\n",
+         ["line 13", "column 11 is extra"]),
+        ("lammps_duplicate_id", LAMMPS + "1 1 0.2 1 0.6 0.6 0.6\n", ["line 13", "column 1 (id)"]),
+        ("lammps_negative_diameter", LAMMPS + "2 1 -0.2 1 0.6 0.6 0.6\n",
+         ["line 13", "column 3 (diameter)"]),
+        ("pfc_missing_radius", PFC + "2,0.6,0.6,0.6\n", ["line 4", "column 5 (radius)"]),
+        ("pfc_outside_domain", PFC + "2,0.6,0.6,1.6,0.1\n", ["line 4", "column 4 (z)"]),
+        ("csv_no_cell", "x,y,z,r\n0.5,0.5,0.5,0.1\n", ["states no periodic cell", "--cell"]),
+        ("csv_overlap", "# cell: 1 0 0 0 1 0 0 0 1\n0.5,0.5,0.5,0.1\n0.55,0.5,0.5,0.1\n",
+         ["lines 2 and 3", "overlap"]),
+        ("unrecognised", "hello\n", ["cannot be told", "--from"])]:
+    case("convert." + tag, "packing", CONVERT, names, [{"file": "in.txt", "text": text}],
+         into=packing_cases)
+case("convert.bad_from", "packing", CONVERT + ["--from", "gro"], ["--from"],
+     [{"file": "in.txt", "text": YADE}], into=packing_cases)
+case("convert.cell_count", "packing", CONVERT + ["--cell", "1", "1", "1", "1"], ["--cell"],
+     [{"file": "in.txt", "text": "0.5,0.5,0.5,0.1\n"}], into=packing_cases)
+case("scene.foreign_packing_outside_cell", "packing", HOM, ["in.txt", "line 3"],
+     [{"file": "in.txt", "text": YADE + "1.5 0.5 0.5 0.1\n"},
+      {"file": S, "set": {"packing.file": "in.txt"}}], into=packing_cases)
+case("scene.packing_format_unknown", "packing", HOM, ["packing.format"],
+     [{"file": S, "set": {"packing.format": "gro"}}], into=packing_cases)
+case("scene.packing_scale_negative", "packing", HOM, ["packing.scale"],
+     [{"file": S, "set": {"packing.scale": -1}}], into=packing_cases)
+
 for name, items in [("cases.json", cases), ("cases_packing.json", packing_cases)]:
     with open(os.path.join(HERE, name), "w") as f:
         json.dump({"format": "dempc-hostile-cases", "version": 1, "cases": items}, f, indent=1)
