@@ -59,6 +59,15 @@ add_test(NAME peer_yade
                  --peer-out ${CMAKE_CURRENT_BINARY_DIR}/peer_yade.json)
 set_tests_properties(peer_yade PROPERTIES LABELS peer SKIP_RETURN_CODE 77 TIMEOUT 600
                                           ENVIRONMENT "OMP_WAIT_POLICY=passive")
+# Yade's SpherePack.load reads dempc's Yade text to the last bit (skipped without yade).
+add_test(NAME peer_yade_packing
+         COMMAND sh -c "command -v yade >/dev/null || { echo 'peer_yade_packing skipped: yade not \
+found on PATH (.ci/install --peers installs it)'; exit 77; }; exec \"$@\""
+                 sh ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc>
+                 -DPACKINGS=${PROJECT_SOURCE_DIR}/data/packings
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/yade_packing
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_yade_packing.cmake)
+set_tests_properties(peer_yade_packing PROPERTIES LABELS peer SKIP_RETURN_CODE 77 TIMEOUT 300)
 # A column outside 1..6 is refused by name, before Yade is looked for (so this runs everywhere).
 add_test(NAME peer_yade_bad_columns
          COMMAND dempc bench --peer yade --peer-columns 1,7
