@@ -47,7 +47,8 @@ void apply_target_error(const HomogenizeOptions& o, Scene& scene) {
                                           {"ga_50", "static", to_string(rule)}, ErrorMeasure::all);
   scene.solver.tolerance = t.tolerance;
   const std::size_t n =
-      scene.generate ? scene.generate->particles : read_packing_file(scene.packing_file, scene.packing_read).packing.x.size();
+      scene.generate ? scene.generate->particles
+                     : read_packing_file(scene.packing_file, scene.packing_read).packing.x.size();
   std::cout << t.line << "\n";
   if (n != t.particles) {
     PackingSpec spec = scene.generate.value_or(PackingSpec{});

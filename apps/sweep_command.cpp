@@ -20,8 +20,8 @@
 #include "apps/rve_setup.hpp"
 #include "apps/sample_builder.hpp"
 #include "core/error.hpp"
-#include "core/io/json_fields.hpp"
 #include "core/io/foreign_packing.hpp"
+#include "core/io/json_fields.hpp"
 #include "core/io/sweep_file.hpp"
 #include "core/timing.hpp"
 
@@ -249,7 +249,8 @@ void check_series(const SweepFile& file, const SweepOptions& o) {
   for (const SweepSeries& s : file.series) {
     const Scene scene = series_scene(s);
     (void)with_rule_options(o.rules, scene.rve->rules);
-    if (!scene.packing_file.empty()) (void)read_packing_file(scene.packing_file, scene.packing_read);
+    if (!scene.packing_file.empty())
+      (void)read_packing_file(scene.packing_file, scene.packing_read);
     if (scene.generate) require_memory_for_spheres(scene.generate->particles, s.scene);
     for (double f : s.fractions) {
       InclusionSpec spec = scene.rve->spec;

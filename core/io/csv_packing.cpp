@@ -26,9 +26,9 @@ void check_header(const std::vector<std::string_view>& fields,
   for (std::size_t c = 0; c < names.size(); ++c) {
     const bool is_last = c + 1 == names.size();
     if (!same_name(fields[c], names[c]) && !(is_last && same_name(fields[c], alternative))) {
-      fail_at({&source, line, c + 1, names[c]},
-              "the column header names \"" + std::string(fields[c]) + "\" where \"" +
-                  std::string(names[c]) + "\" belongs");
+      fail_at({&source, line, c + 1, names[c]}, "the column header names \"" +
+                                                    std::string(fields[c]) + "\" where \"" +
+                                                    std::string(names[c]) + "\" belongs");
     }
   }
 }
@@ -50,8 +50,8 @@ void read_sphere(const std::vector<std::string_view>& fields, std::size_t first,
 
 // Numbers of a comment line after its keyword, e.g. "# cell: 1 0 0 0 1 0 0 0 1".
 std::vector<double> comment_numbers(const std::vector<std::string_view>& fields, std::size_t first,
-                                    std::size_t count, const std::string& source,
-                                    std::size_t line, const std::string& what) {
+                                    std::size_t count, const std::string& source, std::size_t line,
+                                    const std::string& what) {
   if (fields.size() != first + count) {
     fail_at({&source, line, 0, {}}, what + " needs " + std::to_string(count) + " numbers, got " +
                                         std::to_string(fields.size() - first));
@@ -137,8 +137,8 @@ ForeignSpheres parse_plain_csv(std::string_view bytes, const std::string& source
       const std::vector<std::string_view> f = split_blanks(text.substr(1));
       if (!f.empty() && f[0] == "cell:") {
         if (out.h) fail_at({&source, line.number, 0, {}}, "a second \"# cell:\" line");
-        const std::vector<double> e = comment_numbers(f, 1, 9, source, line.number,
-                                                      "\"# cell:\" (edge vectors a, b, c)");
+        const std::vector<double> e =
+            comment_numbers(f, 1, 9, source, line.number, "\"# cell:\" (edge vectors a, b, c)");
         Eigen::Matrix3d h;
         for (int c = 0; c < 3; ++c)
           for (int r = 0; r < 3; ++r) h(r, c) = e[3 * c + r];

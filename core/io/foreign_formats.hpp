@@ -15,13 +15,13 @@ namespace dem {
 
 /// What a foreign file states, in its own length unit, before the common checks.
 struct ForeignSpheres {
-  std::vector<Eigen::Vector3d> x;         ///< centres as written
-  std::vector<double> radius;             ///< radii (LAMMPS: diameter / 2)
-  std::vector<std::size_t> line;          ///< the line of each sphere
-  std::optional<Eigen::Matrix3d> h;       ///< the cell's edges (columns), if the file states one
+  std::vector<Eigen::Vector3d> x;    ///< centres as written
+  std::vector<double> radius;        ///< radii (LAMMPS: diameter / 2)
+  std::vector<std::size_t> line;     ///< the line of each sphere
+  std::optional<Eigen::Matrix3d> h;  ///< the cell's edges (columns), if the file states one
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< the cell's lower corner
-  std::size_t cell_line = 0;              ///< the line stating the cell (or its first line)
-  std::array<std::size_t, 4> columns{};   ///< 1-based columns of x, y, z and the radius
+  std::size_t cell_line = 0;                ///< the line stating the cell (or its first line)
+  std::array<std::size_t, 4> columns{};     ///< 1-based columns of x, y, z and the radius
   std::array<std::string_view, 4> names{};  ///< their names ("x", ..., "radius" or "diameter")
 };
 

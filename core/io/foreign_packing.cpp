@@ -73,9 +73,12 @@ void scale_packing(Packing& p, double scale) {
 // What a file without a cell should have held, for the message.
 const char* cell_hint(PackingFileFormat format) {
   switch (format) {
-    case PackingFileFormat::yade: return "no \"##PERIODIC:: a b c\" line";
-    case PackingFileFormat::pfc: return "no \"# domain extent xmin xmax ymin ymax zmin zmax\" line";
-    default: return "no \"# cell: ax ay az bx by bz cx cy cz\" line";
+    case PackingFileFormat::yade:
+      return "no \"##PERIODIC:: a b c\" line";
+    case PackingFileFormat::pfc:
+      return "no \"# domain extent xmin xmax ymin ymax zmin zmax\" line";
+    default:
+      return "no \"# cell: ax ay az bx by bz cx cy cz\" line";
   }
 }
 
@@ -108,9 +111,8 @@ PackingReadReport finish(ForeignSpheres s, const std::string& source,
       if (f[d] >= -kCellTolerance && f[d] <= 1.0 + kCellTolerance) continue;
       if (is_box) {
         fail_at({&source, s.line[p], s.columns[d], s.names[d]},
-                "the centre lies outside the periodic cell: " + number(s.x[p][d]) +
-                    " is not in [" + number(s.origin[d]) + ", " +
-                    number(s.origin[d] + h(d, d)) + "]");
+                "the centre lies outside the periodic cell: " + number(s.x[p][d]) + " is not in [" +
+                    number(s.origin[d]) + ", " + number(s.origin[d] + h(d, d)) + "]");
       }
       fail_at({&source, s.line[p], 0, {}},
               "the centre lies outside the periodic cell: its fractional coordinate along edge " +
@@ -128,8 +130,8 @@ PackingReadReport finish(ForeignSpheres s, const std::string& source,
   packing.cell = Cell(h * options.scale);
   packing.x.resize(s.x.size());
   packing.radius.resize(s.x.size());
-  const double width = std::min(
-      {packing.cell.width(0), packing.cell.width(1), packing.cell.width(2)});  // [m]
+  const double width =
+      std::min({packing.cell.width(0), packing.cell.width(1), packing.cell.width(2)});  // [m]
   std::size_t p_min = 0, p_max = 0;
   double sum = 0.0, solid = 0.0;
   for (std::size_t p = 0; p < s.x.size(); ++p) {
@@ -150,8 +152,8 @@ PackingReadReport finish(ForeignSpheres s, const std::string& source,
   if (r_max > kMaxLoadedRadiusRatio * r_min) {
     fail_at({&source, s.line[p_max], s.columns[3], s.names[3]},
             "r_max / r_min = " + number(r_max / r_min) + " (the smallest sphere is on line " +
-                std::to_string(s.line[p_min]) + "); radii must differ by a factor <= " +
-                number(kMaxLoadedRadiusRatio));
+                std::to_string(s.line[p_min]) +
+                "); radii must differ by a factor <= " + number(kMaxLoadedRadiusRatio));
   }
   const std::size_t n = packing.x.size();
   packing.spec.particles = n;
@@ -265,7 +267,8 @@ PackingReadReport parse_packing_file(std::string_view bytes, const std::string& 
       return finish(parse_pfc_csv(bytes, source), source, options, format);
     case PackingFileFormat::csv:
       return finish(parse_plain_csv(bytes, source), source, options, format);
-    default: break;
+    default:
+      break;
   }
   const bool is_binary = is_binary_packing(bytes);
   if (is_binary != (format == PackingFileFormat::binary)) {
@@ -302,8 +305,7 @@ PackingReadReport read_packing_file(const std::string& path, const PackingReadOp
   return parse_packing_file(read_text_file(path, kMaxPackingFileBytes), path, options);
 }
 
-std::string foreign_packing_text(const Packing& packing, PackingFileFormat format,
-                                 double density) {
+std::string foreign_packing_text(const Packing& packing, PackingFileFormat format, double density) {
   if (packing.x.size() != packing.radius.size()) {
     throw std::invalid_argument("foreign_packing_text: positions and radii differ in number");
   }
@@ -313,11 +315,16 @@ std::string foreign_packing_text(const Packing& packing, PackingFileFormat forma
     if (!packing.cell.image_of(c).isZero()) c = packing.cell.wrap(c);
   }
   switch (format) {
-    case PackingFileFormat::yade: return yade_packing_text(packing, x);
-    case PackingFileFormat::lammps: return lammps_data_text(packing, x, density);
-    case PackingFileFormat::pfc: return pfc_csv_text(packing, x);
-    case PackingFileFormat::csv: return plain_csv_text(packing, x);
-    default: break;
+    case PackingFileFormat::yade:
+      return yade_packing_text(packing, x);
+    case PackingFileFormat::lammps:
+      return lammps_data_text(packing, x, density);
+    case PackingFileFormat::pfc:
+      return pfc_csv_text(packing, x);
+    case PackingFileFormat::csv:
+      return plain_csv_text(packing, x);
+    default:
+      break;
   }
   throw std::invalid_argument("foreign_packing_text: " + to_string(format) +
                               " is not a foreign format (use save_packing)");

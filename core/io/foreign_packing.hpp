@@ -53,7 +53,7 @@ struct PackingReadReport {
   PackingFileFormat format = PackingFileFormat::json;  ///< the form read (never automatic)
   double max_overlap = 0.0;  ///< largest overlap over pairs / smaller radius [-], 0 if none
   std::size_t overlapping_pairs = 0;  ///< pairs (any periodic image) with |l| < r_i + r_j
-  std::string warning;  ///< "" or the overlap warning to show the user
+  std::string warning;                ///< "" or the overlap warning to show the user
 };
 
 /// The form of `bytes` by content: the binary magic; JSON ('{' or '[' first); Yade

@@ -34,12 +34,23 @@ bool is_ignored_header(const std::vector<std::string_view>& fields) {
   for (std::size_t k = 1; k < fields.size(); ++k) {
     keyword += (k > 1 ? " " : "") + std::string(fields[k]);
   }
-  static const char* kIgnored[] = {
-      "bonds",          "angles",         "dihedrals",     "impropers",
-      "bond types",     "angle types",    "dihedral types", "improper types",
-      "extra bond per atom", "extra angle per atom", "extra dihedral per atom",
-      "extra improper per atom", "extra special per atom", "ellipsoids", "lines", "triangles",
-      "bodies"};
+  static const char* kIgnored[] = {"bonds",
+                                   "angles",
+                                   "dihedrals",
+                                   "impropers",
+                                   "bond types",
+                                   "angle types",
+                                   "dihedral types",
+                                   "improper types",
+                                   "extra bond per atom",
+                                   "extra angle per atom",
+                                   "extra dihedral per atom",
+                                   "extra improper per atom",
+                                   "extra special per atom",
+                                   "ellipsoids",
+                                   "lines",
+                                   "triangles",
+                                   "bodies"};
   for (const char* ignored : kIgnored) {
     if (keyword == ignored) return true;
   }
@@ -105,8 +116,9 @@ ForeignSpheres parse_lammps_data(std::string_view bytes, const std::string& sour
         tilt[t] = finite_number(f[t], {&source, n, static_cast<std::size_t>(t + 1), kTilts[t]});
       }
     } else if (!is_ignored_header(f)) {
-      fail_at(here, "not a LAMMPS data-file header line (expected e.g. \"N atoms\", "
-                    "\"N atom types\", \"xlo xhi\", \"xy xz yz\")");
+      fail_at(here,
+              "not a LAMMPS data-file header line (expected e.g. \"N atoms\", "
+              "\"N atom types\", \"xlo xhi\", \"xy xz yz\")");
     }
   }
   const std::size_t first_section_line = k < lines.size() ? lines[k].number : lines.size();
@@ -123,7 +135,8 @@ ForeignSpheres parse_lammps_data(std::string_view bytes, const std::string& sour
   }
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
   for (int d = 0; d < 3; ++d) h(d, d) = hi[d] - lo[d];
-  h(0, 1) = tilt[0], h(0, 2) = tilt[1], h(1, 2) = tilt[2];  // LAMMPS: b = (xy, ly, 0), c = (xz, yz, lz)
+  h(0, 1) = tilt[0], h(0, 2) = tilt[1],
+       h(1, 2) = tilt[2];  // LAMMPS: b = (xy, ly, 0), c = (xz, yz, lz)
   out.h = h;
   out.origin = lo;
   out.cell_line = box_line[0];

@@ -35,8 +35,9 @@ PackingReadOptions read_packing_read_options(JsonFields& f) {
     std::vector<double> numbers;
     const auto take = [&](const nlohmann::json& v) {
       if (!v.is_number()) {
-        throw InputError(where + " must hold numbers: [a, b, c] (box edges) or [[ax, ay, az], "
-                                 "[bx, by, bz], [cx, cy, cz]] (edge vectors), in the file's unit");
+        throw InputError(where +
+                         " must hold numbers: [a, b, c] (box edges) or [[ax, ay, az], "
+                         "[bx, by, bz], [cx, cy, cz]] (edge vectors), in the file's unit");
       }
       numbers.push_back(v.get<double>());
     };

@@ -29,8 +29,9 @@ ForeignSpheres parse_yade_packing(std::string_view bytes, const std::string& sou
     if (fields.empty()) continue;
     const FieldPlace here{&source, line.number, 0, {}};
     if (fields[0] == "##PERIODIC::") {
-      if (out.h) fail_at(here, "a second ##PERIODIC:: line (the first is line " +
-                                   std::to_string(out.cell_line) + ")");
+      if (out.h)
+        fail_at(here, "a second ##PERIODIC:: line (the first is line " +
+                          std::to_string(out.cell_line) + ")");
       if (fields.size() != 4) {
         fail_at(here, "##PERIODIC:: needs the 3 edge lengths a b c of the box, got " +
                           std::to_string(fields.size() - 1) + " values");

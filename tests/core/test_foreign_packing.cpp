@@ -138,10 +138,10 @@ TEST_CASE("dempc -> Yade, LAMMPS, PFC, CSV -> dempc is bit-identical", "[core][i
     CHECK(same_data(back.packing, p));
     CHECK(back.packing.spec.particles == p.x.size());
     // Through files too, and into the JSON form and back.
-    const std::string path = (std::filesystem::temp_directory_path() /
-                              ("dempc_foreign_" + std::to_string(::getpid()) + "_" +
-                               dem::to_string(f)))
-                                 .string();
+    const std::string path =
+        (std::filesystem::temp_directory_path() /
+         ("dempc_foreign_" + std::to_string(::getpid()) + "_" + dem::to_string(f)))
+            .string();
     dem::write_foreign_packing(p, path, f);
     dem::save_packing(dem::read_packing_file(path, {}).packing, path + ".json");
     CHECK(same_data(dem::load_packing(path + ".json"), p));
@@ -173,9 +173,9 @@ TEST_CASE("A triclinic LAMMPS box is read as dempc's edge matrix and written bac
   const std::string written = dem::foreign_packing_text(tri, PackingFileFormat::lammps);
   CHECK_THAT(written, Contains("xy xz yz"));
   CHECK(same_data(parse(written, PackingFileFormat::lammps).packing, tri));
-  CHECK(same_data(parse(dem::foreign_packing_text(tri, PackingFileFormat::csv),
-                        PackingFileFormat::csv).packing,
-                  tri));
+  CHECK(same_data(
+      parse(dem::foreign_packing_text(tri, PackingFileFormat::csv), PackingFileFormat::csv).packing,
+      tri));
 }
 
 TEST_CASE("Writers refuse cells their format cannot hold", "[core][io][foreign][errors]") {
@@ -198,8 +198,7 @@ TEST_CASE("Centres outside the primary cell are wrapped on writing", "[core][io]
   const Eigen::Vector3d inside = p.x[5];
   p.x[5] += p.cell.h().col(1);  // the same sphere, one image over
   const dem::Packing back =
-      parse(dem::foreign_packing_text(p, PackingFileFormat::yade), PackingFileFormat::yade)
-          .packing;
+      parse(dem::foreign_packing_text(p, PackingFileFormat::yade), PackingFileFormat::yade).packing;
   CHECK((back.x[5] - inside).norm() < 1e-15);
   CHECK(back.x[6] == p.x[6]);
 }
@@ -230,98 +229,166 @@ TEST_CASE("Malformed foreign packing files are refused naming the line and the c
       "t\n\n2 atoms\n1 atom types\n\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # sphere\n\n";
   const std::string pfc_head = "# domain extent -1 1 -1 1 -1 1\nid,x,y,z,radius\n";
   const std::vector<Case> cases = {
-      {"yade nan", PackingFileFormat::yade, yade_head + "0.5 nan 0.5 0.1\n",
+      {"yade nan",
+       PackingFileFormat::yade,
+       yade_head + "0.5 nan 0.5 0.1\n",
        {"line 2", "column 2 (y)", "finite"}},
-      {"yade negative radius", PackingFileFormat::yade, yade_head + "0.5 0.5 0.5 -0.1\n",
+      {"yade negative radius",
+       PackingFileFormat::yade,
+       yade_head + "0.5 0.5 0.5 -0.1\n",
        {"line 2", "column 4 (r)", "> 0"}},
-      {"yade zero radius", PackingFileFormat::yade, yade_head + "0.2 0.2 0.2 0.1\n0.5 0.5 0.5 0\n",
+      {"yade zero radius",
+       PackingFileFormat::yade,
+       yade_head + "0.2 0.2 0.2 0.1\n0.5 0.5 0.5 0\n",
        {"line 3", "column 4 (r)"}},
-      {"yade missing column", PackingFileFormat::yade, yade_head + "0.5 0.5 0.5\n",
+      {"yade missing column",
+       PackingFileFormat::yade,
+       yade_head + "0.5 0.5 0.5\n",
        {"line 2", "column 4 (r) is missing"}},
-      {"yade extra columns", PackingFileFormat::yade, yade_head + "0.5 0.5 0.5 0.1 -1 7\n",
+      {"yade extra columns",
+       PackingFileFormat::yade,
+       yade_head + "0.5 0.5 0.5 0.1 -1 7\n",
        {"line 2", "column 6 is extra"}},
-      {"yade clump member", PackingFileFormat::yade, yade_head + "0.5 0.5 0.5 0.1 3\n",
+      {"yade clump member",
+       PackingFileFormat::yade,
+       yade_head + "0.5 0.5 0.5 0.1 3\n",
        {"line 2", "column 5 (clumpId)", "clump 3"}},
-      {"yade outside the cell", PackingFileFormat::yade, yade_head + "1.5 0.5 0.5 0.1\n",
+      {"yade outside the cell",
+       PackingFileFormat::yade,
+       yade_head + "1.5 0.5 0.5 0.1\n",
        {"line 2", "column 1 (x)", "outside the periodic cell"}},
-      {"yade malformed cell line", PackingFileFormat::yade, "##PERIODIC:: 1 1\n0.5 0.5 0.5 0.1\n",
+      {"yade malformed cell line",
+       PackingFileFormat::yade,
+       "##PERIODIC:: 1 1\n0.5 0.5 0.5 0.1\n",
        {"line 1", "##PERIODIC::", "3 edge lengths"}},
-      {"yade negative cell edge", PackingFileFormat::yade, "##PERIODIC:: 1 -1 1\n0 0 0 0.1\n",
+      {"yade negative cell edge",
+       PackingFileFormat::yade,
+       "##PERIODIC:: 1 -1 1\n0 0 0 0.1\n",
        {"line 1", "column 3 (b)"}},
-      {"yade decimal comma", PackingFileFormat::yade, yade_head + "0.5 0.5 0,5 0.1\n",
+      {"yade decimal comma",
+       PackingFileFormat::yade,
+       yade_head + "0.5 0.5 0,5 0.1\n",
        {"line 2", "column 3 (z)", "\"0,5\""}},
-      {"yade overflow", PackingFileFormat::yade, yade_head + "0.5 1e400 0.5 0.1\n",
+      {"yade overflow",
+       PackingFileFormat::yade,
+       yade_head + "0.5 1e400 0.5 0.1\n",
        {"line 2", "column 2 (y)"}},
-      {"lammps fewer rows than atoms", PackingFileFormat::lammps,
-       lammps_head + "1 1 0.2 1 0.5 0.5 0.5\n", {"line 12", "1 rows", "(line 3) states 2 atoms"}},
-      {"lammps more rows than atoms", PackingFileFormat::lammps,
+      {"lammps fewer rows than atoms",
+       PackingFileFormat::lammps,
+       lammps_head + "1 1 0.2 1 0.5 0.5 0.5\n",
+       {"line 12", "1 rows", "(line 3) states 2 atoms"}},
+      {"lammps more rows than atoms",
+       PackingFileFormat::lammps,
        lammps_head + "1 1 0.2 1 0.2 0.2 0.2\n2 1 0.2 1 0.5 0.5 0.5\n3 1 0.2 1 0.8 0.8 0.8\n",
        {"line 14", "more rows than the 2 atoms"}},
-      {"lammps missing column", PackingFileFormat::lammps, lammps_head + "1 1 0.2 1 0.5 0.5\n",
+      {"lammps missing column",
+       PackingFileFormat::lammps,
+       lammps_head + "1 1 0.2 1 0.5 0.5\n",
        {"line 12", "column 7 (z) is missing"}},
-      {"lammps extra column", PackingFileFormat::lammps,
-       lammps_head + "1 1 0.2 1 0.5 0.5 0.5 0 0 0 9\n", {"line 12", "column 11 is extra"}},
-      {"lammps zero diameter", PackingFileFormat::lammps, lammps_head + "1 1 0 1 0.5 0.5 0.5\n",
+      {"lammps extra column",
+       PackingFileFormat::lammps,
+       lammps_head + "1 1 0.2 1 0.5 0.5 0.5 0 0 0 9\n",
+       {"line 12", "column 11 is extra"}},
+      {"lammps zero diameter",
+       PackingFileFormat::lammps,
+       lammps_head + "1 1 0 1 0.5 0.5 0.5\n",
        {"line 12", "column 3 (diameter)"}},
-      {"lammps negative density", PackingFileFormat::lammps,
-       lammps_head + "1 1 0.2 -5 0.5 0.5 0.5\n", {"line 12", "column 4 (density)"}},
-      {"lammps infinite z", PackingFileFormat::lammps, lammps_head + "1 1 0.2 1 0.5 0.5 inf\n",
+      {"lammps negative density",
+       PackingFileFormat::lammps,
+       lammps_head + "1 1 0.2 -5 0.5 0.5 0.5\n",
+       {"line 12", "column 4 (density)"}},
+      {"lammps infinite z",
+       PackingFileFormat::lammps,
+       lammps_head + "1 1 0.2 1 0.5 0.5 inf\n",
        {"line 12", "column 7 (z)", "finite"}},
-      {"lammps duplicate id", PackingFileFormat::lammps,
+      {"lammps duplicate id",
+       PackingFileFormat::lammps,
        lammps_head + "4 1 0.2 1 0.2 0.2 0.2\n4 1 0.2 1 0.7 0.7 0.7\n",
        {"line 13", "column 1 (id)", "already used on line 12"}},
-      {"lammps type beyond atom types", PackingFileFormat::lammps,
+      {"lammps type beyond atom types",
+       PackingFileFormat::lammps,
        lammps_head + "1 2 0.2 1 0.2 0.2 0.2\n2 1 0.2 1 0.7 0.7 0.7\n",
        {"line 12", "column 2 (type)", "[1, 1]"}},
-      {"lammps other atom style", PackingFileFormat::lammps,
+      {"lammps other atom style",
+       PackingFileFormat::lammps,
        "t\n\n1 atoms\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # full\n\n1 1 1 0 .5 .5 .5\n",
        {"line 8", "# full", "atom_style sphere"}},
-      {"lammps inverted box", PackingFileFormat::lammps,
+      {"lammps inverted box",
+       PackingFileFormat::lammps,
        "t\n1 atoms\n1 0 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\nAtoms\n1 1 0.2 1 0.5 0.5 0.5\n",
        {"line 3", "column 2 (xhi)", "greater than xlo"}},
-      {"lammps atom outside the box", PackingFileFormat::lammps,
+      {"lammps atom outside the box",
+       PackingFileFormat::lammps,
        lammps_head + "1 1 0.2 1 0.2 0.2 0.2\n2 1 0.2 1 -0.1 0.7 0.7\n",
        {"line 13", "column 5 (x)", "outside the periodic cell"}},
-      {"lammps no z box line", PackingFileFormat::lammps,
+      {"lammps no z box line",
+       PackingFileFormat::lammps,
        "t\n1 atoms\n0 1 xlo xhi\n0 1 ylo yhi\nAtoms\n1 1 0.2 1 0.5 0.5 0.5\n",
        {"line 5", "zlo zhi"}},
-      {"lammps unknown header", PackingFileFormat::lammps,
+      {"lammps unknown header",
+       PackingFileFormat::lammps,
        "t\n1 atoms\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n3 widgets\nAtoms\n1 1 .2 1 .5 .5 .5\n",
        {"line 6", "header line"}},
-      {"lammps outside the tilted cell", PackingFileFormat::lammps,
+      {"lammps outside the tilted cell",
+       PackingFileFormat::lammps,
        "t\n1 atoms\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n0.5 0 0 xy xz yz\nAtoms\n"
        "1 1 0.2 1 0.05 0.9 0.5\n",
        {"line 8", "fractional coordinate along edge 0"}},
-      {"pfc wrong column header", PackingFileFormat::pfc,
-       "id,x,y,z,diameter\n1,0.5,0.5,0.5,0.1\n", {"line 1", "column 5 (radius)", "diameter"}},
-      {"pfc missing radius", PackingFileFormat::pfc, pfc_head + "1,0.5,0.5,0.5\n",
+      {"pfc wrong column header",
+       PackingFileFormat::pfc,
+       "id,x,y,z,diameter\n1,0.5,0.5,0.5,0.1\n",
+       {"line 1", "column 5 (radius)", "diameter"}},
+      {"pfc missing radius",
+       PackingFileFormat::pfc,
+       pfc_head + "1,0.5,0.5,0.5\n",
        {"line 3", "column 5 (radius) is missing"}},
-      {"pfc fractional id", PackingFileFormat::pfc, pfc_head + "1.5,0.5,0.5,0.5,0.1\n",
+      {"pfc fractional id",
+       PackingFileFormat::pfc,
+       pfc_head + "1.5,0.5,0.5,0.5,0.1\n",
        {"line 3", "column 1 (id)", "whole number"}},
-      {"pfc short domain line", PackingFileFormat::pfc,
-       "# domain extent -1 1 -1 1 -1\n1,0,0,0,0.1\n", {"line 1", "6 numbers, got 5"}},
-      {"pfc ball outside the domain", PackingFileFormat::pfc,
+      {"pfc short domain line",
+       PackingFileFormat::pfc,
+       "# domain extent -1 1 -1 1 -1\n1,0,0,0,0.1\n",
+       {"line 1", "6 numbers, got 5"}},
+      {"pfc ball outside the domain",
+       PackingFileFormat::pfc,
        pfc_head + "1,0.5,0.5,0.5,0.1\n2,-0.5,-1.2,0.5,0.1\n",
        {"line 4", "column 3 (y)", "not in [-1, 1]"}},
-      {"csv empty field", PackingFileFormat::csv, "x,y,z,r\n0.5,0.5,,0.1\n",
-       {"line 2", "column 3 (z)", "got \"\""}, 1.0},
-      {"csv radius not a number", PackingFileFormat::csv, "0.5,0.5,0.5,abc\n",
-       {"line 1", "column 4 (r)", "\"abc\""}, 1.0},
-      {"csv short cell line", PackingFileFormat::csv, "# cell: 1 0 0 0 1 0 0 0\n0.5,0.5,0.5,0.1\n",
+      {"csv empty field",
+       PackingFileFormat::csv,
+       "x,y,z,r\n0.5,0.5,,0.1\n",
+       {"line 2", "column 3 (z)", "got \"\""},
+       1.0},
+      {"csv radius not a number",
+       PackingFileFormat::csv,
+       "0.5,0.5,0.5,abc\n",
+       {"line 1", "column 4 (r)", "\"abc\""},
+       1.0},
+      {"csv short cell line",
+       PackingFileFormat::csv,
+       "# cell: 1 0 0 0 1 0 0 0\n0.5,0.5,0.5,0.1\n",
        {"line 1", "9 numbers, got 8"}},
-      {"csv cell given twice", PackingFileFormat::csv,
-       "# cell: 1 0 0 0 1 0 0 0 1\n0.5,0.5,0.5,0.1\n", {"line 1", "do not give one"}, 1.0},
-      {"csv overlap beyond the limit", PackingFileFormat::csv,
+      {"csv cell given twice",
+       PackingFileFormat::csv,
+       "# cell: 1 0 0 0 1 0 0 0 1\n0.5,0.5,0.5,0.1\n",
+       {"line 1", "do not give one"},
+       1.0},
+      {"csv overlap beyond the limit",
+       PackingFileFormat::csv,
        "0.2,0.2,0.2,0.1\n0.5,0.5,0.5,0.1\n0.65,0.5,0.5,0.1\n",
-       {"lines 2 and 3", "overlap by 0.4", "at most 0.1"}, 1.0},
-      {"csv sphere larger than the cell", PackingFileFormat::csv, "0.5,0.5,0.5,0.1\n0,0,0,2\n",
-       {"line 2", "column 4 (r)", "larger than the cell"}, 1.0},
+       {"lines 2 and 3", "overlap by 0.4", "at most 0.1"},
+       1.0},
+      {"csv sphere larger than the cell",
+       PackingFileFormat::csv,
+       "0.5,0.5,0.5,0.1\n0,0,0,2\n",
+       {"line 2", "column 4 (r)", "larger than the cell"},
+       1.0},
       {"csv no spheres", PackingFileFormat::csv, "x,y,z,r\n", {"holds no spheres"}, 1.0},
   };
   for (const Case& c : cases) {
     CAPTURE(c.name);
-    const dem::PackingReadOptions options = c.cell > 0.0 ? with_cell(c.cell)
-                                                         : dem::PackingReadOptions{};
+    const dem::PackingReadOptions options =
+        c.cell > 0.0 ? with_cell(c.cell) : dem::PackingReadOptions{};
     CHECK_THROWS_AS(parse(c.text, c.format, options), dem::InputError);
     try {
       parse(c.text, c.format, options);

@@ -60,9 +60,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Foreign packing files, recognised and named, without and with a cell from the caller (so that
   // files stating no cell reach the checks after it).
   using dem::PackingFileFormat;
-  for (PackingFileFormat format : {PackingFileFormat::automatic, PackingFileFormat::yade,
-                                   PackingFileFormat::lammps, PackingFileFormat::pfc,
-                                   PackingFileFormat::csv}) {
+  for (PackingFileFormat format :
+       {PackingFileFormat::automatic, PackingFileFormat::yade, PackingFileFormat::lammps,
+        PackingFileFormat::pfc, PackingFileFormat::csv}) {
     dem::PackingReadOptions options;
     options.format = format;
     refuses_only_with<InputError>([&] { dem::parse_packing_file(text, "fuzz-foreign", options); });
