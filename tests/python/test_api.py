@@ -53,6 +53,21 @@ def test_from_arrays_and_files_give_back_the_same_bits(packing, tmp_path):
     assert p.x.dtype == np.float64 and p.cell.tolist() == np.eye(3).tolist()
 
 
+def test_foreign_packings_load_and_run_like_their_json(source_dir, tmp_path):
+    # The bundled LAMMPS file holds the generated 2k packing at full precision (data/README.md).
+    lammps = dempc.Packing.load(source_dir / "data" / "packings" / "lammps_2k.data")
+    assert len(lammps) == 2000
+    json_path = tmp_path / "p.json"
+    lammps.save(json_path)
+    assert dempc.Packing.load(json_path).content_hash == lammps.content_hash
+    scene = tiny_scene(source_dir / "data" / "packings" / "plain_500_mm.csv")
+    scene["packing"].update(cell=[1.5, 1.5, 1.5], scale=1e-3)
+    a = dempc.run(scene)
+    with pytest.raises(dempc.InputError, match="states no periodic cell"):
+        dempc.run(tiny_scene(source_dir / "data" / "packings" / "plain_500_mm.csv"))
+    assert a.E > 0 and np.isfinite(a.C).all()
+
+
 def test_result_arrays_are_owned_copies(small_packing_file):
     result = dempc.run(tiny_scene(small_packing_file))
     C = result.C
