@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/packing/packing.hpp"
+#include "core/packing/packing_checks.hpp"
 
 namespace dem {
 
@@ -38,10 +39,10 @@ struct PackingReadOptions {
 /// @throws InputError naming `where` for another count or a non-finite number.
 Eigen::Matrix3d cell_from_numbers(const std::vector<double>& numbers, const std::string& where);
 
-/// Largest overlap r_i + r_j - |l| a foreign packing may hold, relative to the smaller radius [-]
-/// (the limit of every loaded packing, kMaxLoadedOverlap). Bonded PFC samples carry overlaps of
-/// about 1e-3 to 1e-2 of a radius: those are read, with a warning.
-constexpr double kMaxForeignOverlap = 0.1;
+/// Largest overlap r_i + r_j - |l| a foreign packing may hold, relative to the smaller radius [-]:
+/// the limit of every loaded packing. Bonded PFC samples carry overlaps of about 1e-3 to 1e-2 of
+/// a radius: those are read, with a warning.
+constexpr double kMaxForeignOverlap = kMaxLoadedOverlap;
 
 /// Tolerance of the inside-the-cell check, in fractional coordinates [-]: a centre must have
 /// h^-1 (x - origin) in [-kCellTolerance, 1 + kCellTolerance] on every edge.
