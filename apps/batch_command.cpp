@@ -18,6 +18,7 @@
 #include "core/error.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/network/bond_network.hpp"
+#include "farm/rank_farm.hpp"
 
 namespace dem::app {
 namespace {
@@ -116,26 +117,28 @@ void run(const BatchCommandOptions& o) {
   const std::string text = summary.dump(2) + "\n";
   if (o.out.empty() || o.out == "-") {
     std::cout << text;
-  } else {
+  } else if (farm::is_writer()) {
     write_file_atomically(o.out, text);
   }
 
-  print_surrogate_report(surrogate, std::cerr);
-  for (const calibrate::BatchPhase& p : result.phases) {
-    if (p.calibration) {
-      std::cerr << "[" << p.method << "] ";
-      print_phase(*p.calibration, std::cerr);
-    } else {
-      std::cerr << "FAILED " << p.name << ": " << p.error << "\n";
+  if (farm::is_writer()) {  // the report of the job, once
+    print_surrogate_report(surrogate, std::cerr);
+    for (const calibrate::BatchPhase& p : result.phases) {
+      if (p.calibration) {
+        std::cerr << "[" << p.method << "] ";
+        print_phase(*p.calibration, std::cerr);
+      } else {
+        std::cerr << "FAILED " << p.name << ": " << p.error << "\n";
+      }
     }
-  }
-  std::fprintf(stderr, "batch: %zu phases, %zu failed; surrogate %.2f s (%s), design %.2f s\n",
-               result.phases.size(), failed, seconds_surrogate, is_built ? "built" : "loaded",
-               seconds_design);
-  if (!o.table.empty()) {
-    std::cerr << (result.is_table_written ? "table written: "
-                                          : "table not written (no phase within tolerance): ")
-              << o.table << "\n";
+    std::fprintf(stderr, "batch: %zu phases, %zu failed; surrogate %.2f s (%s), design %.2f s\n",
+                 result.phases.size(), failed, seconds_surrogate, is_built ? "built" : "loaded",
+                 seconds_design);
+    if (!o.table.empty()) {
+      std::cerr << (result.is_table_written ? "table written: "
+                                            : "table not written (no phase within tolerance): ")
+                << o.table << "\n";
+    }
   }
   if (failed > 0) {
     throw InputError(std::to_string(failed) + " of " + std::to_string(result.phases.size()) +

@@ -8,6 +8,7 @@
 #include "apps/preflight.hpp"
 #include "apps/range_check.hpp"
 #include "core/io/value_range.hpp"
+#include "farm/rank_farm.hpp"
 
 namespace dem::app {
 
@@ -48,7 +49,10 @@ calibrate::EvaluatorOptions evaluator_options(const EvaluationChoice& choice) {
         choice.cache.empty() ? calibrate::RunCache::default_path() : choice.cache;
   }
   options.solver_tolerance = choice.solver_tolerance;
-  options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  // Rank 0 reports for the job (the other ranks' lines would repeat its own).
+  if (farm::is_writer()) {
+    options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  }
   return options;
 }
 

@@ -9,6 +9,7 @@
 #include "apps/commands.hpp"
 #include "apps/range_check.hpp"
 #include "core/error.hpp"
+#include "farm/rank_farm.hpp"
 
 namespace {
 
@@ -25,10 +26,21 @@ void prefer_polite_threads(char** argv) {
   execv("/proc/self/exe", argv);  // returns only on failure: then carry on as we are
 }
 
+// Reports an error and gives the exit code. With several MPI ranks the whole job ends here: the
+// other ranks may be waiting for this one, and nothing is half-written (results are written
+// atomically by rank 0 at the end, cache entries in transactions).
+int fail(const std::exception& e, int code) {
+  if (dem::farm::size() > 1) std::cerr << "rank " << dem::farm::rank() << ": ";
+  std::cerr << "error: " << e.what() << "\n";
+  dem::farm::abort_job_if_shared(code);
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   prefer_polite_threads(argv);
+  const dem::farm::Session session(argc, argv);  // mpirun -n K: the job's ranks
   CLI::App app{"dempc: DEM periodic-cell homogenization and calibration of bonded-particle models"};
   app.require_subcommand(1);
   app.set_version_flag("--version", DEM_VERSION);
@@ -57,14 +69,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const dem::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return fail(e, 2);
   } catch (const dem::NumericalError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 3;
+    return fail(e, 3);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return fail(e, 1);
   }
   return 0;
 }

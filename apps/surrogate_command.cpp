@@ -8,6 +8,7 @@
 #include "apps/evaluation_options.hpp"
 #include "apps/surrogate_options.hpp"
 #include "core/error.hpp"
+#include "farm/rank_farm.hpp"
 #include "surrogate/input_space.hpp"
 
 namespace dem::app {
@@ -32,6 +33,7 @@ void build(const BuildOptions& o) {
   bool is_built = false;
   const calibrate::PhaseSurrogate s = calibrate::obtain_phase_surrogate(
       pool, o.surrogate.design, path, o.surrogate.is_rebuild, pool.progress(), &is_built);
+  if (!farm::is_writer()) return;  // rank 0 reports for the job
   print_surrogate_report(s, std::cerr);
   const calibrate::EvaluatorStats stats = pool.stats();
   std::fprintf(stderr, "%s %s: %zu DEM evaluations (%zu computed, %zu from cache)\n",

@@ -24,6 +24,7 @@
 #include "core/io/packing_io.hpp"
 #include "core/io/sweep_file.hpp"
 #include "core/timing.hpp"
+#include "farm/rank_farm.hpp"
 
 namespace dem::app {
 namespace {
@@ -194,6 +195,7 @@ SweepReferences load_references(const SweepFile& file) {
 // Everything one series adds to the outputs.
 struct SeriesOutput {
   nlohmann::json entry;
+  std::string progress;  // the console lines of its RVEs
   std::string csv;
   std::string summary;
   double seconds_rves = 0.0;
@@ -212,7 +214,9 @@ std::vector<RveResult> run_fractions(const SweepSeries& s, const RveSetup& setup
                                                  setup.phases, setup.options, realisations);
     out.seconds_rves += r.seconds;
     ++out.rves;
-    std::cout << progress_line(s, r) << std::flush;
+    const std::string line = progress_line(s, r);
+    out.progress += line;
+    if (farm::is_writer()) std::cout << line << std::flush;
     out.csv += rve_csv_row(s.name, r) + "\n";
     items.push_back(rve_result_json(r, setup.phases));
     results.push_back(r);
@@ -296,6 +300,52 @@ void write_outputs(const std::string& out_dir, const nlohmann::json& out, const 
   write_file_atomically((dir / "summary.txt").string(), summary);
 }
 
+// The exact text form of a series' output, for the MPI farm (JSON doubles round-trip).
+std::string series_text(const SeriesOutput& s) {
+  return nlohmann::json{{"entry", s.entry},       {"progress", s.progress},
+                        {"csv", s.csv},           {"summary", s.summary},
+                        {"seconds_rves", s.seconds_rves}, {"rves", s.rves}}
+      .dump();
+}
+
+SeriesOutput series_from_text(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text);
+  SeriesOutput s;
+  s.entry = j.at("entry");
+  s.progress = j.at("progress").get<std::string>();
+  s.csv = j.at("csv").get<std::string>();
+  s.summary = j.at("summary").get<std::string>();
+  s.seconds_rves = j.at("seconds_rves").get<double>();
+  s.rves = j.at("rves").get<std::size_t>();
+  return s;
+}
+
+// Every series' output, in file order. Under mpirun the ranks share the series (round-robin:
+// its RVEs reuse one packing and base network, which a rank then builds once); rank 0 prints the
+// other ranks' RVE lines once their series are in. Each series' plots are written by its rank.
+std::vector<SeriesOutput> farmed_series(const SweepOptions& o, const SweepFile& file, bool fbc,
+                                        const SweepReferences& refs) {
+  // One packing and one base network per distinct packing description: reused by every RVE.
+  std::map<std::string, RveSetup> setups;
+  std::vector<SeriesOutput> outputs;
+  if (farm::size() == 1) {
+    for (const SweepSeries& s : file.series) outputs.push_back(run_series(o, s, fbc, refs, setups));
+    return outputs;
+  }
+  const std::vector<std::string> texts =
+      farm::map(file.series.size(), [&](const std::vector<std::size_t>& share) {
+        std::vector<std::string> mine;
+        for (std::size_t i : share)
+          mine.push_back(series_text(run_series(o, file.series[i], fbc, refs, setups)));
+        return mine;
+      });
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    outputs.push_back(series_from_text(texts[i]));
+    if (i % static_cast<std::size_t>(farm::size()) != 0) std::cout << outputs.back().progress;
+  }
+  return outputs;
+}
+
 void sweep(const SweepOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const SweepFile file = load_sweep_file(o.sweep);
@@ -304,8 +354,6 @@ void sweep(const SweepOptions& o) {
   check_series(file, o);
   std::filesystem::create_directories(o.out_dir);
 
-  // One packing and one base network per distinct packing description: reused by every RVE.
-  std::map<std::string, RveSetup> setups;
   nlohmann::json out;
   out["format"] = "dempc-sweep-result";
   out["version"] = 1;
@@ -315,8 +363,7 @@ void sweep(const SweepOptions& o) {
   std::string summary;
   double seconds_rves = 0.0;
   std::size_t rves = 0;
-  for (const SweepSeries& s : file.series) {
-    const SeriesOutput series = run_series(o, s, fbc, refs, setups);
+  for (const SeriesOutput& series : farmed_series(o, file, fbc, refs)) {
     csv += series.csv;
     summary += series.summary;
     seconds_rves += series.seconds_rves;
@@ -325,7 +372,7 @@ void sweep(const SweepOptions& o) {
   }
   const double total = seconds_since(start);
   out["timings"] = {{"total", total}, {"rves", seconds_rves}, {"rve_count", rves}};
-  write_outputs(o.out_dir, out, csv, summary);
+  if (farm::is_writer()) write_outputs(o.out_dir, out, csv, summary);
   std::cout << summary;
   std::printf(
       "\n%zu RVEs in %.2f s wall (%.2f s in the RVEs, the rest packing and set-up); "

@@ -8,10 +8,12 @@
 #include <cstdio>
 #include <mutex>
 
+#include "calibrate/batch_phase_io.hpp"
 #include "calibrate/calibration_table_io.hpp"
 #include "calibrate/coordination_gap.hpp"
 #include "calibrate/text_format.hpp"
 #include "core/error.hpp"
+#include "farm/rank_farm.hpp"
 #include "surrogate/model_inversion.hpp"
 
 namespace dem::calibrate {
@@ -196,28 +198,46 @@ BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOption
   const Shared shared{options, surrogate, surrogate::reachable_range(surrogate.model(), 0),
                       3.0 * cv_error + options.base.nu_tolerance, locked};
 
+  // One phase, its refusal or breakdown recorded (the other phases still run).
+  const auto design = [&](Evaluator& evaluator, std::size_t i) {
+    BatchPhase phase;
+    try {
+      phase = design_one(phases[i], shared, evaluator);
+    } catch (const InputError& e) {
+      phase.name = phases[i].target.name;
+      phase.error = e.what();
+    } catch (const NumericalError& e) {
+      phase.name = phases[i].target.name;
+      phase.error = e.what();
+    }
+    if (!phase.error.empty()) locked(phase.name + ": FAILED: " + phase.error);
+    return phase;
+  };
   BatchRun run;
   run.phases.resize(phases.size());
-  pool.for_each(phases.size(), [&](Evaluator& evaluator, std::size_t i) {
-    const std::string& name = phases[i].target.name;
-    try {
-      run.phases[i] = design_one(phases[i], shared, evaluator);
-    } catch (const InputError& e) {
-      run.phases[i].name = name;
-      run.phases[i].error = e.what();
-    } catch (const NumericalError& e) {
-      run.phases[i].name = name;
-      run.phases[i].error = e.what();
-    }
-    if (!run.phases[i].error.empty()) locked(name + ": FAILED: " + run.phases[i].error);
-  });
+  if (farm::size() == 1) {
+    pool.for_each(phases.size(),
+                  [&](Evaluator& evaluator, std::size_t i) { run.phases[i] = design(evaluator, i); });
+  } else {
+    // A calibration is sequential: the ranks share the phases. Ranks other than 0 have no run
+    // cache and compute every evaluation of their phases.
+    const std::vector<std::string> done =
+        farm::map(phases.size(), [&](const std::vector<std::size_t>& share) {
+          std::vector<std::string> texts(share.size());
+          pool.for_each(share.size(), [&](Evaluator& evaluator, std::size_t k) {
+            texts[k] = batch_phase_to_json(design(evaluator, share[k]));
+          });
+          return texts;
+        });
+    for (std::size_t i = 0; i < done.size(); ++i) run.phases[i] = batch_phase_from_json(done[i]);
+  }
 
   std::vector<PhaseCalibration> to_write;
   for (const BatchPhase& p : run.phases) {
     if (p.calibration && p.calibration->is_converged) to_write.push_back(*p.calibration);
   }
   if (!table_path.empty() && !to_write.empty()) {
-    merge_into_table_file(table_path, to_write);
+    if (farm::is_writer()) merge_into_table_file(table_path, to_write);  // the single writer
     run.is_table_written = true;
   }
   return run;

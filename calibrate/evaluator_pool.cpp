@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "farm/rank_farm.hpp"
 
 namespace dem::calibrate {
 namespace {
@@ -23,6 +24,9 @@ int solver_threads_per_job(int jobs) {
 EvaluatorPool::EvaluatorPool(PackingSource packing, EvaluatorOptions options, int jobs)
     : packing_(std::move(packing)), options_(std::move(options)) {
   if (jobs < 1) throw InputError("jobs must be >= 1, got " + std::to_string(jobs));
+  // Single writer: ranks other than 0 never open the run cache (evaluate_farmed() gives them
+  // rank 0's hits and has rank 0 store their results).
+  if (!farm::is_writer()) options_.cache_path.clear();
   if (options_.progress) {
     // One lock for the progress lines of every job.
     auto lock = std::make_shared<std::mutex>();

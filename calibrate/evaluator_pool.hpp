@@ -15,7 +15,8 @@ namespace dem::calibrate {
 /// split between the jobs: a job's solves use max(1, omp_get_max_threads() / jobs) threads,
 /// so jobs x solver threads stays within the machine. Results do not depend on `jobs`: every
 /// evaluation is bitwise the same whatever thread runs it (the solver is thread-count
-/// independent) and the cache stores each at most once.
+/// independent) and the cache stores each at most once. On MPI ranks other than 0 the pool has
+/// no run cache (rank 0 is the job's single writer, see farm/rank_farm.hpp).
 class EvaluatorPool {
  public:
   /// @param jobs number of parallel evaluators, >= 1.

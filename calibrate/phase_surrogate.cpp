@@ -3,7 +3,6 @@
 #include "calibrate/phase_surrogate.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,9 +11,11 @@
 #include <mutex>
 
 #include "calibrate/calibrator.hpp"
+#include "calibrate/farmed_evaluations.hpp"
 #include "calibrate/fnv_hash.hpp"
 #include "core/error.hpp"
 #include "core/io/text_file.hpp"
+#include "farm/rank_farm.hpp"
 #include "surrogate/cross_validation.hpp"
 #include "surrogate/model_io.hpp"
 #include "surrogate/space_filling.hpp"
@@ -150,26 +151,32 @@ PhaseSurrogate build_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign&
   check(design);
   const auto start = std::chrono::steady_clock::now();
   const Eigen::MatrixXd x = design_points(design);
-  Eigen::MatrixXd y(x.rows(), 4);
-  std::atomic<std::size_t> done{0};
-  std::mutex progress_lock;
-  pool.for_each(static_cast<std::size_t>(x.rows()), [&](Evaluator& evaluator, std::size_t i) {
-    EvaluationPoint p;
+  std::vector<EvaluationPoint> points(static_cast<std::size_t>(x.rows()));
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    EvaluationPoint& p = points[static_cast<std::size_t>(i)];
     p.material = {kTrialModulus, x(i, 0), design.radius_factor};
     p.gap_ratio = x(i, 1);
     p.cases = LoadCases::all;
-    const Evaluation e = evaluator.evaluate(p);
+  }
+  std::mutex progress_lock;
+  const std::string of_rank =
+      farm::size() > 1 ? " of rank " + std::to_string(farm::rank()) + "'s share" : "";
+  const std::vector<Evaluation> evaluations =
+      evaluate_farmed(pool, points, [&](std::size_t n, std::size_t of) {
+        if (progress && (n % 16 == 0 || n == of)) {
+          std::lock_guard<std::mutex> guard(progress_lock);
+          progress("surrogate: " + std::to_string(n) + "/" + std::to_string(of) +
+                   " DEM evaluations" + of_rank);
+        }
+      });
+  Eigen::MatrixXd y(x.rows(), 4);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    const Evaluation& e = evaluations[static_cast<std::size_t>(i)];
     y(i, 0) = e.nu;
     y(i, 1) = std::log(e.E / kTrialModulus);
     y(i, 2) = std::log(e.G / kTrialModulus);
     y(i, 3) = e.coordination;
-    const std::size_t n = ++done;
-    if (progress && (n % 16 == 0 || n == static_cast<std::size_t>(x.rows()))) {
-      std::lock_guard<std::mutex> guard(progress_lock);
-      progress("surrogate: " + std::to_string(n) + "/" + std::to_string(x.rows()) +
-               " DEM evaluations");
-    }
-  });
+  }
 
   const surrogate::InputSpace inputs({{surrogate_input::kK, surrogate::Transform::kLog,
                                        design.K_min, design.K_max},
@@ -263,8 +270,10 @@ PhaseSurrogate obtain_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign
   Evaluator& evaluator = pool.primary();
   // Temporaries of this model left by writers killed before their rename.
   const std::filesystem::path file(path);
-  remove_orphaned_temporaries(file.has_parent_path() ? file.parent_path().string() : ".",
-                              file.filename().string() + ".tmp-");
+  if (farm::is_writer()) {
+    remove_orphaned_temporaries(file.has_parent_path() ? file.parent_path().string() : ".",
+                                file.filename().string() + ".tmp-");
+  }
   if (!is_rebuild && std::filesystem::exists(path)) {
     PhaseSurrogate s = load_phase_surrogate(path);
     const bool is_same = s.packing_identity() == evaluator.packing_source().identity() &&
@@ -284,7 +293,7 @@ PhaseSurrogate obtain_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign
              " DEM evaluations (cached ones are read back)");
   }
   PhaseSurrogate s = build_phase_surrogate(pool, design, progress);
-  save_phase_surrogate(s, path);
+  if (farm::is_writer()) save_phase_surrogate(s, path);
   if (is_built) *is_built = true;
   return s;
 }

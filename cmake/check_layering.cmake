@@ -1,7 +1,8 @@
 # The folders are the architecture. Fails when a file includes a folder its layer may not see:
 #   apps -> calibrate -> core, calibrate -> surrogate; surrogate knows no DEM; core sees nothing
-#   above it. Inside core, each sub-folder sees only the folders below it in this table (files
-#   directly in core/ are the base every folder sees, and see only each other):
+#   above it; farm (the MPI ranks) moves bytes, sees only core's base (its error types) and is
+#   used by calibrate and apps. Inside core, each sub-folder sees only the folders below it in
+#   this table (files directly in core/ are the base every folder sees, and see only each other):
 #     packing    base
 #     network    base, packing
 #     elasticity base
@@ -32,11 +33,15 @@ endfunction()
 file(GLOB_RECURSE core_files ${SOURCE_DIR}/core/*.hpp ${SOURCE_DIR}/core/*.cpp)
 file(GLOB_RECURSE surrogate_files ${SOURCE_DIR}/surrogate/*.hpp ${SOURCE_DIR}/surrogate/*.cpp)
 file(GLOB_RECURSE calibrate_files ${SOURCE_DIR}/calibrate/*.hpp ${SOURCE_DIR}/calibrate/*.cpp)
+file(GLOB_RECURSE farm_files ${SOURCE_DIR}/farm/*.hpp ${SOURCE_DIR}/farm/*.cpp)
 foreach(f ${core_files})
-  forbid(${f} "#include \"(calibrate|surrogate|apps)/")
+  forbid(${f} "#include \"(calibrate|surrogate|farm|apps)/")
 endforeach()
 foreach(f ${surrogate_files})
-  forbid(${f} "#include \"(core|calibrate|apps)/")
+  forbid(${f} "#include \"(core|calibrate|farm|apps)/")
+endforeach()
+foreach(f ${farm_files})
+  forbid(${f} "#include \"(calibrate|surrogate|apps|core/[a-z_]+/)")
 endforeach()
 foreach(f ${calibrate_files})
   forbid(${f} "#include \"apps/")

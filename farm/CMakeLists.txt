@@ -1,0 +1,11 @@
+# The rank farm: one interface; MPI ranks with DEM_WITH_MPI, otherwise the one process itself.
+if(DEM_WITH_MPI)
+  add_library(dem_farm mpi_farm.cpp)
+  target_link_libraries(dem_farm PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(dem_farm PUBLIC DEM_WITH_MPI)
+else()
+  add_library(dem_farm serial_farm.cpp)
+endif()
+add_library(dem::farm ALIAS dem_farm)
+target_include_directories(dem_farm PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(dem_farm PUBLIC cxx_std_17)

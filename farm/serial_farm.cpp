@@ -1,0 +1,23 @@
+// The farm of a build without MPI: one rank, which computes every item itself.
+// SPDX-License-Identifier: MIT
+#include <numeric>
+
+#include "farm/rank_farm.hpp"
+
+namespace dem::farm {
+
+Session::Session(int&, char**&) {}
+Session::~Session() = default;
+int rank() { return 0; }
+int size() { return 1; }
+void abort_job_if_shared(int) {}
+
+std::vector<std::string> map(std::size_t count, const ShareTask& share) {
+  std::vector<std::size_t> items(count);
+  std::iota(items.begin(), items.end(), std::size_t{0});
+  return share(items);
+}
+
+std::string broadcast(const std::string& bytes) { return bytes; }
+
+}  // namespace dem::farm

@@ -1,0 +1,37 @@
+# Serial and `mpirun -n 2` runs of surrogate build, batch and sweep on small inputs write the same
+# files, bit for bit except wall times (compare_outputs.py; summary.txt byte for byte). A 2-rank
+# build with a run cache leaves every evaluation in it: rank 0 stored the other rank's results.
+# Arguments: -DDEMPC -DMPIEXEC -DDATA -DCOMPARE -DOUT.
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT}/serial ${OUT}/ranks)
+include(${CMAKE_CURRENT_LIST_DIR}/../apps/helpers.cmake)
+set(mpi ${MPIEXEC} -n 2 --oversubscribe)
+set(small --particles 1500 --samples 48 --max-degree 6)
+
+foreach(mode serial ranks)
+  set(launch "")
+  if(mode STREQUAL "ranks")
+    set(launch ${mpi})
+  endif()
+  set(o ${OUT}/${mode})
+  run(0 ${launch} ${DEMPC} surrogate build ${small} --no-cache --surrogate ${o}/surrogate.json)
+  # One phase is out of reach: every rank must agree on the exit status 2.
+  run(2 ${launch} ${DEMPC} batch ${DATA}/batch_phases.json ${small} --no-cache
+      --surrogate ${o}/surrogate.json --table ${o}/table.json --out ${o}/batch.json)
+  run(0 ${launch} ${DEMPC} sweep ${DATA}/small_sweep.json --no-plots --out-dir ${o}/sweep)
+endforeach()
+find_program(PYTHON NAMES python3 REQUIRED)
+run(0 ${PYTHON} ${COMPARE} ${OUT}/serial ${OUT}/ranks)
+require_text("${last_output}" "5 files compared, 0 differ")
+file(READ ${OUT}/serial/sweep/summary.txt a)
+file(READ ${OUT}/ranks/sweep/summary.txt b)
+if(NOT a STREQUAL b)
+  message(FATAL_ERROR "sweep summary.txt differs between 1 and 2 ranks")
+endif()
+
+# The single writer: 2 ranks fill a cache, then a serial rebuild finds all 48 evaluations in it.
+run(0 ${mpi} ${DEMPC} surrogate build ${small} --cache ${OUT}/cache/runs.sqlite
+    --surrogate ${OUT}/cached.json)
+run(0 ${DEMPC} surrogate build ${small} --cache ${OUT}/cache/runs.sqlite
+    --surrogate ${OUT}/cached.json --rebuild-surrogate)
+require_text("${last_error}" "48 DEM evaluations (0 computed, 48 from cache)")
