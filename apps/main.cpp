@@ -26,13 +26,13 @@ void prefer_polite_threads(char** argv) {
   execv("/proc/self/exe", argv);  // returns only on failure: then carry on as we are
 }
 
-// Reports an error and gives the exit code. With several MPI ranks the whole job ends here: the
-// other ranks may be waiting for this one, and nothing is half-written (results are written
-// atomically by rank 0 at the end, cache entries in transactions).
+// Reports an error and gives the exit code. With several MPI ranks the job ends with it (see
+// farm::end_with_error): nothing is half-written, as results are written atomically by rank 0
+// and cache entries in transactions.
 int fail(const std::exception& e, int code) {
   if (dem::farm::size() > 1) std::cerr << "rank " << dem::farm::rank() << ": ";
   std::cerr << "error: " << e.what() << "\n";
-  dem::farm::abort_job_if_shared(code);
+  dem::farm::end_with_error(code);
   return code;
 }
 

@@ -36,9 +36,11 @@ void build(const BuildOptions& o) {
   if (!farm::is_writer()) return;  // rank 0 reports for the job
   print_surrogate_report(s, std::cerr);
   const calibrate::EvaluatorStats stats = pool.stats();
-  std::fprintf(stderr, "%s %s: %zu DEM evaluations (%zu computed, %zu from cache)\n",
+  const std::string of_ranks =
+      farm::size() > 1 ? " on rank 0 of " + std::to_string(farm::size()) : std::string();
+  std::fprintf(stderr, "%s %s: %zu DEM evaluations (%zu computed, %zu from cache)%s\n",
                is_built ? "built" : "already built:", path.c_str(), stats.evaluations,
-               stats.computed, stats.cache_hits);
+               stats.computed, stats.cache_hits, of_ranks.c_str());
   std::cout << path << "\n";
 }
 

@@ -1,6 +1,7 @@
 // The farm over MPI ranks: items shared round-robin, results gathered by rank 0 and broadcast.
 // SPDX-License-Identifier: MIT
 #include <mpi.h>
+#include <unistd.h>
 
 #include <climits>
 #include <csignal>
@@ -17,6 +18,7 @@ namespace dem::farm {
 namespace {
 
 bool is_initialised = false;
+bool is_ended = false;  // this rank has met the others at the end of the job
 int this_rank = 0;
 int rank_count = 1;
 
@@ -112,14 +114,27 @@ Session::Session(int& argc, char**& argv) {
 }
 
 Session::~Session() {
-  if (is_initialised) MPI_Finalize();
+  if (!is_initialised) return;
+  // The end of the job: a rank that failed alone (end_with_error) is waiting for this barrier.
+  if (!is_ended) MPI_Barrier(MPI_COMM_WORLD);
+  MPI_Finalize();
 }
 
 int rank() { return this_rank; }
 int size() { return rank_count; }
 
-void abort_job_if_shared(int code) {
-  if (rank_count > 1) MPI_Abort(MPI_COMM_WORLD, code);
+void end_with_error(int code) {
+  if (rank_count == 1) return;
+  if (this_rank == 0) MPI_Abort(MPI_COMM_WORLD, code);
+  MPI_Request end;
+  MPI_Ibarrier(MPI_COMM_WORLD, &end);
+  const double deadline = MPI_Wtime() + 30.0;
+  int is_done = 0;
+  while (MPI_Test(&end, &is_done, MPI_STATUS_IGNORE) == MPI_SUCCESS && !is_done) {
+    if (MPI_Wtime() > deadline) MPI_Abort(MPI_COMM_WORLD, code);
+    usleep(10000);
+  }
+  is_ended = true;
 }
 
 std::vector<std::string> map(std::size_t count, const ShareTask& share) {

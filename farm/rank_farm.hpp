@@ -26,9 +26,13 @@ int size();  ///< ranks of the job, >= 1
 /// safe on network file systems) and writes tables, surrogates and result files.
 inline bool is_writer() { return rank() == 0; }
 
-/// Ends every rank of the job with `code` after an error that only this rank has seen (MPI_Abort
-/// with several ranks: the others may be waiting for it). With one rank it returns.
-void abort_job_if_shared(int code);
+/// Ends this rank's part of the job after an error, before main() returns `code`. Rank 0 ends
+/// the whole job at once (MPI_Abort with `code`; what it wrote is complete: results are written
+/// atomically). Another rank first waits up to 30 s for every rank to reach the end of the job
+/// (an error every rank meets, such as a bad input, then ends it normally, or rank 0's abort
+/// does), and ends the job itself otherwise (its error alone: the others may be waiting for it).
+/// With one rank it does nothing.
+void end_with_error(int code);
 
 /// Computes the results of the given items (indices into the job's list), in that order, on this
 /// rank. It may use threads; an exception fails the whole map.

@@ -10,7 +10,7 @@ Session::Session(int&, char**&) {}
 Session::~Session() = default;
 int rank() { return 0; }
 int size() { return 1; }
-void abort_job_if_shared(int) {}
+void end_with_error(int) {}
 
 std::vector<std::string> map(std::size_t count, const ShareTask& share) {
   std::vector<std::size_t> items(count);

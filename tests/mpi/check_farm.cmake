@@ -15,6 +15,9 @@ foreach(mode serial ranks)
   endif()
   set(o ${OUT}/${mode})
   run(0 ${launch} ${DEMPC} surrogate build ${small} --no-cache --surrogate ${o}/surrogate.json)
+  if(mode STREQUAL "ranks")  # the points were shared: rank 0 computed half of them
+    require_text("${last_error}" "24 DEM evaluations (24 computed, 0 from cache) on rank 0 of 2")
+  endif()
   # One phase is out of reach: every rank must agree on the exit status 2.
   run(2 ${launch} ${DEMPC} batch ${DATA}/batch_phases.json ${small} --no-cache
       --surrogate ${o}/surrogate.json --table ${o}/table.json --out ${o}/batch.json)

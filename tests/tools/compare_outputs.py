@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Compares two folders written by bundled_outputs.sh: every JSON value and CSV cell must be equal,
-except timings, memory, dates, cache paths and the output folder's own path.
+except timings, memory, dates (and checksums over them), cache paths and the output folder's own
+path.
 Usage: tests/tools/compare_outputs.py BEFORE AFTER  (exit 1 if any file differs)."""
 import json,sys,os,re
-skip=re.compile(r'time|timing|seconds|peak_memory|wall|date|created|elapsed|_s$|cache', re.I)
+# (a table's checksum covers its phases' wall times and dates)
+skip=re.compile(r'time|timing|seconds|peak_memory|wall|date|created|elapsed|_s$|cache|checksum', re.I)
 def norm(d):
     if isinstance(d,dict): return {k:norm(v) for k,v in d.items() if not skip.search(k)}
     if isinstance(d,list): return [norm(x) for x in d]
