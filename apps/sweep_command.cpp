@@ -302,10 +302,13 @@ void write_outputs(const std::string& out_dir, const nlohmann::json& out, const 
 
 // The exact text form of a series' output, for the MPI farm (JSON doubles round-trip).
 std::string series_text(const SeriesOutput& s) {
-  return nlohmann::json{{"entry", s.entry},       {"progress", s.progress},
-                        {"csv", s.csv},           {"summary", s.summary},
-                        {"seconds_rves", s.seconds_rves}, {"rves", s.rves}}
-      .dump();
+  const nlohmann::json j = {{"entry", s.entry},
+                            {"progress", s.progress},
+                            {"csv", s.csv},
+                            {"summary", s.summary},
+                            {"seconds_rves", s.seconds_rves},
+                            {"rves", s.rves}};
+  return j.dump();
 }
 
 SeriesOutput series_from_text(const std::string& text) {
@@ -374,10 +377,11 @@ void sweep(const SweepOptions& o) {
   out["timings"] = {{"total", total}, {"rves", seconds_rves}, {"rve_count", rves}};
   if (farm::is_writer()) write_outputs(o.out_dir, out, csv, summary);
   std::cout << summary;
+  const char* of_ranks = farm::size() > 1 ? ", summed over the ranks" : "";
   std::printf(
-      "\n%zu RVEs in %.2f s wall (%.2f s in the RVEs, the rest packing and set-up); "
+      "\n%zu RVEs in %.2f s wall (%.2f s in the RVEs%s, the rest packing and set-up); "
       "results in %s/\n",
-      rves, total, seconds_rves, o.out_dir.c_str());
+      rves, total, seconds_rves, of_ranks, o.out_dir.c_str());
 }
 
 }  // namespace

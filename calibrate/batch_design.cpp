@@ -216,8 +216,9 @@ BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOption
   BatchRun run;
   run.phases.resize(phases.size());
   if (farm::size() == 1) {
-    pool.for_each(phases.size(),
-                  [&](Evaluator& evaluator, std::size_t i) { run.phases[i] = design(evaluator, i); });
+    pool.for_each(phases.size(), [&](Evaluator& evaluator, std::size_t i) {
+      run.phases[i] = design(evaluator, i);
+    });
   } else {
     // A calibration is sequential: the ranks share the phases. Ranks other than 0 have no run
     // cache and compute every evaluation of their phases.

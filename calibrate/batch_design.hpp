@@ -57,7 +57,9 @@ struct BatchRun {
 /// surrogate's reachable range over its whole box by more than three times its largest
 /// cross-validation error is refused at once, naming the range; a phase refused (InputError)
 /// or broken (NumericalError) is recorded and the others still run. When `table_path` is not
-/// empty the phases within tolerance are merged into that table at the end (atomically).
+/// empty the phases within tolerance are merged into that table at the end (atomically). Under
+/// mpirun the ranks share the phases (farm::map, their outcomes in batch_phase_to_json() form)
+/// and rank 0 alone merges the table.
 /// @throws InputError if the surrogate was built on another packing or for another lambda.
 BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOptions& options,
                        const PhaseSurrogate& surrogate, EvaluatorPool& pool,

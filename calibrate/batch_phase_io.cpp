@@ -21,7 +21,8 @@ std::string batch_phase_to_json(const BatchPhase& p) {
                         {"seconds", p.seconds},
                         {"error", p.error},
                         {"calibration", nullptr}};
-  if (p.calibration) doc["calibration"] = calibration_table_json(CalibrationTable{{*p.calibration}});
+  if (p.calibration)
+    doc["calibration"] = calibration_table_json(CalibrationTable{{*p.calibration}});
   return doc.dump();
 }
 

@@ -78,8 +78,9 @@ class PhaseSurrogate {
 };
 
 /// Evaluates the design with LoadCases::all at E* = kTrialModulus through the pool (cached:
-/// a rebuild reads its runs back), over the job's MPI ranks with evaluate_farmed(), and fits every output by k-fold cross-validation over
-/// degrees 1..max_degree, each output at its own degree.
+/// a rebuild reads its runs back), over the job's MPI ranks with evaluate_farmed(), and fits
+/// every output by k-fold cross-validation over degrees 1..max_degree, each output at its own
+/// degree.
 /// @param progress optional; one line per 16 evaluations and one for the fit.
 /// @throws InputError for a bad design; NumericalError if a design point does not give a
 /// spanning network (narrow the gap range) or a solve fails.
@@ -106,7 +107,8 @@ PhaseSurrogate load_phase_surrogate(const std::string& path);
 
 /// The surrogate in `path` when the file exists, `is_rebuild` is false and it was trained on
 /// the pool's packing at its solver tolerance with the design's lambda; otherwise one built
-/// with build_phase_surrogate() and saved to `path` (by rank 0 only). `is_built` (optional) says which.
+/// with build_phase_surrogate() and saved to `path` (by rank 0 only). `is_built` (optional)
+/// says which.
 /// @throws InputError if an existing file is not a phase surrogate (it is left untouched: give
 /// another path or remove it), and as build_phase_surrogate().
 PhaseSurrogate obtain_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign& design,

@@ -72,8 +72,8 @@ std::vector<std::string> gather(const std::string& block) {
   std::vector<std::string> blocks;
   if (this_rank == 0) {
     for (std::size_t r = 0; r < lengths.size(); ++r) {
-      blocks.push_back(all.substr(static_cast<std::size_t>(offsets[r]),
-                                  static_cast<std::size_t>(lengths[r])));
+      blocks.push_back(
+          all.substr(static_cast<std::size_t>(offsets[r]), static_cast<std::size_t>(lengths[r])));
     }
   }
   return blocks;

@@ -13,6 +13,9 @@ add_test(NAME mpi_farm_rank_failure
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/farm_failure
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_farm_failure.cmake)
 # Two ranks of one thread each: the 2-core CI machine is not oversubscribed by the test itself.
+# mpirun refuses to run as root unless told (CI containers often are root).
+set(mpi_environment OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive OMPI_ALLOW_RUN_AS_ROOT=1
+                    OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
 set_tests_properties(mpi_farm_matches_serial mpi_farm_rank_failure
                      PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE
-                                ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+                                ENVIRONMENT "${mpi_environment}")
