@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/io/contact_law_io.hpp"
 #include "core/io/value_range.hpp"
+#include "farm/rank_farm.hpp"
 
 namespace dem::app {
 
@@ -70,7 +71,10 @@ calibrate::EvaluatorOptions evaluator_options(const EvaluationChoice& choice) {
   }
   options.solver_tolerance = choice.solver_tolerance;
   options.law = contact_law(choice);
-  options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  // Rank 0 reports for the job (the other ranks' lines would repeat its own).
+  if (farm::is_writer()) {
+    options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  }
   return options;
 }
 

@@ -61,7 +61,9 @@ struct BatchRun {
 /// surrogate's slope first, then the DEM runs') and E* rescaled by E_target / E, up to
 /// max_dem_runs runs; (4) otherwise calibrate_phase() at that gap. A phase refused (InputError)
 /// or broken (NumericalError) is recorded and the others still run. When `table_path` is not
-/// empty the phases within tolerance are merged into that table at the end (atomically).
+/// empty the phases within tolerance are merged into that table at the end (atomically). Under
+/// mpirun the ranks share the phases (farm::map, their outcomes in batch_phase_to_json() form)
+/// and rank 0 alone merges the table.
 /// @throws InputError if the surrogate was built on another packing or for another lambda.
 BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOptions& options,
                        const PhaseSurrogate& surrogate, EvaluatorPool& pool,
