@@ -48,6 +48,10 @@ endif()
 add_compile_definitions(DEM_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(core)
+option(DEM_WITH_MPI "Build the distributed engines (PETSc static solve; needs MPI and PETSc)" OFF)
+if(DEM_WITH_MPI)
+  include(cmake/petsc.cmake)  # the distributed/ library, dem::distributed
+endif()
 add_subdirectory(surrogate)
 add_subdirectory(calibrate)
 if(DEM_BUILD_APPS)

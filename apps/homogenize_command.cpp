@@ -13,6 +13,7 @@
 #include "apps/rve_report.hpp"
 #include "apps/rve_setup.hpp"
 #include "apps/sample_builder.hpp"
+#include "apps/solver_choice.hpp"
 #include "core/error.hpp"
 #include "core/io/packing_io.hpp"
 #include "core/io/vtk_export.hpp"
@@ -30,6 +31,7 @@ struct HomogenizeOptions {
   bool free_boundary = false;
   bool all_rules = false;
   std::string target_error, error_bench;  ///< --target-error: N and tolerance from a saved bench
+  std::string solver;
 };
 
 // --target-error: the cheapest N and solver tolerance of the saved error bench (the 50 % G/A FCC
@@ -112,6 +114,7 @@ void homogenize(const HomogenizeOptions& o) {
   Scene scene = load_scene(o.scene);
   resolve_calibrated_materials(scene);
   if (!o.target_error.empty()) apply_target_error(o, scene);
+  apply_solver_choice(o.solver, scene.solver);
   require_writable_file(o.out, "--out");
   RveSetup setup = rve_setup(scene);
   if (o.fraction >= 0.0) setup.spec.fraction = o.fraction;
@@ -130,7 +133,7 @@ void homogenize(const HomogenizeOptions& o) {
   nlohmann::json doc = rve_result_json(r, setup.phases);
   doc["scene"] = o.scene;
   if (o.all_rules) doc["rules"] = compare_rules(setup);
-  if (!o.vtk.empty()) {
+  if (!o.vtk.empty() && writes_output()) {
     std::vector<int> classes;
     for (BondClass c : network.bond_class) classes.push_back(static_cast<int>(c));
     const std::vector<std::string> files =
@@ -140,7 +143,7 @@ void homogenize(const HomogenizeOptions& o) {
   }
   doc["timings"]["total"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!o.out.empty()) emit_json(doc, o.out);
+  if (!o.out.empty() && writes_output()) emit_json(doc, o.out);
   std::printf("wall time %.2f s\n", doc["timings"]["total"].get<double>());
 }
 
@@ -168,6 +171,7 @@ void add_homogenize_command(CLI::App& app) {
                   "Pick N and solver tolerance from the saved error bench: the cheapest setting "
                   "whose error on E, nu, C11, C12, C44 is at most this, e.g. 0.5% or 0.005");
   add_error_bench_option(cmd, o->error_bench);
+  add_solver_option(cmd, o->solver);
   cmd->callback([o]() { homogenize(*o); });
 }
 

@@ -10,6 +10,7 @@
 #include "apps/report.hpp"
 #include "apps/sample_builder.hpp"
 #include "apps/scene_run.hpp"
+#include "apps/solver_choice.hpp"
 #include "core/io/scene.hpp"
 #include "core/timing.hpp"
 
@@ -19,6 +20,7 @@ namespace {
 struct RunOptions {
   std::string scene;
   std::string out;
+  std::string solver;
 };
 
 void print_summary(const Homogenization& h, std::ostream& os) {
@@ -49,12 +51,14 @@ void run(const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Scene scene = load_scene(options.scene);
   resolve_calibrated_materials(scene);
+  apply_solver_choice(options.solver, scene.solver);
   require_writable_file(options.out, "--out");
   Packing packing = scene_packing(scene);
   const double seconds_packing = seconds_since(start);
   std::ostream& summary = options.out.empty() || options.out == "-" ? std::cerr : std::cout;
   const SceneRun run =
       run_scene(scene, std::move(packing), options.scene, seconds_packing, start);
+  if (!writes_output()) return;  // ranks > 0 of a distributed solve
   emit_json(run.report, options.out);
   if (run.statics) {
     print_summary(*run.statics, summary);
@@ -72,6 +76,7 @@ void add_run_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out,-o", options->out, "Result JSON file (default: stdout)");
+  add_solver_option(cmd, options->solver);
   cmd->callback([options]() { run(*options); });
 }
 

@@ -1,6 +1,7 @@
 # The folders are the architecture. Fails when a file includes a folder its layer may not see:
 #   apps -> calibrate -> core, calibrate -> surrogate; surrogate knows no DEM; core sees nothing
-#   above it. Inside core, each sub-folder sees only the folders below it in this table (files
+#   above it; apps -> distributed (the PETSc engine, MPI builds) -> core: only apps include it,
+#   and it includes neither JSON nor the layers beside it. Inside core, each sub-folder sees only the folders below it in this table (files
 #   directly in core/ are the base every folder sees, and see only each other):
 #     packing    base
 #     network    base, packing
@@ -32,14 +33,20 @@ endfunction()
 file(GLOB_RECURSE core_files ${SOURCE_DIR}/core/*.hpp ${SOURCE_DIR}/core/*.cpp)
 file(GLOB_RECURSE surrogate_files ${SOURCE_DIR}/surrogate/*.hpp ${SOURCE_DIR}/surrogate/*.cpp)
 file(GLOB_RECURSE calibrate_files ${SOURCE_DIR}/calibrate/*.hpp ${SOURCE_DIR}/calibrate/*.cpp)
+file(GLOB_RECURSE distributed_files ${SOURCE_DIR}/distributed/*.hpp
+     ${SOURCE_DIR}/distributed/*.cpp)
 foreach(f ${core_files})
-  forbid(${f} "#include \"(calibrate|surrogate|apps)/")
+  forbid(${f} "#include \"(calibrate|surrogate|apps|distributed)/")
 endforeach()
 foreach(f ${surrogate_files})
-  forbid(${f} "#include \"(core|calibrate|apps)/")
+  forbid(${f} "#include \"(core|calibrate|apps|distributed)/")
 endforeach()
 foreach(f ${calibrate_files})
-  forbid(${f} "#include \"apps/")
+  forbid(${f} "#include \"(apps|distributed)/")
+endforeach()
+foreach(f ${distributed_files})
+  forbid(${f} "#include \"(calibrate|surrogate|apps)/")
+  forbid(${f} "#include [<\"]nlohmann/")
 endforeach()
 
 # Folders inside core: what each may include (besides its own folder and the base).

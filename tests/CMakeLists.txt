@@ -17,6 +17,9 @@ if(TARGET dempc)
   add_subdirectory(apps)     # end-to-end checks of the program's outputs
   add_subdirectory(hostile)  # hostile inputs: refused cleanly, nothing written
   add_subdirectory(faults)   # kills, concurrency, corruption and disk errors
+  if(DEM_WITH_MPI)
+    add_subdirectory(mpi)    # the distributed engines against the threaded ones (label mpi)
+  endif()
 endif()
 if(DEM_PYTHON_MODULE)
   add_subdirectory(python)  # pytest suites of the Python module and its examples

@@ -172,11 +172,14 @@ std::vector<std::uint32_t> rank_tiles(const std::array<int, 3>& tiles,
   layout.colour_first[0] = 0;
   for (int c = 0; c < 8; ++c) layout.colour_first[c + 1] = layout.colour_first[c] + per_colour[c];
   std::vector<std::uint32_t> fill(layout.colour_first.begin(), layout.colour_first.end() - 1);
+  layout.tile_coord.resize(tile_count);
   for (int tz = 0; tz < tiles[2]; ++tz)
     for (int ty = 0; ty < tiles[1]; ++ty)
-      for (int tx = 0; tx < tiles[0]; ++tx)
-        rank_of_tile[(std::size_t(tz) * tiles[1] + ty) * tiles[0] + tx] =
-            fill[colour_of(tx, ty, tz)]++;
+      for (int tx = 0; tx < tiles[0]; ++tx) {
+        const std::uint32_t rank = fill[colour_of(tx, ty, tz)]++;
+        rank_of_tile[(std::size_t(tz) * tiles[1] + ty) * tiles[0] + tx] = rank;
+        layout.tile_coord[rank] = {{tx, ty, tz}};
+      }
   return rank_of_tile;
 }
 

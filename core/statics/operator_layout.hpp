@@ -57,6 +57,7 @@ struct OperatorLayout {
   std::vector<std::uint32_t> tile_first;
   std::array<std::uint32_t, 9> colour_first{};
   std::array<int, 3> tiles_per_axis{{1, 1, 1}};
+  std::vector<std::array<int, 3>> tile_coord;  ///< grid coordinates (x, y, z) of tile t
   std::size_t tile_count() const { return tile_first.size() - 1; }
 };
 

@@ -161,6 +161,15 @@ const SweepKernels<R>* sweep_kernels_for(const char* isa) {
   return kernels_for<R>(isa);
 }
 
+void coupling_block(const HalfBond& h, double* block) {
+  for (int c = 0; c < 6; ++c) {
+    double unit[6] = {}, column[6] = {};
+    unit[c] = 1.0;
+    generic::pull<1>(h, unit, column, 1.0);
+    for (int r = 0; r < 6; ++r) block[6 * r + c] = column[r];
+  }
+}
+
 template const SweepKernels<1>& sweep_kernels<1>();
 template const SweepKernels<3>& sweep_kernels<3>();
 template const SweepKernels<6>& sweep_kernels<6>();

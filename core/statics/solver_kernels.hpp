@@ -82,4 +82,9 @@ const SweepKernels<R>& sweep_kernels();
 template <int R>
 const SweepKernels<R>* sweep_kernels_for(const char* isa);
 
+/// The coupling block K_so of half-bond h (own sphere s, far end o), row-major 6x6 in `block`:
+/// the columns are the portable kernel's products with the unit vectors, so an assembled matrix
+/// (the PETSc engine) and the matrix-free products share one bond law.
+void coupling_block(const HalfBond& h, double* block);
+
 }  // namespace dem::detail

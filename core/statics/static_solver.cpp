@@ -624,6 +624,7 @@ StaticSolution solve_static(const BondOperator& op, const StaticSolverOptions& o
   if (!(options.relaxation > 0.0 && options.relaxation < 2.0)) {
     throw std::invalid_argument("solve_static: relaxation must be in (0, 2)");
   }
+  if (options.backend) return options.backend(op, options);
   return options.cases == LoadCases::all ? solve_cases<6>(op, options)
                                          : solve_cases<3>(op, options);
 }

@@ -26,6 +26,12 @@ enum class Preconditioner {
 };
 
 struct StaticSolution;
+struct StaticSolverOptions;
+
+/// A solver that replaces the threaded one (the PETSc engine of distributed/, set by the program
+/// when it is built with MPI and asked for it): solve_static then hands the operator to it.
+using StaticSolverBackend = StaticSolution (*)(const BondOperator& op,
+                                               const StaticSolverOptions& options);
 
 struct StaticSolverOptions {
   /// Stop when the estimated remaining error of every computed diagonal entry of C, relative to
@@ -41,6 +47,9 @@ struct StaticSolverOptions {
   /// loaded spheres (e.g. the same packing at a neighbouring K*), same number of cases. Not owned;
   /// must outlive the call. Null: start from zero fluctuation.
   const StaticSolution* initial_guess = nullptr;
+  /// Null: the threaded SSOR-CG of this file. Not part of a run's identity: a backend must give
+  /// C to the same tolerance.
+  StaticSolverBackend backend = nullptr;
 };
 
 /// Equilibrium of the network under unit macro strains.

@@ -1,0 +1,51 @@
+// --solver choice.
+// SPDX-License-Identifier: MIT
+#include "apps/solver_choice.hpp"
+
+#include <cstdio>
+#include <memory>
+
+#include "core/error.hpp"
+#ifdef DEM_WITH_MPI
+#include "distributed/petsc_session.hpp"
+#include "distributed/petsc_static_solver.hpp"
+#endif
+
+namespace dem::app {
+
+void add_solver_option(CLI::App* cmd, std::string& choice) {
+  cmd->add_option("--solver", choice,
+                  "Static solver: threaded (SSOR-CG, default), petsc-gamg or petsc-hypre (CG with "
+                  "PETSc's GAMG or hypre BoomerAMG over the ranks of mpirun; MPI builds only)")
+      ->check(CLI::IsMember({"threaded", "petsc-gamg", "petsc-hypre"}));
+}
+
+void apply_solver_choice(const std::string& choice, StaticSolverOptions& options) {
+  if (choice.empty() || choice == "threaded") return;
+#ifdef DEM_WITH_MPI
+  // PETSc (and MPI) from the first PETSc solve to the end of the program.
+  static const std::unique_ptr<PetscSession> session = std::make_unique<PetscSession>();
+  // One report: the other ranks compute alongside rank 0 and stay silent on stdout.
+  if (petsc_rank() != 0 && !std::freopen("/dev/null", "w", stdout)) {
+    throw NumericalError("cannot silence stdout on rank " + std::to_string(petsc_rank()));
+  }
+  set_petsc_preconditioner(choice == "petsc-hypre" ? PetscPreconditioner::hypre
+                                                   : PetscPreconditioner::gamg);
+  options.backend = &solve_static_petsc;
+#else
+  (void)options;
+  throw InputError("--solver " + choice +
+                   ": this dempc is built without MPI; allowed: threaded (rebuild with "
+                   "-DDEM_WITH_MPI=ON for petsc-gamg and petsc-hypre)");
+#endif
+}
+
+bool writes_output() {
+#ifdef DEM_WITH_MPI
+  return petsc_rank() == 0;
+#else
+  return true;
+#endif
+}
+
+}  // namespace dem::app

@@ -1,0 +1,21 @@
+// PETSc (and MPI) for the life of the program, and which rank writes.
+// SPDX-License-Identifier: MIT
+#pragma once
+
+namespace dem {
+
+/// PetscInitialize on construction (which initialises MPI), PetscFinalize on destruction. The
+/// PETSc options come from the environment (PETSC_OPTIONS), not from the command line, which
+/// belongs to dempc.
+class PetscSession {
+ public:
+  PetscSession();
+  ~PetscSession();
+  PetscSession(const PetscSession&) = delete;
+  PetscSession& operator=(const PetscSession&) = delete;
+};
+
+/// This process's rank in PETSC_COMM_WORLD (0 before a session or without MPI).
+int petsc_rank();
+
+}  // namespace dem

@@ -1,0 +1,327 @@
+// PETSc static solve: tile-block decomposition, row-local assembly, CG + AMG, energy C.
+// SPDX-License-Identifier: MIT
+#include "distributed/petsc_static_solver.hpp"
+
+#include <petscksp.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+#include "core/elasticity/voigt.hpp"
+#include "core/error.hpp"
+#include "core/statics/solver_kernels.hpp"
+
+namespace dem {
+namespace {
+
+PetscPreconditioner chosen_pc = PetscPreconditioner::gamg;
+
+void check(PetscErrorCode code, const char* what) {
+  if (code != 0) throw NumericalError(std::string("PETSc: ") + what + " failed (code " +
+                                      std::to_string(int(code)) + ")");
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Owner rank of every loaded sphere and the global (PETSc) number of each: by rank, then in
+// operator order. A tile (tx, ty, tz) of an n-tile axis goes to sub-box floor(t p / n) of p.
+struct Decomposition {
+  std::vector<int> owner;
+  std::vector<PetscInt> global;  // global block row of loaded sphere s
+  std::vector<PetscInt> first;   // first global block row of each rank, and the total
+};
+
+Decomposition decompose(const detail::OperatorLayout& layout, int ranks) {
+  int dims[3] = {0, 0, 0};
+  MPI_Dims_create(ranks, 3, dims);
+  Decomposition d;
+  d.owner.resize(layout.spheres);
+  const std::array<int, 3>& n = layout.tiles_per_axis;
+  for (std::size_t t = 0; t < layout.tile_count(); ++t) {
+    const std::array<int, 3>& c = layout.tile_coord[t];
+    const int box =
+        ((c[2] * dims[2] / n[2]) * dims[1] + c[1] * dims[1] / n[1]) * dims[0] + c[0] * dims[0] / n[0];
+    for (std::uint32_t s = layout.tile_first[t]; s < layout.tile_first[t + 1]; ++s) d.owner[s] = box;
+  }
+  d.first.assign(ranks + 1, 0);
+  for (int o : d.owner) ++d.first[o + 1];
+  for (int r = 0; r < ranks; ++r) d.first[r + 1] += d.first[r];
+  std::vector<PetscInt> fill(d.first.begin(), d.first.end() - 1);
+  d.global.resize(layout.spheres);
+  for (std::size_t s = 0; s < layout.spheres; ++s) d.global[s] = fill[d.owner[s]]++;
+  return d;
+}
+
+// The owned block rows: the diagonal block and one coupling block per half-bond (several bonds
+// to images of one far end add up). Preallocation counts distinct far ends per row.
+Mat assemble(const detail::OperatorLayout& layout, const Decomposition& d, int rank) {
+  const PetscInt rows = d.first[rank + 1] - d.first[rank];
+  std::vector<PetscInt> diagonal_nz(rows, 1), off_nz(rows, 0);
+  for (std::size_t s = 0; s < layout.spheres; ++s) {
+    if (d.owner[s] != rank) continue;
+    const PetscInt row = d.global[s] - d.first[rank];
+    for (std::uint32_t k = layout.first[s]; k < layout.first[s + 1]; ++k) {
+      const std::uint32_t o = layout.half[k].other;
+      if (k > layout.first[s] && layout.half[k - 1].other == o) continue;  // sorted by far end
+      ++(d.owner[o] == rank ? diagonal_nz : off_nz)[row];
+    }
+  }
+  Mat K;
+  check(MatCreate(PETSC_COMM_WORLD, &K), "MatCreate");
+  check(MatSetSizes(K, 6 * rows, 6 * rows, PETSC_DETERMINE, PETSC_DETERMINE), "MatSetSizes");
+  // AIJ with block size 6 (the 6 rows of a sphere share their column pattern, "inodes"): PETSc
+  // 3.18's GAMG cannot build its graph from a MATMPIBAIJ ("No method creategraph"), and hypre
+  // converts from AIJ.
+  check(MatSetType(K, MATAIJ), "MatSetType");
+  check(MatSetBlockSize(K, 6), "MatSetBlockSize");
+  check(MatXAIJSetPreallocation(K, 6, diagonal_nz.data(), off_nz.data(), nullptr, nullptr),
+        "MatXAIJSetPreallocation");
+  check(MatSetOption(K, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+  double block[36];
+  for (std::size_t s = 0; s < layout.spheres; ++s) {
+    if (d.owner[s] != rank) continue;
+    const PetscInt row = d.global[s];
+    const double* packed = &layout.block[detail::kBlockStride * s];
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) block[6 * r + c] = packed[detail::packed_index(r, c)];
+    check(MatSetValuesBlocked(K, 1, &row, 1, &row, block, ADD_VALUES), "MatSetValuesBlocked");
+    for (std::uint32_t k = layout.first[s]; k < layout.first[s + 1]; ++k) {
+      detail::coupling_block(layout.half[k], block);
+      const PetscInt column = d.global[layout.half[k].other];
+      check(MatSetValuesBlocked(K, 1, &row, 1, &column, block, ADD_VALUES),
+            "MatSetValuesBlocked");
+    }
+  }
+  check(MatAssemblyBegin(K, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+  check(MatAssemblyEnd(K, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+  return K;
+}
+
+// Orthonormal translations of each spanning component: the null space of K.
+MatNullSpace translations(const BondOperator& op, const Decomposition& d, int rank, Mat K) {
+  const int components = op.component_count();
+  std::vector<double> members(components, 0.0);
+  for (std::size_t s = 0; s < op.sphere_count(); ++s) members[op.component_of(s)] += 1.0;
+  std::vector<Vec> basis(3 * components);
+  for (int c = 0; c < components; ++c)
+    for (int a = 0; a < 3; ++a) {
+      Vec& v = basis[3 * c + a];
+      check(MatCreateVecs(K, &v, nullptr), "MatCreateVecs");
+      check(VecSet(v, 0.0), "VecSet");
+      const double value = 1.0 / std::sqrt(members[c]);
+      for (std::size_t s = 0; s < op.sphere_count(); ++s)
+        if (d.owner[s] == rank && op.component_of(s) == c)
+          check(VecSetValue(v, 6 * d.global[s] + a, value, INSERT_VALUES), "VecSetValue");
+      check(VecAssemblyBegin(v), "VecAssemblyBegin");
+      check(VecAssemblyEnd(v), "VecAssemblyEnd");
+    }
+  MatNullSpace space;
+  check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, PetscInt(basis.size()), basis.data(),
+                           &space),
+        "MatNullSpaceCreate");
+  for (Vec& v : basis) VecDestroy(&v);
+  return space;
+}
+
+// Near-null space of the AMG: the constant vector of each dof (translations, uniform rotations).
+MatNullSpace dof_constants(Mat K) {
+  Vec v;
+  check(MatCreateVecs(K, &v, nullptr), "MatCreateVecs");
+  PetscInt lo = 0, hi = 0;
+  check(VecGetOwnershipRange(v, &lo, &hi), "VecGetOwnershipRange");
+  std::vector<Vec> basis(6);
+  for (int a = 0; a < 6; ++a) {
+    check(VecDuplicate(v, &basis[a]), "VecDuplicate");
+    check(VecSet(basis[a], 0.0), "VecSet");
+    for (PetscInt i = lo + a; i < hi; i += 6)
+      check(VecSetValue(basis[a], i, 1.0, INSERT_VALUES), "VecSetValue");
+    check(VecAssemblyBegin(basis[a]), "VecAssemblyBegin");
+    check(VecAssemblyEnd(basis[a]), "VecAssemblyEnd");
+    check(VecNormalize(basis[a], nullptr), "VecNormalize");
+  }
+  MatNullSpace space;
+  check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, 6, basis.data(), &space),
+        "MatNullSpaceCreate");
+  for (Vec& b : basis) VecDestroy(&b);
+  VecDestroy(&v);
+  return space;
+}
+
+void configure_preconditioner(KSP ksp) {
+  PC pc;
+  check(KSPGetPC(ksp, &pc), "KSPGetPC");
+  if (chosen_pc == PetscPreconditioner::hypre) {
+    check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
+    check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
+    // Nodal coarsening over the 6 dofs of a sphere (the option has no C setter in 3.18).
+    PetscBool set = PETSC_FALSE;
+    check(PetscOptionsHasName(nullptr, nullptr, "-pc_hypre_boomeramg_nodal_coarsen", &set),
+          "PetscOptionsHasName");
+    if (!set) check(PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_nodal_coarsen", "1"),
+                    "PetscOptionsSetValue");
+  } else {
+    check(PCSetType(pc, PCGAMG), "PCSetType(gamg)");
+  }
+}
+
+long peak_kilobytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+}  // namespace
+
+void set_petsc_preconditioner(PetscPreconditioner pc) { chosen_pc = pc; }
+
+StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOptions& options) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
+  const int R = options.cases == LoadCases::all ? 6 : 3;
+  const std::size_t spheres = op.sphere_count();
+  const detail::OperatorLayout& layout = op.layout();
+
+  auto start = std::chrono::steady_clock::now();
+  const Decomposition d = decompose(layout, ranks);
+  Mat K = assemble(layout, d, rank);
+  MatNullSpace null_space = translations(op, d, rank, K);
+  check(MatSetNullSpace(K, null_space), "MatSetNullSpace");
+  MatNullSpace near_null = dof_constants(K);
+  check(MatSetNearNullSpace(K, near_null), "MatSetNearNullSpace");
+  // The loads of the threaded solver (every rank forms them for its replicated operator).
+  Eigen::Matrix3d strains[6];
+  for (int r = 0; r < R; ++r) strains[r] = voigt_unit_strain(r);
+  std::vector<double> load(spheres * 6 * R);
+  if (R == 6) {
+    op.apply_macro<6>(strains, load.data());
+  } else {
+    op.apply_macro<3>(strains, load.data());
+  }
+  const Matrix6d affine = op.affine_stiffness();
+  const double seconds_assembly = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  KSP ksp;
+  check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
+  check(KSPSetOperators(ksp, K, K), "KSPSetOperators");
+  check(KSPSetType(ksp, KSPCG), "KSPSetType");
+  check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+  const double rtol = std::sqrt(options.tolerance) / 30.0;
+  check(KSPSetTolerances(ksp, rtol, 0.0, PETSC_DEFAULT, options.max_iterations),
+        "KSPSetTolerances");
+  configure_preconditioner(ksp);
+  check(KSPSetFromOptions(ksp), "KSPSetFromOptions");  // PETSC_OPTIONS may override
+  check(KSPSetUp(ksp), "KSPSetUp");
+  const double seconds_setup = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  std::vector<Vec> f(R), q(R), kq(R);
+  StaticSolution sol;
+  sol.cases = R;
+  sol.converged = true;
+  std::vector<int> iterations(R);
+  for (int r = 0; r < R; ++r) {
+    check(MatCreateVecs(K, &q[r], &f[r]), "MatCreateVecs");
+    check(VecDuplicate(f[r], &kq[r]), "VecDuplicate");
+    for (std::size_t s = 0; s < spheres; ++s)
+      if (d.owner[s] == rank)
+        for (int a = 0; a < 6; ++a)
+          check(VecSetValue(f[r], 6 * d.global[s] + a, load[(s * 6 + a) * R + r], INSERT_VALUES),
+                "VecSetValue");
+    check(VecAssemblyBegin(f[r]), "VecAssemblyBegin");
+    check(VecAssemblyEnd(f[r]), "VecAssemblyEnd");
+    Vec minus_f;
+    check(VecDuplicate(f[r], &minus_f), "VecDuplicate");
+    check(VecAXPBY(minus_f, -1.0, 0.0, f[r]), "VecAXPBY");
+    check(KSPSolve(ksp, minus_f, q[r]), "KSPSolve");
+    VecDestroy(&minus_f);
+    PetscInt its = 0;
+    KSPConvergedReason reason;
+    check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
+    check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
+    iterations[r] = int(its);
+    sol.converged = sol.converged && reason > 0;
+    check(MatMult(K, q[r], kq[r]), "MatMult");
+  }
+  const double seconds_solve = seconds_since(start);
+
+  // C from the energy of the final state, as the threaded solver: A + (f.q + q.f + q.K q) / V.
+  Eigen::MatrixXd fq(R, R), qkq(R, R);
+  for (int k = 0; k < R; ++k)
+    for (int l = 0; l < R; ++l) {
+      check(VecDot(f[k], q[l], &fq(k, l)), "VecDot");
+      check(VecDot(q[k], kq[l], &qkq(k, l)), "VecDot");
+    }
+  const Eigen::MatrixXd C =
+      affine.topLeftCorner(R, R) + (fq + fq.transpose() + qkq) / op.volume();
+  if (!C.allFinite()) throw NumericalError("PETSc solve produced a non-finite stiffness");
+  sol.asymmetry = (C - C.transpose()).cwiseAbs().maxCoeff() / C.cwiseAbs().maxCoeff();
+  sol.C.topLeftCorner(R, R) = 0.5 * (C + C.transpose());
+  for (int r = 0; r < R; ++r) {
+    double load_norm = 0.0, residual_norm = 0.0;
+    check(VecNorm(f[r], NORM_2, &load_norm), "VecNorm");
+    check(VecAXPY(kq[r], 1.0, f[r]), "VecAXPY");
+    check(VecNorm(kq[r], NORM_2, &residual_norm), "VecNorm");
+    if (load_norm > 0.0) sol.relative_residual = std::max(sol.relative_residual, residual_norm / load_norm);
+  }
+  sol.iterations = *std::max_element(iterations.begin(), iterations.end());
+  // No energy-tail estimate here: the residual rule's bound, stated in the header.
+  sol.estimated_error = sol.relative_residual;
+
+  // Fields on every rank, in operator order (the translations were projected out by the null
+  // space, so each component's mean translation is already zero).
+  sol.w.assign(R, std::vector<Eigen::Vector3d>(spheres));
+  sol.theta.assign(R, std::vector<Eigen::Vector3d>(spheres));
+  for (int r = 0; r < R; ++r) {
+    VecScatter to_all;
+    Vec all;
+    check(VecScatterCreateToAll(q[r], &to_all, &all), "VecScatterCreateToAll");
+    check(VecScatterBegin(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+    check(VecScatterEnd(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+    const double* values = nullptr;
+    check(VecGetArrayRead(all, &values), "VecGetArrayRead");
+    for (std::size_t s = 0; s < spheres; ++s)
+      for (int a = 0; a < 3; ++a) {
+        sol.w[r][s][a] = values[6 * d.global[s] + a];
+        sol.theta[r][s][a] = values[6 * d.global[s] + 3 + a];
+      }
+    VecRestoreArrayRead(all, &values);
+    VecScatterDestroy(&to_all);
+    VecDestroy(&all);
+  }
+
+  long peak_max = 0, peak_sum = 0;
+  const long peak = peak_kilobytes();
+  MPI_Reduce(&peak, &peak_max, 1, MPI_LONG, MPI_MAX, 0, PETSC_COMM_WORLD);
+  MPI_Reduce(&peak, &peak_sum, 1, MPI_LONG, MPI_SUM, 0, PETSC_COMM_WORLD);
+  if (rank == 0) {
+    std::fprintf(stderr,
+                 "petsc: %d ranks, %s, %zu spheres: assembly %.3f s, preconditioner set-up %.3f "
+                 "s, solve %.3f s, iterations per case",
+                 ranks, chosen_pc == PetscPreconditioner::hypre ? "CG + BoomerAMG" : "CG + GAMG",
+                 spheres, seconds_assembly, seconds_setup, seconds_solve);
+    for (int its : iterations) std::fprintf(stderr, " %d", its);
+    std::fprintf(stderr, ", peak RSS %.1f MB max per rank, %.1f MB all ranks\n",
+                 peak_max / 1024.0, peak_sum / 1024.0);
+  }
+  for (int r = 0; r < R; ++r) {
+    VecDestroy(&f[r]);
+    VecDestroy(&q[r]);
+    VecDestroy(&kq[r]);
+  }
+  KSPDestroy(&ksp);
+  MatNullSpaceDestroy(&null_space);
+  MatNullSpaceDestroy(&near_null);
+  MatDestroy(&K);
+  return sol;
+}
+
+}  // namespace dem

@@ -1,0 +1,34 @@
+// The static solve on PETSc over MPI: the bond stiffness as a distributed block matrix, CG with
+// algebraic multigrid, C from the energy formula of the threaded solver.
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <string>
+
+#include "core/statics/static_solver.hpp"
+
+namespace dem {
+
+/// Preconditioner of the PETSc CG.
+enum class PetscPreconditioner {
+  gamg,   ///< PCGAMG (smoothed aggregation)
+  hypre,  ///< hypre BoomerAMG, nodal coarsening over the 6 dofs of a sphere
+};
+
+/// Selects the preconditioner of every later solve_static_petsc (the program sets it once from
+/// --solver; a function pointer backend carries no state).
+void set_petsc_preconditioner(PetscPreconditioner pc);
+
+/// Solves the load cases of `op` on PETSC_COMM_WORLD, the stiffness assembled as a MATAIJ of
+/// block size 6 (3.18's GAMG refuses MATMPIBAIJ) (PetscInitialize must have run; every rank
+/// passes the same operator). Decomposition: the operator's spatial tiles are split into a
+/// px x py x pz grid of sub-boxes (MPI_Dims_create), each rank owns the rows of the spheres of
+/// its sub-box, and the columns of the far ends in other sub-boxes (across sub-box and periodic
+/// faces) are its ghosts; each rank inserts only its own rows, so assembly sends nothing.
+/// Stopping rule: unpreconditioned relative residual |K q + f| / |f| <= sqrt(tolerance) / 30
+/// per case (see README "Running on a cluster" for why that bounds the C error by tolerance).
+/// Null space: the three translations of each spanning component (set on the matrix, so the
+/// solution carries none of them); near-null space of the AMG: the constant vector of each of the
+/// six dofs. Deterministic for a given rank count, not bitwise across rank counts.
+StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOptions& options);
+
+}  // namespace dem

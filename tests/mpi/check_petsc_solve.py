@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""The PETSc static solve against the threaded one (ctest label mpi, MPI builds only).
+
+For each scene: C of `dempc run` with the threaded SSOR-CG and with --solver petsc-gamg on 1 and
+2 ranks (and petsc-hypre on 2) agree to 1e-8 relative to max |C| at tolerance 1e-10; two runs on
+2 ranks give bitwise the same C; the network counts (rattlers, floating clusters) are the
+threaded path's; a network that does not span the cell is refused alike (exit 3)."""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+TOLERANCE_AGREEMENT = 1e-8
+
+
+def scene(folder, name, particles, gap, seed=1):
+    path = os.path.join(folder, name + ".json")
+    with open(path, "w") as f:
+        json.dump({"format": "dempc-scene", "version": 1, "units": "SI",
+                   "packing": {"particles": particles, "mean_radius": 1.0e-4,
+                               "radius_ratio": 1.66, "packing_fraction": 0.62, "seed": seed},
+                   "bonding": {"gap_ratio": gap},
+                   "materials": {"glass": {"E_star": 1.0e11, "K_star": 5.6}},
+                   "matrix": "glass",
+                   "solver": {"type": "static", "tolerance": 1e-10, "load_cases": "all"}}, f)
+    return path
+
+
+def run(args, command, ranks=None):
+    full = ([args.mpirun, "--oversubscribe", "-n", str(ranks)] if ranks else []) + command
+    env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1",
+               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+    return subprocess.run(full, capture_output=True, text=True, env=env, timeout=600)
+
+
+def result(args, scene_path, solver, ranks=None):
+    proc = run(args, [args.dempc, "run", scene_path, "--solver", solver], ranks)
+    if proc.returncode != 0:
+        sys.exit(f"dempc run --solver {solver} on {ranks} ranks failed:\n{proc.stderr}")
+    return json.loads(proc.stdout)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--dempc", required=True)
+    parser.add_argument("--mpirun", required=True)
+    args = parser.parse_args()
+    failures = []
+    with tempfile.TemporaryDirectory() as folder:
+        # 2k spheres at the default gap (rattlers), and at a small gap (floating clusters too).
+        for name, gap in (("dense", 0.4), ("sparse", 0.12)):
+            path = scene(folder, name, 2000, gap)
+            threaded = result(args, path, "threaded")
+            C0 = threaded["stiffness"]["voigt"]
+            scale = max(abs(v) for row in C0 for v in row)
+            network = threaded["network"]
+            print(f"{name}: {network['rattlers']} rattlers, {network['floating_clusters']} "
+                  f"floating clusters, {network['loaded_spheres']} loaded spheres")
+            runs = [("petsc-gamg", 1), ("petsc-gamg", 2), ("petsc-hypre", 2)]
+            for solver, ranks in runs:
+                r = result(args, path, solver, ranks)
+                C = r["stiffness"]["voigt"]
+                error = max(abs(C[i][j] - C0[i][j]) for i in range(6) for j in range(6)) / scale
+                print(f"  {solver} on {ranks} ranks: max |C - C_threaded| / max |C| = {error:.2e}")
+                if not error <= TOLERANCE_AGREEMENT:
+                    failures.append(f"{name} {solver} {ranks} ranks: {error:.2e}")
+                if r["network"] != network:
+                    failures.append(f"{name} {solver} {ranks} ranks: network counts differ")
+                if solver == "petsc-gamg" and ranks == 2:
+                    again = result(args, path, solver, ranks)["stiffness"]["voigt"]
+                    if again != C:
+                        failures.append(f"{name}: two runs on 2 ranks differ")
+            if name == "sparse" and network["floating_clusters"] == 0:
+                failures.append("sparse scene has no floating cluster: it tests nothing extra")
+        # A gap too small for a spanning network: refused the same way by both paths.
+        path = scene(folder, "loose", 2000, 0.02)
+        for solver, ranks in (("threaded", None), ("petsc-gamg", 2)):
+            proc = run(args, [args.dempc, "run", path, "--solver", solver], ranks)
+            if proc.returncode != 3 or "does not span" not in proc.stderr:
+                failures.append(f"non-spanning network with {solver}: exit {proc.returncode}, "
+                                f"{proc.stderr.strip()[:200]}")
+    if failures:
+        sys.exit("FAILED:\n" + "\n".join(failures))
+    print("all agree")
+
+
+if __name__ == "__main__":
+    main()
