@@ -15,12 +15,12 @@ import tempfile
 TOLERANCE_AGREEMENT = 1e-8
 
 
-def scene(folder, name, particles, gap, seed=1):
+def scene(folder, name, particles, gap, fraction=0.62, seed=1):
     path = os.path.join(folder, name + ".json")
     with open(path, "w") as f:
         json.dump({"format": "dempc-scene", "version": 1, "units": "SI",
                    "packing": {"particles": particles, "mean_radius": 1.0e-4,
-                               "radius_ratio": 1.66, "packing_fraction": 0.62, "seed": seed},
+                               "radius_ratio": 1.66, "packing_fraction": fraction, "seed": seed},
                    "bonding": {"gap_ratio": gap},
                    "materials": {"glass": {"E_star": 1.0e11, "K_star": 5.6}},
                    "matrix": "glass",
@@ -49,9 +49,10 @@ def main():
     args = parser.parse_args()
     failures = []
     with tempfile.TemporaryDirectory() as folder:
-        # 2k spheres at the default gap (rattlers), and at a small gap (floating clusters too).
-        for name, gap in (("dense", 0.4), ("sparse", 0.12)):
-            path = scene(folder, name, 2000, gap)
+        # 2k spheres: dense at the default gap; loose (fraction 0.45, gap 0.01: ~540 rattlers,
+        # ~200 spheres in floating clusters, coordination 2.5, ~330 threaded iterations).
+        for name, fraction, gap in (("dense", 0.62, 0.4), ("sparse", 0.45, 0.01)):
+            path = scene(folder, name, 2000, gap, fraction)
             threaded = result(args, path, "threaded")
             C0 = threaded["stiffness"]["voigt"]
             scale = max(abs(v) for row in C0 for v in row)
@@ -75,7 +76,7 @@ def main():
             if name == "sparse" and network["floating_clusters"] == 0:
                 failures.append("sparse scene has no floating cluster: it tests nothing extra")
         # A gap too small for a spanning network: refused the same way by both paths.
-        path = scene(folder, "loose", 2000, 0.02)
+        path = scene(folder, "loose", 2000, 0.002, 0.4)
         for solver, ranks in (("threaded", None), ("petsc-gamg", 2)):
             proc = run(args, [args.dempc, "run", path, "--solver", solver], ranks)
             if proc.returncode != 3 or "does not span" not in proc.stderr:
