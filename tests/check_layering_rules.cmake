@@ -38,6 +38,10 @@ set(cases
   "packing_network|core/packing/generator.cpp|#include \"core/network/bond_network.hpp\""
   "network_elasticity|core/network/bonds.cpp|#include \"core/elasticity/elastic_tensor.hpp\""
   "statics_rve|core/statics/solver.cpp|#include \"core/rve/builder.hpp\""
+  "core_distributed|core/statics/solver.cpp|#include \"distributed/petsc_session.hpp\""
+  "calibrate_distributed|calibrate/run.cpp|#include \"distributed/petsc_session.hpp\""
+  "distributed_calibrate|distributed/solve.cpp|#include \"calibrate/calibrator.hpp\""
+  "distributed_json|distributed/solve.cpp|#include <nlohmann/json.hpp>"
   "engine_io|core/rve/analysis.cpp|#include \"core/io/scene.hpp\""
   "json_outside_io|core/statics/solver.cpp|#include <nlohmann/json.hpp>"
   "unknown_folder|core/misc/thing.cpp|#include \"core/cell.hpp\"")
