@@ -214,7 +214,7 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   check(KSPSetOperators(ksp, K, K), "KSPSetOperators");
   check(KSPSetType(ksp, KSPCG), "KSPSetType");
   check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
-  const double rtol = std::sqrt(options.tolerance);
+  const double rtol = std::sqrt(options.tolerance) / 30.0;
   check(KSPSetTolerances(ksp, rtol, 0.0, PETSC_DEFAULT, options.max_iterations),
         "KSPSetTolerances");
   configure_preconditioner(ksp);

@@ -24,7 +24,7 @@ void set_petsc_preconditioner(PetscPreconditioner pc);
 /// px x py x pz grid of sub-boxes (MPI_Dims_create), each rank owns the rows of the spheres of
 /// its sub-box, and the columns of the far ends in other sub-boxes (across sub-box and periodic
 /// faces) are its ghosts; each rank inserts only its own rows, so assembly sends nothing.
-/// Stopping rule: unpreconditioned relative residual |K q + f| / |f| <= sqrt(tolerance)
+/// Stopping rule: unpreconditioned relative residual |K q + f| / |f| <= sqrt(tolerance) / 30
 /// per case (see README "Running on a cluster" for why that bounds the C error by tolerance).
 /// Null space: the three translations of each spanning component (set on the matrix, so the
 /// solution carries none of them); near-null space of the AMG: the constant vector of each of the
