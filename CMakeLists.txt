@@ -50,6 +50,9 @@ add_compile_definitions(DEM_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(core)
 add_subdirectory(farm)
+if(DEM_WITH_MPI)
+  include(cmake/petsc.cmake)  # the distributed/ library, dem::distributed
+endif()
 add_subdirectory(surrogate)
 add_subdirectory(calibrate)
 if(DEM_BUILD_APPS)

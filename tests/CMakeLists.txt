@@ -18,7 +18,7 @@ if(TARGET dempc)
   add_subdirectory(hostile)  # hostile inputs: refused cleanly, nothing written
   add_subdirectory(faults)   # kills, concurrency, corruption and disk errors
   if(DEM_WITH_MPI)
-    add_subdirectory(mpi)    # the MPI task farm (label mpi)
+    add_subdirectory(mpi)    # the MPI task farm and the distributed engines (label mpi)
   endif()
 endif()
 if(DEM_PYTHON_MODULE)

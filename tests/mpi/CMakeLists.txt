@@ -19,3 +19,11 @@ set(mpi_environment OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive OMPI_ALLOW_RUN_AS_
 set_tests_properties(mpi_farm_matches_serial mpi_farm_rank_failure
                      PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE
                                 ENVIRONMENT "${mpi_environment}")
+
+# The PETSc static solve against the threaded one on 1 and 2 ranks.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME mpi_petsc_solve
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_petsc_solve.py
+                 --dempc $<TARGET_FILE:dempc> --mpirun ${MPIEXEC_EXECUTABLE})
+set_tests_properties(mpi_petsc_solve PROPERTIES LABELS mpi TIMEOUT 600
+                                                ENVIRONMENT "${mpi_environment}")
