@@ -90,7 +90,7 @@ struct GapSearch {
   std::vector<Evaluation> samples;  // every run at this gap with K* in range
 };
 
-std::string range_text(const Context& c, const GapSearch& s) {
+std::string range_text(const GapSearch& s) {
   return fmt("K* in [%g, %g] at gap ratio %.4g (of the mean radius) gives nu in [%.5f, %.5f]",
              s.K_lo, s.K_hi, s.gap, s.nu_min, s.nu_max);
 }
@@ -221,7 +221,7 @@ double move_gap(Context& c, const GapSearch& given) {
   const double goal = is_high ? c.target.nu + o.gap_move_margin : c.target.nu - o.gap_move_margin;
   const double half = 0.5 * o.gap_move_margin;
   c.note(fmt("nu = %.5f is out of reach (%s); moving the gap within [%g, %g]", c.target.nu,
-             range_text(c, given).c_str(), o.gap_min, o.gap_max));
+             range_text(given).c_str(), o.gap_min, o.gap_max));
   double best_gap = given.gap, best_miss = INFINITY;
   double extreme_gap = given.gap, extreme_nu = is_high ? given.nu_max : given.nu_min;
   nlopt::opt opt(nlopt::LN_BOBYQA, 1);
@@ -269,7 +269,7 @@ double move_gap(Context& c, const GapSearch& given) {
   throw InputError(
       fmt("phase %s: target nu = %.5g is out of reach: %s; moving the gap within "
           "[%g, %g] reaches at best nu = %.5f (at gap ratio %.4g, K* = %g); %s",
-          c.target.name.c_str(), c.target.nu, range_text(c, given).c_str(), o.gap_min, o.gap_max,
+          c.target.name.c_str(), c.target.nu, range_text(given).c_str(), o.gap_min, o.gap_max,
           extreme_nu, extreme_gap, K_bound, box_range_text(c).c_str()));
 }
 
@@ -477,7 +477,7 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
   std::optional<Evaluation> found;  // the normal run whose K* and gap are the answer
   auto refuse = [&](const GapSearch& s) {
     throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s", target.name.c_str(),
-                         target.nu, range_text(c, s).c_str()));
+                         target.nu, range_text(s).c_str()));
   };
   try {
     if (options.gap_mode == GapMode::free && options.modulus_ratio > 0.0) {
@@ -515,7 +515,7 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
       if (!s.is_reachable) {
         if (!is_flat_joint) {  // the other laws install bonds by their own rule: no gap to move
           throw InputError(fmt("phase %s: target nu = %.5g is out of reach: %s",
-                               target.name.c_str(), target.nu, range_text(c, s).c_str()));
+                               target.name.c_str(), target.nu, range_text(s).c_str()));
         }
         const bool is_move_allowed =
             options.gap_mode == GapMode::free ||
@@ -526,7 +526,7 @@ PhaseCalibration calibrate_phase(const CalibrationTarget& target, const Calibrat
           throw InputError(
               fmt("phase %s: target nu = %.5g is out of reach: %s; it is reachable "
                   "at gap ratio %.4g (%s)",
-                  target.name.c_str(), target.nu, range_text(c, s).c_str(), moved,
+                  target.name.c_str(), target.nu, range_text(s).c_str(), moved,
                   box_range_text(c).c_str()));
         }
         s = search_at_gap(c, moved);
