@@ -3,7 +3,9 @@
 #include "apps/export_phase.hpp"
 
 #include "core/error.hpp"
+#include "core/io/contact_law_io.hpp"
 #include "core/io/json_fields.hpp"
+#include "core/io/value_range.hpp"
 
 namespace dem::app {
 namespace {
@@ -21,16 +23,20 @@ FlatJointLaw flat_joint_law(JsonFields f) {
   return law;
 }
 
-YadeCohFrictLaw yade_law(JsonFields f) {
-  YadeCohFrictLaw law;
-  law.young = f.number("young", 1e-300, kHuge);
-  law.poisson = f.number("poisson", 1e-6, 1e6);
-  law.alpha_kr = f.number("alphaKr", 0.0, 1e6);
-  law.alpha_ktw = f.number("alphaKtw", 0.0, 1e6);
-  law.detection_factor = f.number("interactionDetectionFactor", 1.0, 10.0);
-  law.avoid_granular_ratcheting = f.flag_or("avoidGranularRatcheting", true);
-  f.finish();
-  return law;
+// With a "local" row (calibrate --law) the law block must agree with it; a table written by
+// hand carries the per-phase keys in the law block only.
+YadeCohFrictPhase yade_phase(JsonFields& phase, const std::string& where) {
+  YadeCohFrictPhase out;
+  if (phase.has("local")) {
+    JsonFields local(phase.member("local"), where + ".local");
+    out.material.E_star = local.number("E_star", ranges::kBondModulus);
+    out.material.K_star = local.number("K_star", ranges::kStiffnessRatio);
+    out.material.radius_factor = local.number_or("radius_factor", 1.0, 1e-6, 1.0);
+    out.law = read_table_law(phase.member("law"), where + ".law", out.material);
+  } else {
+    out.law = read_law_block(phase.member("law"), where + ".law", out.material);
+  }
+  return out;
 }
 
 LammpsBpmLaw lammps_law(JsonFields f) {
@@ -70,19 +76,15 @@ ExportPhase read_export_phase(const std::string& path, const std::string& name) 
   out.nu_target = targets.number("nu", -1.0, 0.5);
   if (phase.has("law")) {
     JsonFields law(phase.member("law"), where + ".law");
-    out.law = law.text("name");
-    JsonFields parameters(law.member("parameters"), where + ".law.parameters");
-    if (out.law == "yade_cohfrict") {
-      out.yade_cohfrict = yade_law(parameters);
-    } else if (out.law == "lammps_bpm_rotational") {
-      out.lammps_bpm = lammps_law(parameters);
-    } else if (out.law == "flat_joint") {
-      out.flat_joint = flat_joint_law(parameters);
+    const ContactLawName name = contact_law_name_from_string(law.text("name"), law.path("name"));
+    out.law = to_string(name);
+    if (name == ContactLawName::yade_cohfrict) {
+      out.yade_cohfrict = yade_phase(phase, where);
+    } else if (name == ContactLawName::lammps_bpm_rotational) {
+      out.lammps_bpm = lammps_law(JsonFields(law.member("parameters"), law.path("parameters")));
     } else {
-      throw InputError(where +
-                       ".law.name must be flat_joint, yade_cohfrict or "
-                       "lammps_bpm_rotational, got \"" +
-                       out.law + "\"");
+      out.flat_joint =
+          flat_joint_law(JsonFields(law.member("parameters"), law.path("parameters")));
     }
   } else {
     out.law = "flat_joint";

@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "core/network/bond_material.hpp"
+#include "core/network/contact_law.hpp"
 #include "core/packing/packing.hpp"
 
 namespace dem::app {
@@ -19,16 +21,11 @@ struct FlatJointLaw {
 };
 
 /// Yade 2023.02a CohFrictMat + Ip2_CohFrictMat_CohFrictMat_CohFrictPhys +
-/// Law2_ScGeom6D_CohFrictPhys_CohesionMoment (Ip2 source): kn = 2 Ea Ra Eb Rb / (Ea Ra + Eb Rb),
-/// ks = poisson kn, kr = alphaKr ks Ra Rb, ktw = alphaKtw ks Ra Rb; a bond where the centre
-/// distance d < interactionDetectionFactor (Ra + Rb) (Ig2_Sphere_Sphere_ScGeom6D).
-struct YadeCohFrictLaw {
-  double young = 0.0;                     ///< CohFrictMat.young [Pa]
-  double poisson = 0.0;                   ///< CohFrictMat.poisson = ks/kn [-] (not Poisson's ratio)
-  double alpha_kr = 0.0;                  ///< CohFrictMat.alphaKr [-]
-  double alpha_ktw = 0.0;                 ///< CohFrictMat.alphaKtw [-]
-  double detection_factor = 1.0;          ///< interactionDetectionFactor = aabbEnlargeFactor [-]
-  bool avoid_granular_ratcheting = true;  ///< Ig2_Sphere_Sphere_ScGeom6D option
+/// Law2_ScGeom6D_CohFrictPhys_CohesionMoment: the core law (law_bond, is_bonded in
+/// core/network/contact_law.hpp) and the phase's material (young = E_star, poisson = 1/K_star).
+struct YadeCohFrictPhase {
+  ContactLaw law;
+  BondMaterial material;
 };
 
 /// LAMMPS (>= 4 May 2022, BPM package) bond_style bpm/rotational: bond_coeff Kr Ks Kt Kb;
@@ -44,7 +41,7 @@ struct ExportPhase {
   std::string table, name;
   std::string law;  ///< "flat_joint", "yade_cohfrict" or "lammps_bpm_rotational"
   std::optional<FlatJointLaw> flat_joint;
-  std::optional<YadeCohFrictLaw> yade_cohfrict;
+  std::optional<YadeCohFrictPhase> yade_cohfrict;
   std::optional<LammpsBpmLaw> lammps_bpm;
   double E_target = 0.0, nu_target = 0.0;        ///< the calibration's targets [Pa, -]
   std::optional<PackingSpec> generated_packing;  ///< when the table's packing was generated
@@ -53,7 +50,8 @@ struct ExportPhase {
 };
 
 /// Reads phase `name` of the table at `path`: its "law" block {"name", "parameters"} (the layout
-/// of calibrate --law), or, without one, its "local" block as the flat joint. Only the keys
+/// of calibrate --law; yade_cohfrict by contact_law_io, against the "local" row when there is
+/// one), or, without one, its "local" block as the flat joint. Only the keys
 /// export needs are read here; the lead unifies this with calibration_table_io at merge.
 /// @throws InputError naming the table, the phase and the key for a missing phase, an unknown
 /// law, or a parameter missing, unknown or out of range.

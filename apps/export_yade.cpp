@@ -6,9 +6,10 @@
 #include "apps/error_study.hpp"
 #include "apps/export_writers.hpp"
 #include "apps/report.hpp"
-#include "apps/yade_cohfrict_bonds.hpp"
 #include "core/error.hpp"
+#include "core/io/contact_law_io.hpp"
 #include "core/io/text_file.hpp"
+#include "core/network/bond_network.hpp"
 #include "core/statics/homogenization.hpp"
 #include "core/timing.hpp"
 
@@ -24,14 +25,17 @@ void require_diagonal_cell(const Packing& packing, const std::string& target) {
 
 // dempc on the same network: C, the uniaxial tests and the lab means (solver tolerance 1e-10,
 // far below any comparison made with it).
-nlohmann::json prediction(const Packing& packing, const YadeCohFrictLaw& law) {
+nlohmann::json prediction(const Packing& packing, const YadeCohFrictPhase& yade) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<Bond> bonds = yade_cohfrict_bonds(packing, law);
   Sample sample;
   sample.packing = packing;
   sample.phase.assign(packing.x.size(), 0);
-  sample.materials.resize(1);
+  sample.materials = {yade.material};
   sample.phase_names = {"phase"};
+  BondingOptions bonding;
+  bonding.law = yade.law;
+  const std::vector<Bond> bonds =
+      build_bonds(packing, sample.phase, sample.materials, bonding);
   StaticSolverOptions solver;
   solver.tolerance = 1e-10;
   const Homogenization h = homogenize(sample, bonds, solver);
@@ -74,7 +78,7 @@ std::string sphere_rows(const Packing& packing, const std::string& separator, bo
 
 ExportFiles yade_export(const ExportPhase& phase, const Packing& packing) {
   require_diagonal_cell(packing, "yade");
-  const YadeCohFrictLaw& law = phase.yade_cohfrict.value();  // law checked by export_command
+  const YadeCohFrictPhase& yade = phase.yade_cohfrict.value();  // law checked by export_command
   const Eigen::Matrix3d& h = packing.cell.h();
   // Yade SpherePack text; to be unified with the `formats` branch's writer at merge.
   char header[160];
@@ -88,13 +92,7 @@ ExportFiles yade_export(const ExportPhase& phase, const Packing& packing) {
       {"targets", {{"E", phase.E_target}, {"nu", phase.nu_target}}},
       {"packing_file", "packing.txt"},
       {"density", kExportDensity},
-      {"law",
-       {{"young", law.young},
-        {"poisson", law.poisson},
-        {"alphaKr", law.alpha_kr},
-        {"alphaKtw", law.alpha_ktw},
-        {"interactionDetectionFactor", law.detection_factor},
-        {"avoidGranularRatcheting", law.avoid_granular_ratcheting}}}};
+      {"law", law_json(yade.law, yade.material).at("parameters")}};
   std::string script = read_text_file(find_data_file("peers/yade/export_uniaxial.py"));
   const std::string marker = "PARAMETERS = None  # dempc export writes the phase's parameters here";
   const std::size_t at = script.find(marker);
@@ -103,8 +101,8 @@ ExportFiles yade_export(const ExportPhase& phase, const Packing& packing) {
   script.replace(at, marker.size(), "PARAMETERS = json.loads(r'''" + parameters.dump(1) + "''')");
 
   ExportFiles files{{"packing.txt", packing_text}, {"uniaxial_yade.py", script}};
-  if (!law.avoid_granular_ratcheting)
-    files.emplace_back("dempc_prediction.json", prediction(packing, law).dump(1) + "\n");
+  if (!yade.law.avoid_granular_ratcheting)
+    files.emplace_back("dempc_prediction.json", prediction(packing, yade).dump(1) + "\n");
   else
     std::fprintf(stderr,
                  "export: avoidGranularRatcheting=True: no dempc_prediction.json (dempc's "

@@ -67,6 +67,7 @@ ContactLaw read_contact_law(const nlohmann::json& object, const std::string& whe
   read_law_keys(f, law, nullptr);
   f.finish();
   validate(law, where);
+  require_modelled_kinematics(law, where);
   return law;
 }
 
@@ -77,6 +78,20 @@ ContactLaw read_table_law(const nlohmann::json& object, const std::string& where
   law.name = contact_law_name_from_string(f.text("name"), f.path("name"));
   JsonFields p(f.member("parameters"), f.path("parameters"));
   read_law_keys(p, law, &material);
+  p.finish();
+  f.finish();
+  validate(law, f.path("parameters"));
+  return law;
+}
+
+ContactLaw read_law_block(const nlohmann::json& object, const std::string& where,
+                          BondMaterial& material) {
+  JsonFields f(object, where);
+  ContactLaw law;
+  law.name = contact_law_name_from_string(f.text("name"), f.path("name"));
+  JsonFields p(f.member("parameters"), f.path("parameters"));
+  read_law_keys(p, law, nullptr);
+  material = read_law_material(p, law);
   p.finish();
   f.finish();
   validate(law, f.path("parameters"));

@@ -24,6 +24,13 @@ ContactLaw read_contact_law(const nlohmann::json& object, const std::string& whe
 ContactLaw read_table_law(const nlohmann::json& object, const std::string& where,
                           const BondMaterial& material);
 
+/// Reads a {"name", "parameters"} block that carries its per-phase keys itself (a table without
+/// a "local" row, e.g. a Yade user's law written by hand): the law, and its per-phase keys
+/// (read_law_material's) into `material`. Any valid law is accepted, including kinematics the
+/// solvers do not model (export writes them for the target code).
+ContactLaw read_law_block(const nlohmann::json& object, const std::string& where,
+                          BondMaterial& material);
+
 /// A material of a scene under `law`, in the law's own names: flat_joint "E_star", "K_star",
 /// "radius_factor"; yade_cohfrict "young" [Pa], "poisson" (ks/kn) [-]; lammps_bpm_rotational
 /// "Kr" [N/m, normalize: N], "Ks" (same unit).

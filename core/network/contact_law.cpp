@@ -62,13 +62,6 @@ void validate(const ContactLaw& law, const std::string& field) {
       finite_at_least("alphaKtw", law.alpha_ktw, 0.0, "a finite number >= 0");
       finite_at_least("interactionDetectionFactor", law.interaction_detection_factor, 1.0,
                       "a finite factor >= 1");
-      if (law.avoid_granular_ratcheting) {
-        throw InputError(field +
-                         ".avoidGranularRatcheting = true (Yade's default) is not modelled yet: "
-                         "its shear kinematics are not symmetric (README \"Contact laws\"); set "
-                         "false, and run Yade with Ig2_Sphere_Sphere_ScGeom6D("
-                         "avoidGranularRatcheting=False)");
-      }
       return;
     case ContactLawName::lammps_bpm_rotational:
       finite_at_least("Kb_per_Kr", law.Kb_per_Kr, 0.0, "a finite ratio >= 0 [m^2, normalize: m]");
@@ -78,6 +71,16 @@ void validate(const ContactLaw& law, const std::string& field) {
         fail("rmax", law.r_max, "a finite distance > rmin m");
       }
       return;
+  }
+}
+
+void require_modelled_kinematics(const ContactLaw& law, const std::string& field) {
+  if (law.name == ContactLawName::yade_cohfrict && law.avoid_granular_ratcheting) {
+    throw InputError(field +
+                     ".avoidGranularRatcheting = true (Yade's default) is not modelled yet: "
+                     "its shear kinematics are not symmetric (README \"Contact laws\"); set "
+                     "false, and run Yade with Ig2_Sphere_Sphere_ScGeom6D("
+                     "avoidGranularRatcheting=False)");
   }
 }
 

@@ -112,7 +112,7 @@ def check_refusals(dempc, data, work):
     doc["phases"][0]["law"] = {"name": "hertz", "parameters": {}}
     bad2 = os.path.join(work, "bad2.json")
     json.dump(doc, open(bad2, "w"))
-    cases.append((bad2, "glass_yade", "yade", "law.name must be flat_joint"))
+    cases.append((bad2, "glass_yade", "yade", "law.name: unknown contact law \"hertz\""))
     # A table whose packing file is not the one it was calibrated on, or is gone.
     paper_doc = json.load(open(paper))
     paper_doc["phases"][0]["packing"] = {"origin": "file", "file": "p2k.json",

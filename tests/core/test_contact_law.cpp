@@ -162,7 +162,9 @@ TEST_CASE("Bad law parameters are refused naming the field and the range", "[cor
   CHECK_THROWS_WITH(dem::validate(y, "law"), Catch::Contains("law.alphaKr"));
   y = yade(1.2);
   y.avoid_granular_ratcheting = true;
-  CHECK_THROWS_WITH(dem::validate(y, "law"), Catch::Contains("avoidGranularRatcheting"));
+  CHECK_NOTHROW(dem::validate(y, "law"));  // a valid law a table may record, for export
+  CHECK_THROWS_WITH(dem::require_modelled_kinematics(y, "law"),
+                    Catch::Contains("avoidGranularRatcheting"));
   CHECK_THROWS_WITH(dem::validate(lammps(2e-4, 1e-4, false), "law"), Catch::Contains("law.rmax"));
   CHECK_THROWS_WITH(dem::contact_law_name_from_string("pfc", "law.name"),
                     Catch::Contains("lammps_bpm_rotational"));
