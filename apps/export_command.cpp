@@ -79,11 +79,6 @@ void run_export(const ExportOptions& o) {
   fs::create_directories(o.out);
   for (const auto& [name, text] : files)
     write_file_atomically((fs::path(o.out) / name).string(), text);
-  // A prediction left by an earlier export into this folder would be printed next to the
-  // new script's results: remove it when this export has none (avoidGranularRatcheting=True).
-  bool has_prediction = false;
-  for (const auto& file : files) has_prediction |= file.first == "dempc_prediction.json";
-  if (o.to == "yade" && !has_prediction) fs::remove(fs::path(o.out) / "dempc_prediction.json");
   std::printf("export: phase %s (law %s, %zu spheres) for %s in %s:", o.phase.c_str(),
               phase.law.c_str(), packing.x.size(), o.to.c_str(), o.out.c_str());
   for (const auto& file : files) std::printf(" %s", file.first.c_str());

@@ -32,17 +32,17 @@ nlohmann::json prediction(const Packing& packing, const YadeCohFrictPhase& yade)
   sample.phase.assign(packing.x.size(), 0);
   sample.materials = {yade.material};
   sample.phase_names = {"phase"};
-  BondingOptions bonding;
-  bonding.law = yade.law;
+  sample.bonding.law = yade.law;  // its kinematics choose the solver (StaticNetwork)
   const std::vector<Bond> bonds =
-      build_bonds(packing, sample.phase, sample.materials, bonding);
+      build_bonds(packing, sample.phase, sample.materials, sample.bonding);
   StaticSolverOptions solver;
   solver.tolerance = 1e-10;
   const Homogenization h = homogenize(sample, bonds, solver);
   const LabTests& t = h.tests;
   return {{"format", "dempc-export-prediction"},
           {"version", 1},
-          {"law", "yade_cohfrict (per-bond network, avoidGranularRatcheting=False)"},
+          {"law", std::string("yade_cohfrict (per-bond network, avoidGranularRatcheting=") +
+                      (yade.law.avoid_granular_ratcheting ? "True)" : "False)")},
           {"bonds", h.bonds},
           {"loaded_bonds", h.loaded_bonds},
           {"coordination", h.coordination},
@@ -101,12 +101,7 @@ ExportFiles yade_export(const ExportPhase& phase, const Packing& packing) {
   script.replace(at, marker.size(), "PARAMETERS = json.loads(r'''" + parameters.dump(1) + "''')");
 
   ExportFiles files{{"packing.txt", packing_text}, {"uniaxial_yade.py", script}};
-  if (!yade.law.avoid_granular_ratcheting)
-    files.emplace_back("dempc_prediction.json", prediction(packing, yade).dump(1) + "\n");
-  else
-    std::fprintf(stderr,
-                 "export: avoidGranularRatcheting=True: no dempc_prediction.json (dempc's "
-                 "per-bond network models False only)\n");
+  files.emplace_back("dempc_prediction.json", prediction(packing, yade).dump(1) + "\n");
   return files;
 }
 

@@ -35,7 +35,6 @@ Evaluator::Evaluator(PackingSource packing, EvaluatorOptions options)
     throw std::invalid_argument("Evaluator: solver tolerance must be > 0, max_iterations >= 1");
   }
   validate(options_.law, "law");
-  require_modelled_kinematics(options_.law, "law");
   if (!options_.cache_path.empty()) {
     cache_ = std::make_unique<RunCache>(options_.cache_path, kEvaluationFormat);
     for (const std::string& note : cache_->notes())

@@ -67,7 +67,6 @@ ContactLaw read_contact_law(const nlohmann::json& object, const std::string& whe
   read_law_keys(f, law, nullptr);
   f.finish();
   validate(law, where);
-  require_modelled_kinematics(law, where);
   return law;
 }
 

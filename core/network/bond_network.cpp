@@ -48,7 +48,6 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
     throw InputError(msg.str());
   }
   validate(options.law, "law");
-  require_modelled_kinematics(options.law, "law");
   const bool is_flat_joint = options.law.name == ContactLawName::flat_joint;
   const double max_gap = options.gap_ratio * mean_radius(packing);
   const auto [r_small, r_large] = std::minmax_element(packing.radius.begin(), packing.radius.end());

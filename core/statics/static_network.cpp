@@ -6,9 +6,36 @@
 
 #include "core/error.hpp"
 #include "core/network/bond_stiffness.hpp"
+#include "core/statics/ratcheting_solver.hpp"
 #include "core/timing.hpp"
 
 namespace dem {
+namespace {
+
+// Yade's default kinematics (ratcheting_solver.hpp). Its stopping rule is on the residual,
+// whose error enters C linearly: 1e-3 of the symmetric solver's tolerance on C (1e-8 at the
+// default 1e-5). No fields are kept (w, theta stay empty).
+StaticSolution solve_yade_kinematics(const BondOperator& op, const std::vector<Bond>& bonds,
+                                     const std::vector<double>& radius,
+                                     const StaticSolverOptions& solver) {
+  RatchetingSolverOptions o;
+  o.tolerance = 1e-3 * solver.tolerance;
+  o.max_iterations = solver.max_iterations;
+  o.cases = solver.cases == LoadCases::all ? 6 : 3;
+  const RatchetingSolution r = solve_ratcheting(op, bonds, radius, o);
+  StaticSolution s;
+  s.C = r.C;
+  s.cases = o.cases;
+  s.converged = r.converged;
+  s.iterations = r.iterations;
+  s.estimated_error = r.relative_residual;
+  s.relative_residual = r.relative_residual;
+  s.asymmetry = r.asymmetry;
+  return s;
+}
+
+}  // namespace
+
 
 StaticNetwork::StaticNetwork(const Sample& sample)
     : radius_(sample.packing.radius),
@@ -91,7 +118,12 @@ Homogenization StaticNetwork::homogenize(const StaticSolverOptions& solver) cons
   h.loaded_bonds = operator_->bond_count();
   h.coordination = 2.0 * static_cast<double>(operator_->bond_count()) / operator_->sphere_count();
   const auto start = std::chrono::steady_clock::now();
-  h.solution = solve_static(*operator_, solver);
+  const ContactLaw& law = bonding_.law;
+  if (law.name == ContactLawName::yade_cohfrict && law.avoid_granular_ratcheting) {
+    h.solution = solve_yade_kinematics(*operator_, bonds_, radius_, solver);
+  } else {
+    h.solution = solve_static(*operator_, solver);
+  }
   h.seconds_solve = seconds_since(start);
   derive_properties(h);
   return h;
