@@ -88,6 +88,9 @@ ContactLaw read_law_block(const nlohmann::json& object, const std::string& where
   JsonFields f(object, where);
   ContactLaw law;
   law.name = contact_law_name_from_string(f.text("name"), f.path("name"));
+  // A Yade user's own law: Yade's default kinematics when the key is absent, as export has
+  // always read these blocks (scenes and calibrate rows keep dempc's default, false).
+  law.avoid_granular_ratcheting = true;
   JsonFields p(f.member("parameters"), f.path("parameters"));
   read_law_keys(p, law, nullptr);
   material = read_law_material(p, law);

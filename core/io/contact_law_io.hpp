@@ -26,8 +26,8 @@ ContactLaw read_table_law(const nlohmann::json& object, const std::string& where
 
 /// Reads a {"name", "parameters"} block that carries its per-phase keys itself (a table without
 /// a "local" row, e.g. a Yade user's law written by hand): the law, and its per-phase keys
-/// (read_law_material's) into `material`. Any valid law is accepted, including kinematics the
-/// solvers do not model (export writes them for the target code).
+/// (read_law_material's) into `material`. "avoidGranularRatcheting" defaults to true here
+/// (Yade's default, as export read such blocks before), false elsewhere (ContactLaw).
 ContactLaw read_law_block(const nlohmann::json& object, const std::string& where,
                           BondMaterial& material);
 

@@ -226,6 +226,15 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     scene.solver = read_solver(solver, scene.solver_type, scene.explicit_solver);
     solver.finish();
   }
+  // The explicit engine moves spheres with the mid-gap kinematics only.
+  if (scene.bonding.law.name == ContactLawName::yade_cohfrict &&
+      scene.bonding.law.avoid_granular_ratcheting &&
+      scene.solver_type != SolverType::static_equilibrium) {
+    throw InputError(top.path("law") +
+                     ".avoidGranularRatcheting = true is modelled by the static solver only "
+                     "(its non-symmetric kinematics, README \"Contact laws\"); use solver.type "
+                     "\"static\", or avoidGranularRatcheting false");
+  }
   // Unbonded contacts default to the matrix's E* and K*, which mean something else under
   // another law: there they must be given.
   const ContactOptions& contacts = scene.explicit_solver.contacts;

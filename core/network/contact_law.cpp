@@ -74,16 +74,6 @@ void validate(const ContactLaw& law, const std::string& field) {
   }
 }
 
-void require_modelled_kinematics(const ContactLaw& law, const std::string& field) {
-  if (law.name == ContactLawName::yade_cohfrict && law.avoid_granular_ratcheting) {
-    throw InputError(field +
-                     ".avoidGranularRatcheting = true (Yade's default) is not modelled yet: "
-                     "its shear kinematics are not symmetric (README \"Contact laws\"); set "
-                     "false, and run Yade with Ig2_Sphere_Sphere_ScGeom6D("
-                     "avoidGranularRatcheting=False)");
-  }
-}
-
 std::string key_text(const ContactLaw& law) {
   std::ostringstream s;
   s << "law=" << to_string(law.name);

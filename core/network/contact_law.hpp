@@ -32,9 +32,9 @@ struct ContactLaw {
   double alpha_ktw = 2.0;  ///< alphaKtw: ktw = alphaKtw ks Ra Rb [-]
   /// interactionDetectionFactor f: a bond where centre distance <= f (Ra + Rb) [-].
   double interaction_detection_factor = 1.0;
-  /// ScGeom6D's avoidGranularRatcheting. Only false is modelled (dempc's kinematics, exact);
-  /// Yade's default true is refused by require_modelled_kinematics() until its non-symmetric
-  /// operator is solved (export still writes it for Yade).
+  /// ScGeom6D's avoidGranularRatcheting: true (Yade's default) runs Yade's non-symmetric
+  /// kinematics (core/statics/ratcheting_solver.hpp), false the symmetric mid-gap one.
+  /// Default false: what dempc modelled before (scenes that omit the key keep their meaning).
   bool avoid_granular_ratcheting = false;
   // lammps_bpm_rotational
   double Kb_per_Kr = 0.0;  ///< Kb / Kr [m^2] ([m] with normalize): bending stiffness Kb [N m/rad]
@@ -52,10 +52,6 @@ ContactLawName contact_law_name_from_string(const std::string& name, const std::
 /// @throws InputError naming `field` (e.g. "law.alphaKr") and the allowed range: alphas >= 0,
 /// f >= 1, Kb/Kr and Kt/Ks >= 0, 0 <= rmin < rmax.
 void validate(const ContactLaw& law, const std::string& field);
-
-/// What dempc's solvers model, apart from what a table may record (export writes any valid law).
-/// @throws InputError naming `field` for yade_cohfrict with avoidGranularRatcheting = true.
-void require_modelled_kinematics(const ContactLaw& law, const std::string& field);
 
 /// Compact text of every parameter (exact numbers), for run-cache keys.
 std::string key_text(const ContactLaw& law);

@@ -132,21 +132,25 @@ def check_refusals(dempc, data, work):
 
 
 def check_yade_prediction(dempc, data, work, packing_path):
-    """dempc_prediction.json comes with avoidGranularRatcheting=False only, and a later export
-    with True into the same folder removes the earlier one (the script would print it)."""
+    """dempc_prediction.json comes with either kinematics and names the one it solved; the
+    script sets the table's."""
     table = os.path.join(data, "yade_cohfrict_2k.json")
     out = os.path.join(work, "yade")
     export(dempc, table, "glass_yade", "yade", out, packing=packing_path)
     prediction = json.load(open(os.path.join(out, "dempc_prediction.json")))
-    expect(prediction["format"] == "dempc-export-prediction" and prediction["bonds"] > 0,
+    expect(prediction["format"] == "dempc-export-prediction" and prediction["bonds"] > 0 and
+           prediction["law"].endswith("avoidGranularRatcheting=False)"),
            "prediction written for avoidGranularRatcheting=False")
     doc = json.load(open(table))
     doc["phases"][0]["law"]["parameters"]["avoidGranularRatcheting"] = True
     ratcheting = os.path.join(work, "ratcheting.json")
     json.dump(doc, open(ratcheting, "w"))
     export(dempc, ratcheting, "glass_yade", "yade", out, packing=packing_path)
-    expect(not os.path.exists(os.path.join(out, "dempc_prediction.json")),
-           "no stale prediction after an avoidGranularRatcheting=True export")
+    with_true = json.load(open(os.path.join(out, "dempc_prediction.json")))
+    expect(with_true["law"].endswith("avoidGranularRatcheting=True)") and
+           with_true["bonds"] == prediction["bonds"] and
+           with_true["E_mean_Pa"] < prediction["E_mean_Pa"],
+           "prediction for True: the same bonds, softer (translation scaled by (Ra+Rb)/d < 1)")
     script = open(os.path.join(out, "uniaxial_yade.py")).read()
     expect('"avoidGranularRatcheting": true' in script, "the script sets the table's kinematics")
 

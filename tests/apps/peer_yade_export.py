@@ -5,7 +5,9 @@
 #
 # Forward: `dempc export TABLE PHASE --to yade` on the table's 2k packing; the generated script
 # runs headless (yade -n -x); Yade's converged C, E and nu must match dempc's prediction of the
-# same network (dempc_prediction.json, written by the export).
+# same network (dempc_prediction.json, written by the export). Run twice: with the table's
+# avoidGranularRatcheting (False), and with Yade's default True (dempc's non-symmetric solver,
+# core/statics/ratcheting_solver.hpp).
 # Reverse: Yade makes its own periodic packing (pack.randomPeriPack, saved by SpherePack.save)
 # and runs the same law on it; dempc reads that file and Yade's law and must reproduce Yade's C.
 # The SpherePack text -> dempc packing conversion below stands in for `dempc pack convert
@@ -73,6 +75,10 @@ def compare(direction, yade, dempc):
     print("  every C_ij: max |yade - dempc| / max diag C = %.2e" % entry)
     for r in range(6):
         print("   " + " ".join("%+.1e" % ((Cy[r][c] - Cd[r][c]) / scale) for c in range(6)))
+    print("  per entry (yade - dempc) / |dempc| where |dempc| > 1e-3 max diag C:")
+    for r in range(6):
+        print("   " + " ".join(("%+.1e" % ((Cy[r][c] - Cd[r][c]) / abs(Cd[r][c])))
+                               if abs(Cd[r][c]) > 1e-3 * scale else "    .   " for c in range(6)))
     print("  yade wall time of the six converged tests %.1f s (set-up %.1f s), dempc %.2f s" % (
         sum(c["seconds"] for c in yade["columns"]), yade["setup_s"], dempc["seconds"]))
     return max(worst, entry)
@@ -132,6 +138,21 @@ def main():
                             load(forward, "dempc_prediction.json"))
     print("  yade process %.1f s" % process_s)
 
+    # Yade's default kinematics, avoidGranularRatcheting=True, on the same table and packing.
+    default = os.path.join(work, "forward_default")
+    default_table = os.path.join(work, "table_default_kinematics.json")
+    doc = json.load(open(table))
+    for p in doc["phases"]:
+        p["law"]["parameters"]["avoidGranularRatcheting"] = True
+    json.dump(doc, open(default_table, "w"))
+    run([dempc, "export", default_table, phase, "--to", "yade", "--out", default],
+        os.path.join(work, "export_default.log"))
+    run([yade, "-n", "-x", "-j", "1", os.path.join(default, "uniaxial_yade.py")],
+        os.path.join(work, "yade_default.log"))
+    worst_default = compare("forward, Yade's default avoidGranularRatcheting=True",
+                            load(default, "yade_result.json"),
+                            load(default, "dempc_prediction.json"))
+
     # The at-rest check can fail: the same script with unp left at 0 (bonds across a gap in
     # tension, the kick the reset prevents) must stop before its first test.
     kick = os.path.join(work, "kick")
@@ -170,12 +191,13 @@ def main():
     worst_reverse = compare("reverse (yade packing and law -> dempc)",
                             load(reverse, "yade_result.json"),
                             load(reverse, "dempc_prediction.json"))
-    if not (worst_forward <= TOLERANCE and worst_reverse <= TOLERANCE):
-        print("FAILED: worst difference forward %.2e, reverse %.2e > %.0e" % (
-            worst_forward, worst_reverse, TOLERANCE))
+    worst = max(worst_forward, worst_default, worst_reverse)
+    if not worst <= TOLERANCE:
+        print("FAILED: worst difference forward %.2e, forward True %.2e, reverse %.2e > %.0e" % (
+            worst_forward, worst_default, worst_reverse, TOLERANCE))
         return 1
-    print("agreement within %.0e both ways (forward %.2e, reverse %.2e)" % (
-        TOLERANCE, worst_forward, worst_reverse))
+    print("agreement within %.0e (forward %.2e, forward True %.2e, reverse %.2e)" % (
+        TOLERANCE, worst_forward, worst_default, worst_reverse))
     return 0
 
 

@@ -162,9 +162,7 @@ TEST_CASE("Bad law parameters are refused naming the field and the range", "[cor
   CHECK_THROWS_WITH(dem::validate(y, "law"), Catch::Contains("law.alphaKr"));
   y = yade(1.2);
   y.avoid_granular_ratcheting = true;
-  CHECK_NOTHROW(dem::validate(y, "law"));  // a valid law a table may record, for export
-  CHECK_THROWS_WITH(dem::require_modelled_kinematics(y, "law"),
-                    Catch::Contains("avoidGranularRatcheting"));
+  CHECK_NOTHROW(dem::validate(y, "law"));  // Yade's default kinematics are modelled
   CHECK_THROWS_WITH(dem::validate(lammps(2e-4, 1e-4, false), "law"), Catch::Contains("law.rmax"));
   CHECK_THROWS_WITH(dem::contact_law_name_from_string("pfc", "law.name"),
                     Catch::Contains("lammps_bpm_rotational"));
@@ -206,7 +204,12 @@ TEST_CASE("A scene selects its law and gives materials in the law's own names",
   refused(scene_replaced("\"young\"", "\"E_star\""), "young");
   refused(scene_replaced("\"alphaKr\"", "\"alpha_kr\""), "law.alpha_kr");
   refused(scene_replaced("\"yade_cohfrict\"", "\"pfc_linearpbond\""), "law.name");
-  refused(scene_replaced("\"avoidGranularRatcheting\": false", "\"avoidGranularRatcheting\": true"),
+  // Yade's default kinematics: the static solver's, refused on the explicit path.
+  CHECK_NOTHROW(dem::parse_scene(
+      scene_replaced("\"avoidGranularRatcheting\": false", "\"avoidGranularRatcheting\": true"),
+      "scene.json", "."));
+  refused(scene_replaced("\"avoidGranularRatcheting\": false",
+                         "\"avoidGranularRatcheting\": true}, \"solver\": {\"type\": \"explicit\""),
           "avoidGranularRatcheting");
   refused(scene_replaced("\"matrix\": \"glass\"",
                          "\"matrix\": \"glass\", \"solver\": {\"type\": \"explicit\", "

@@ -381,8 +381,9 @@ case("law.scene.unknown_key", "law", HOM, ["law.alpha_kr"],
      [{"file": S, "set": {"law": dict(YADE, alpha_kr=2)}}])
 case("law.scene.factor_below_one", "law", HOM, ["interactionDetectionFactor"],
      [{"file": S, "set": {"law": dict(YADE, interactionDetectionFactor=0.5)}}])
-case("law.scene.ratcheting_true", "law", HOM, ["avoidGranularRatcheting"],
-     [{"file": S, "set": {"law": dict(YADE, avoidGranularRatcheting=True)}}])
+case("law.scene.ratcheting_true_explicit", "law", HOM, ["avoidGranularRatcheting", "static"],
+     [{"file": S, "set": {"law": dict(YADE, avoidGranularRatcheting=True),
+                          "solver": {"type": "explicit"}}}])
 case("law.scene.not_object", "law", HOM, ["law"], [{"file": S, "set": {"law": [1]}}])
 case("law.calibrate.unknown", "law", CAL + ["--law", "pfc"], ["--law"])
 case("law.calibrate.alpha_negative", "law",
