@@ -98,15 +98,20 @@ class Operator {
     return y;
   }
 
-  // b = -K's response to the macro translation G l (entering as w_j does).
-  Vector load(const Eigen::Matrix3d& G) const {
+  // b = -K's response to the macro translation G l (entering as w_j does); `scale` = the norm
+  // of the bonds' own contributions before they cancel at the spheres (the residual's yardstick:
+  // b itself vanishes where symmetry leaves nothing to relax).
+  Vector load(const Eigen::Matrix3d& G, double& scale) const {
     Vector b = Vector::Zero(dofs());
+    double sum = 0.0;
     for (const BondTerms& t : terms_) {
       const Eigen::Vector3d Gl = G * t.l;
       const Eigen::Matrix<double, 12, 1> f = t.K.middleCols<3>(6) * Gl;
       b.segment<6>(6 * t.i) -= f.head<6>();
       b.segment<6>(6 * t.j) -= f.tail<6>();
+      sum += f.squaredNorm();
     }
+    scale = std::sqrt(sum);
     return b;
   }
 
@@ -135,14 +140,16 @@ class Operator {
   std::vector<Matrix6d> blocks_, inverse_;
 };
 
-// Right-preconditioned BiCGStab from zero; returns the iterations, sets the relative residual.
-int bicgstab(const Operator& K, const Vector& b, Vector& x, const RatchetingSolverOptions& o,
-             double& relative) {
+// Right-preconditioned BiCGStab from zero until |b - K x| <= tolerance * scale; returns the
+// iterations and sets relative = |b - K x| / scale.
+int bicgstab(const Operator& K, const Vector& b, double scale, Vector& x,
+             const RatchetingSolverOptions& o, double& relative) {
   x = Vector::Zero(K.dofs());
   Vector r = b, r0 = b, p = Vector::Zero(K.dofs()), v = Vector::Zero(K.dofs());
-  const double norm_b = b.norm();
+  const double norm_b = scale;
   double rho = 1.0, alpha = 1.0, omega = 1.0;
-  relative = norm_b > 0.0 ? 1.0 : 0.0;
+  relative = b.norm() / norm_b;
+  if (!(relative > o.tolerance)) return 0;
   for (int k = 1; k <= o.max_iterations; ++k) {
     const double rho_new = r0.dot(r);
     const double beta = (rho_new / rho) * (alpha / omega);
@@ -189,8 +196,9 @@ RatchetingSolution solve_ratcheting(const BondOperator& op, const std::vector<Bo
   for (int k = 0; k < options.cases; ++k) {
     const Eigen::Matrix3d G = unit_voigt_strain(k);
     Vector x;
-    double relative = 0.0;
-    out.iterations = std::max(out.iterations, bicgstab(K, K.load(G), x, options, relative));
+    double relative = 0.0, scale = 0.0;
+    const Vector b = K.load(G, scale);
+    out.iterations = std::max(out.iterations, bicgstab(K, b, scale, x, options, relative));
     out.relative_residual = std::max(out.relative_residual, relative);
     out.converged = out.converged && relative <= options.tolerance;
     const Eigen::Matrix3d sigma = K.stress(G, x, op.volume());

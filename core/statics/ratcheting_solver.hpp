@@ -26,7 +26,8 @@ namespace dem {
 /// rotation strain no bond in either mode.
 struct RatchetingSolverOptions {
   bool avoid_granular_ratcheting = true;  ///< false: the symmetric kinematics (a check)
-  /// Stop when |K q - b| <= tolerance |b| for every load case (b the macro load) [-].
+  /// Stop when |K q - b| <= tolerance |f| for every load case: b the macro load, f the bonds'
+  /// contributions to it before they cancel at the spheres ((sum_b |f_b|^2)^1/2) [-].
   double tolerance = 1e-10;
   int max_iterations = 20000;
   int cases = 6;  ///< 6: every Voigt strain; 3: the normal ones (columns 0-2 of C)

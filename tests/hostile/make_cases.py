@@ -383,7 +383,9 @@ case("law.scene.factor_below_one", "law", HOM, ["interactionDetectionFactor"],
      [{"file": S, "set": {"law": dict(YADE, interactionDetectionFactor=0.5)}}])
 case("law.scene.ratcheting_true_explicit", "law", HOM, ["avoidGranularRatcheting", "static"],
      [{"file": S, "set": {"law": dict(YADE, avoidGranularRatcheting=True),
-                          "solver": {"type": "explicit"}}}])
+                          "materials": {"glass": {"young": 7.8e10, "poisson": 0.3}},
+                          "solver": {"type": "explicit"}},
+       "delete": ["inclusions", "bonding"]}])
 case("law.scene.not_object", "law", HOM, ["law"], [{"file": S, "set": {"law": [1]}}])
 case("law.calibrate.unknown", "law", CAL + ["--law", "pfc"], ["--law"])
 case("law.calibrate.alpha_negative", "law",
