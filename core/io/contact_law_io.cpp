@@ -83,6 +83,23 @@ ContactLaw read_table_law(const nlohmann::json& object, const std::string& where
   return law;
 }
 
+ContactLaw read_law_block(const nlohmann::json& object, const std::string& where,
+                          BondMaterial& material) {
+  JsonFields f(object, where);
+  ContactLaw law;
+  law.name = contact_law_name_from_string(f.text("name"), f.path("name"));
+  // A Yade user's own law: Yade's default kinematics when the key is absent, as export has
+  // always read these blocks (scenes and calibrate rows keep dempc's default, false).
+  law.avoid_granular_ratcheting = true;
+  JsonFields p(f.member("parameters"), f.path("parameters"));
+  read_law_keys(p, law, nullptr);
+  material = read_law_material(p, law);
+  p.finish();
+  f.finish();
+  validate(law, f.path("parameters"));
+  return law;
+}
+
 BondMaterial read_law_material(JsonFields& f, const ContactLaw& law) {
   BondMaterial m;
   switch (law.name) {
