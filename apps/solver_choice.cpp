@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "core/error.hpp"
+#include "farm/rank_farm.hpp"
 #ifdef DEM_WITH_MPI
 #include "distributed/petsc_session.hpp"
 #include "distributed/petsc_static_solver.hpp"
@@ -23,8 +24,13 @@ void add_solver_option(CLI::App* cmd, std::string& choice) {
 void apply_solver_choice(const std::string& choice, StaticSolverOptions& options) {
   if (choice.empty() || choice == "threaded") return;
 #ifdef DEM_WITH_MPI
-  // PETSc (and MPI) from the first PETSc solve to the end of the program.
-  static const std::unique_ptr<PetscSession> session = std::make_unique<PetscSession>();
+  // PETSc from the first PETSc solve to the end of the job's session: PetscFinalize must come
+  // before the farm's MPI_Finalize (MPI is the farm's when mpirun started the job).
+  static std::unique_ptr<PetscSession> session;
+  if (!session) {
+    session = std::make_unique<PetscSession>();
+    farm::at_session_end([] { session.reset(); });
+  }
   // One report: the other ranks compute alongside rank 0 and stay silent on stdout.
   if (petsc_rank() != 0 && !std::freopen("/dev/null", "w", stdout)) {
     throw NumericalError("cannot silence stdout on rank " + std::to_string(petsc_rank()));

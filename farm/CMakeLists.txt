@@ -1,10 +1,10 @@
 # The rank farm: one interface; MPI ranks with DEM_WITH_MPI, otherwise the one process itself.
 if(DEM_WITH_MPI)
-  add_library(dem_farm mpi_farm.cpp)
+  add_library(dem_farm mpi_farm.cpp session_end.cpp)
   target_link_libraries(dem_farm PUBLIC MPI::MPI_CXX)
   target_compile_definitions(dem_farm PUBLIC DEM_WITH_MPI)
 else()
-  add_library(dem_farm serial_farm.cpp)
+  add_library(dem_farm serial_farm.cpp session_end.cpp)
 endif()
 add_library(dem::farm ALIAS dem_farm)
 target_include_directories(dem_farm PUBLIC ${PROJECT_SOURCE_DIR})

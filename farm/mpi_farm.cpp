@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "farm/rank_farm.hpp"
+#include "farm/session_end.hpp"
 
 namespace dem::farm {
 namespace {
@@ -114,6 +115,7 @@ Session::Session(int& argc, char**& argv) {
 }
 
 Session::~Session() {
+  detail::run_session_end_hooks();
   if (!is_initialised) return;
   // The end of the job: a rank that failed alone (end_with_error) is waiting for this barrier.
   if (!is_ended) MPI_Barrier(MPI_COMM_WORLD);

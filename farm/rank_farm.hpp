@@ -19,6 +19,10 @@ class Session {
   Session& operator=(const Session&) = delete;
 };
 
+/// Runs `hook` when the Session ends, before MPI is finalised (the last hook given first): for
+/// libraries on top of MPI that must finish first (PetscFinalize).
+void at_session_end(std::function<void()> hook);
+
 int rank();  ///< this process's rank, 0 .. size() - 1
 int size();  ///< ranks of the job, >= 1
 

@@ -3,11 +3,12 @@
 #include <numeric>
 
 #include "farm/rank_farm.hpp"
+#include "farm/session_end.hpp"
 
 namespace dem::farm {
 
 Session::Session(int&, char**&) {}
-Session::~Session() = default;
+Session::~Session() { detail::run_session_end_hooks(); }
 int rank() { return 0; }
 int size() { return 1; }
 void end_with_error(int) {}
