@@ -19,7 +19,7 @@ set_target_properties(dempc_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_D
 
 # The libraries go into a shared object: position-independent code. -fno-semantic-interposition
 # keeps GCC inlining within each library as without -fPIC (the same code, the same results).
-foreach(lib dem_core dem_surrogate dem_calibrate)
+foreach(lib dem_core dem_surrogate dem_calibrate dem_farm)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${lib} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 endforeach()
