@@ -16,6 +16,20 @@ elseif(DEM_SANITIZE OR DEM_FUZZ)
 elseif(NOT DEM_BUILD_APPS)
   set(DEM_PYTHON_WHY_NOT "it reuses the report code of apps/, off with DEM_BUILD_APPS=OFF")
 else()
+  # The packages .ci/install installs (pybind11, NumPy, pytest) belong to Debian's interpreter. A
+  # pyenv or venv python3 ahead of it in PATH lacks them, so the module would build but its tests
+  # would skip: take Debian's unless the user named an interpreter.
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    find_program(dem_path_python3 python3 NO_CACHE)
+    execute_process(COMMAND ${dem_path_python3} -c "import numpy, pybind11"
+                    RESULT_VARIABLE dem_path_python_rc OUTPUT_QUIET ERROR_QUIET)
+    execute_process(COMMAND /usr/bin/python3 -c "import numpy, pybind11"
+                    RESULT_VARIABLE dem_debian_python_rc OUTPUT_QUIET ERROR_QUIET)
+    if(NOT dem_path_python_rc EQUAL 0 AND dem_debian_python_rc EQUAL 0)
+      message(STATUS "${dem_path_python3} lacks NumPy or pybind11; using /usr/bin/python3")
+      set(Python3_EXECUTABLE /usr/bin/python3)
+    endif()
+  endif()
   find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
   if(Python3_FOUND)
     find_package(pybind11 2.6 CONFIG QUIET)
