@@ -35,7 +35,8 @@ Matrix6d pair_block(const Eigen::Vector3d& n, double a, double k_n, double k_s, 
 }
 
 ExplicitBonds::ExplicitBonds(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
-                             const std::vector<double>& radius, const std::vector<Bond>& bonds) {
+                             const std::vector<double>& radius, const std::vector<Bond>& bonds,
+                             ContactPoint point) {
   if (x.size() != radius.size()) {
     throw std::invalid_argument("ExplicitBonds: positions and radii differ in size");
   }
@@ -63,7 +64,7 @@ ExplicitBonds::ExplicitBonds(const Cell& cell, const std::vector<Eigen::Vector3d
     d.j = b.j;
     d.image = it->second;
     for (int a = 0; a < 3; ++a) d.n0[a] = l[a] / length;
-    const ContactLevers levers = contact_levers(length, radius[b.i], radius[b.j]);
+    const ContactLevers levers = contact_levers(length, radius[b.i], radius[b.j], point);
     d.lever_i = levers.i / length;
     d.lever_j = levers.j / length;
     d.rest = length;

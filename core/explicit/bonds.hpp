@@ -51,8 +51,8 @@ struct PairSums {
 /// linear bond law of BondOperator. Reference state: the positions the bonds were built from,
 /// with every sphere at orientation Q = I. Bond b joins sphere i to image n of sphere j with
 /// branch vector l = x_j + h n - x_i (h the current cell), reference length L0 = |l0| and
-/// reference normal n0 = l0 / L0; its contact point sits mid-gap, at lever arms a_i = r_i + g/2
-/// and a_j = r_j + g/2 (a_i + a_j = L0). With n = l / |l|:
+/// reference normal n0 = l0 / L0; its contact point sits at lever arms a_i, a_j (a_i + a_j = L0:
+/// mid-gap a_i = r_i + g/2, or the bond midpoint L0/2, contact_levers). With n = l / |l|:
 ///   d    = l - a_i Q_i n0 - a_j Q_j n0        (separation of the two material contact points)
 ///   u_n  = |l| - L0,    u_s = d - (d.n) n    (stretch and shear displacement)
 ///   f    = k_n A u_n n + k_s A u_s          (force on i, towards j when stretched) [N]
@@ -69,9 +69,10 @@ struct PairSums {
 class ExplicitBonds {
  public:
   /// @throws std::invalid_argument if a bond names a sphere >= x.size(), x and radius differ in
-  /// size, or a bond joins coincident centres.
+  /// size, or a bond joins coincident centres. `point`: the contact law's contact point.
   ExplicitBonds(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
-                const std::vector<double>& radius, const std::vector<Bond>& bonds);
+                const std::vector<double>& radius, const std::vector<Bond>& bonds,
+                ContactPoint point = ContactPoint::mid_gap);
 
   /// Bonds in the order they are kept: sorted by sphere i (then j), which need not be the order
   /// they were given in.

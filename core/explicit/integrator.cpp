@@ -199,12 +199,12 @@ ExplicitIntegrator::ExplicitIntegrator(const Cell& cell, const std::vector<Eigen
                                        const std::vector<double>& radius,
                                        const std::vector<Bond>& bonds, const SphereInertia& inertia,
                                        double dt, const DampingOptions& damping,
-                                       std::unique_ptr<ContactSet> contacts)
+                                       std::unique_ptr<ContactSet> contacts, ContactPoint point)
     : h_(cell.h()),
       h0_(cell.h()),
       dt_(dt),
       damping_(damping),
-      bonds_(cell, x, radius, bonds),
+      bonds_(cell, x, radius, bonds, point),
       contacts_(std::move(contacts)),
       radius_(radius),
       inertia_(inertia) {

@@ -53,12 +53,14 @@ class ExplicitIntegrator {
  public:
   /// @param x, radius reference centres [m] and radii [m] (the bonds' unloaded state)
   /// @param contacts unbonded contacts, or null for none
+  /// @param point the bonds' contact point (contact_point of the contact law)
   /// @throws std::invalid_argument for size mismatches, masses or inertias not > 0, dt not > 0 or
   ///         damping out of range.
   ExplicitIntegrator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                      const std::vector<double>& radius, const std::vector<Bond>& bonds,
                      const SphereInertia& inertia, double dt, const DampingOptions& damping,
-                     std::unique_ptr<ContactSet> contacts = nullptr);
+                     std::unique_ptr<ContactSet> contacts = nullptr,
+                     ContactPoint point = ContactPoint::mid_gap);
 
   /// Forces and torques at the current configuration; with `measure` also the stress, pair force
   /// sums and (with `energy`) the elastic energy.

@@ -48,7 +48,8 @@ ExplicitModel build_explicit_model(const Sample& sample, const ExplicitOptions& 
       solid_sphere_inertia(p.radius, std::vector<double>(p.x.size(), options.density));
   // A first integrator with physical masses gives the stiffness blocks (with contact candidates).
   auto integrator = std::make_unique<ExplicitIntegrator>(p.cell, p.x, p.radius, bonds, physical,
-                                                         1.0, options.damping, std::move(contacts));
+                                                         1.0, options.damping, std::move(contacts),
+                                                         contact_point(sample.bonding.law));
   const std::vector<Matrix6d> blocks = integrator->stiffness_blocks();
   m.physical = critical_time_step(blocks, physical, options.damping.local);
   m.time_step = choose_time_step(options.time_step, m.physical, options.time_step_safety,

@@ -12,14 +12,24 @@ struct BondMaterial {
   double radius_factor = 1.0;  ///< lambda: interface radius R_b = lambda * min(R_1, R_2) [-]
 };
 
-/// Lever arms of a bond's contact point, which sits mid-gap: a_i = r_i + g/2 and a_j = r_j + g/2
-/// from the two centres, g = length - r_i - r_j the surface gap [m].
+/// Lever arms of a bond's contact point from the two centres [m]; a_i + a_j = centre distance.
 struct ContactLevers {
   double i = 0.0, j = 0.0;
 };
 
+/// Where a bond's shear force acts (and so its lever arms), which a contact law decides.
+enum class ContactPoint {
+  /// Mid-gap: a_i = r_i + g/2, a_j = r_j + g/2, g = length - r_i - r_j the surface gap (flat
+  /// joint; Yade's ScGeom6D contact point).
+  mid_gap,
+  /// Bond midpoint: a_i = a_j = length / 2, whatever the radii (LAMMPS bond_style bpm/rotational).
+  bond_midpoint,
+};
+
 /// The contact levers of a bond of centre distance `length` between radii r_i and r_j [m].
-inline ContactLevers contact_levers(double length, double r_i, double r_j) {
+inline ContactLevers contact_levers(double length, double r_i, double r_j,
+                                    ContactPoint point = ContactPoint::mid_gap) {
+  if (point == ContactPoint::bond_midpoint) return {0.5 * length, 0.5 * length};
   const double half_gap = 0.5 * (length - r_i - r_j);
   return {r_i + half_gap, r_j + half_gap};
 }

@@ -120,6 +120,11 @@ Bond law_bond(const ContactLaw& law, double r1, const BondMaterial& m1, double r
   return b;
 }
 
+ContactPoint contact_point(const ContactLaw& law) {
+  return law.name == ContactLawName::lammps_bpm_rotational ? ContactPoint::bond_midpoint
+                                                           : ContactPoint::mid_gap;
+}
+
 bool is_bonded(const ContactLaw& law, double r1, double r2, double length,
                double flat_joint_max_gap) {
   switch (law.name) {

@@ -68,6 +68,13 @@ std::string key_text(const ContactLaw& law);
 Bond law_bond(const ContactLaw& law, double r1, const BondMaterial& m1, double r2,
               const BondMaterial& m2, double length);
 
+/// Where the law's shear force acts, linearised about the unloaded bond (README "Contact laws").
+/// flat_joint, yade_cohfrict: mid-gap. lammps_bpm_rotational: the bond midpoint, as in LAMMPS'
+/// BondBPMRotational::elastic_forces: the shear force Ks r gamma of the bond's rotation against
+/// particle 2's frame plus 0.5 Ks r theta of the relative bending rotation, with torques
+/// 0.5 r x F_s on both particles, i.e. du_s = (u_1 - u_2)_s + (r/2) x (theta_1 + theta_2).
+ContactPoint contact_point(const ContactLaw& law);
+
 /// The law's installation rule on one neighbour pair of radii r1, r2 at centre distance
 /// `length` [m]; flat_joint: surface gap <= `flat_joint_max_gap` [m].
 bool is_bonded(const ContactLaw& law, double r1, double r2, double length,

@@ -237,7 +237,7 @@ void assemble_block(detail::OperatorLayout& layout, std::size_t s) {
 
 BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                            const std::vector<double>& radius, const std::vector<Bond>& bonds,
-                           const NetworkTopology& topology)
+                           const NetworkTopology& topology, ContactPoint point)
     : input_bonds_(bonds.size()), volume_(cell.volume()) {
   check_inputs(x, radius, bonds, topology);
   component_count_ = static_cast<int>(topology.spanning_components);
@@ -253,7 +253,7 @@ BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>&
     sphere_of_dof_[final_of[s]] = loaded.original[s];
     component_[final_of[s]] = topology.component[loaded.original[s]];
   }
-  build_half_bonds(cell, x, radius, bonds, dof_of);
+  build_half_bonds(cell, x, radius, bonds, dof_of, point);
   add_self_bond_blocks();
 }
 
@@ -280,7 +280,8 @@ void BondOperator::check_inputs(const std::vector<Eigen::Vector3d>& x,
 
 BondOperator::BondData BondOperator::bond_geometry(
     const Cell& cell, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius,
-    const std::vector<Bond>& bonds, std::uint32_t input, const std::vector<std::uint32_t>& dof_of) {
+    const std::vector<Bond>& bonds, std::uint32_t input, const std::vector<std::uint32_t>& dof_of,
+    ContactPoint point) {
   const Bond& b = bonds[input];
   BondData d;
   d.input = input;
@@ -290,7 +291,7 @@ BondOperator::BondData BondOperator::bond_geometry(
   const double length = d.l.norm();
   if (!(length > 0.0)) throw NumericalError("bond between coincident sphere centres");
   d.n = d.l / length;
-  const ContactLevers levers = contact_levers(length, radius[b.i], radius[b.j]);
+  const ContactLevers levers = contact_levers(length, radius[b.i], radius[b.j], point);
   d.lever_i = levers.i;
   d.lever_j = levers.j;
   d.normal = b.normal;
@@ -303,7 +304,8 @@ BondOperator::BondData BondOperator::bond_geometry(
 void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                                     const std::vector<double>& radius,
                                     const std::vector<Bond>& bonds,
-                                    const std::vector<std::uint32_t>& dof_of) {
+                                    const std::vector<std::uint32_t>& dof_of,
+                                    ContactPoint point) {
   // Half-bonds, grouped per own sphere and sorted by far end; bonds to a sphere's own image apart.
   // A serial pass assigns every half-bond its slot (in input order within a sphere, so the
   // stable sort below sees the same order for any thread count); the geometry is then computed
@@ -317,7 +319,7 @@ void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::V
     const Bond& b = bonds[k];
     if (!is_loaded(b)) continue;  // a bond of an excluded cluster
     if (is_self(b)) {
-      self_bonds_.push_back(bond_geometry(cell, x, radius, bonds, k, dof_of));
+      self_bonds_.push_back(bond_geometry(cell, x, radius, bonds, k, dof_of, point));
       continue;
     }
     ++layout_.first[dof_of[b.i] + 1];
@@ -347,7 +349,7 @@ void BondOperator::build_half_bonds(const Cell& cell, const std::vector<Eigen::V
     if (slot[2 * k] == kNoSlot) continue;
     BondData d;
     try {
-      d = bond_geometry(cell, x, radius, bonds, static_cast<std::uint32_t>(k), dof_of);
+      d = bond_geometry(cell, x, radius, bonds, static_cast<std::uint32_t>(k), dof_of, point);
     } catch (const NumericalError&) {
       is_degenerate = true;  // rethrown outside the parallel region
       continue;

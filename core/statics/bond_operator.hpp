@@ -17,8 +17,9 @@ namespace dem {
 /// Linearised bond network about its unstressed reference state. Each loaded sphere has six
 /// degrees of freedom: fluctuation displacement w [m] and rotation theta [rad]; the displacement
 /// of a sphere is u = G x + w for a macro displacement gradient G, and image n of sphere j moves by
-/// G (x_j + h n) + w_j. A bond's contact point sits mid-gap: lever arms a_i = r_i + g/2 and
-/// a_j = r_j + g/2 along the unit normal n (g the surface gap), so
+/// G (x_j + h n) + w_j. A bond's contact point sits at lever arms a_i, a_j along the unit normal n
+/// from the two centres, a_i + a_j = |l| (contact_levers: mid-gap a_i = r_i + g/2, g the surface
+/// gap, or the bond midpoint a_i = a_j = |l|/2, as the contact law says), so
 ///   du = G l + w_j - w_i + n x (a_i theta_i + a_j theta_j),   dtheta = theta_j - theta_i,
 /// and rigid motion (G skew, theta = axial vector of G) moves no bond.
 ///
@@ -29,9 +30,10 @@ namespace dem {
 /// bitwise identical for any thread count.
 class BondOperator {
  public:
+  /// `point`: where every bond's contact point sits (contact_point(law) in contact_law.hpp).
   BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                const std::vector<double>& radius, const std::vector<Bond>& bonds,
-               const NetworkTopology& topology);
+               const NetworkTopology& topology, ContactPoint point = ContactPoint::mid_gap);
 
   /// Gives every bond the stiffnesses (normal, shear, bending, twisting) of `bonds`: the bond
   /// list of the construction with new stiffnesses, i.e. the same length and the same spheres and
@@ -119,14 +121,15 @@ class BondOperator {
   // positions.
   static BondData bond_geometry(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                                 const std::vector<double>& radius, const std::vector<Bond>& bonds,
-                                std::uint32_t input, const std::vector<std::uint32_t>& dof_of);
+                                std::uint32_t input, const std::vector<std::uint32_t>& dof_of,
+                                ContactPoint point);
   // The half-bond of d seen from its end i (end 0) or j (end 1).
   static detail::HalfBond half_bond(const BondData& d, int end);
   // Half-bonds, diagonal blocks and bond order of the loaded bonds (dof_of[p]: loaded-sphere
   // number of sphere p, UINT32_MAX if unloaded); bonds to a sphere's own image go to self_bonds_.
   void build_half_bonds(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                         const std::vector<double>& radius, const std::vector<Bond>& bonds,
-                        const std::vector<std::uint32_t>& dof_of);
+                        const std::vector<std::uint32_t>& dof_of, ContactPoint point);
   void add_self_bond_blocks();
   // Calls fn(d) for the bonds between spheres [begin, end) and a later sphere, in operator order.
   template <typename Fn>

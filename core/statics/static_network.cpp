@@ -75,7 +75,8 @@ void StaticNetwork::build_operator(const Packing& packing) {
   seconds_bonding_ = seconds_since(start);
   start = std::chrono::steady_clock::now();
   operator_ =
-      std::make_unique<BondOperator>(packing.cell, packing.x, packing.radius, bonds_, topology_);
+      std::make_unique<BondOperator>(packing.cell, packing.x, packing.radius, bonds_, topology_,
+                                     contact_point(bonding_.law));
   seconds_setup_ = seconds_since(start);
 }
 
