@@ -1,6 +1,7 @@
 // dempc batch: local parameters of many phases at once, from the packing's surrogate, each
 // verified by DEM.
 // SPDX-License-Identifier: MIT
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -57,6 +58,38 @@ ordered surrogate_summary(const calibrate::PhaseSurrogate& s, const std::string&
           {"note", "ln_ outputs: the absolute error of ln(E/E*) is the relative error of E/E*"}};
 }
 
+// The phases of one contact law (a phase's own "law", else --law): each law has its surrogate.
+struct LawGroup {
+  ContactLaw law;
+  std::vector<calibrate::PhaseTarget> phases;
+  std::vector<std::size_t> index;  // of each phase in the phases file
+};
+
+std::vector<LawGroup> group_by_law(const std::vector<calibrate::PhaseTarget>& phases,
+                                   const ContactLaw& command_line_law) {
+  std::vector<LawGroup> groups;
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const ContactLaw& law = phases[i].law ? *phases[i].law : command_line_law;
+    auto group = std::find_if(groups.begin(), groups.end(), [&](const LawGroup& g) {
+      return key_text(g.law) == key_text(law);
+    });
+    if (group == groups.end()) group = groups.insert(groups.end(), LawGroup{law, {}, {}});
+    group->phases.push_back(phases[i]);
+    group->index.push_back(i);
+  }
+  return groups;
+}
+
+// "built" or "loaded" for each surrogate, in law order.
+std::string built_or_loaded(const ordered& summaries) {
+  std::string text;
+  for (const ordered& s : summaries) {
+    if (!text.empty()) text += ", ";
+    text += s["built_now"].get<bool>() ? "built" : "loaded";
+  }
+  return text;
+}
+
 void run(const BatchCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<calibrate::PhaseTarget> phases = calibrate::load_phase_targets(o.phases);
@@ -65,29 +98,66 @@ void run(const BatchCommandOptions& o) {
   require_valid_table(o.table, "--table");
   require_writable_file(o.out, "--out");
   const calibrate::EvaluatorOptions eval_options = evaluator_options(o.evaluation);
-  calibrate::EvaluatorPool pool(packing_source(o.evaluation), eval_options, job_count(o.surrogate));
+  const std::vector<LawGroup> groups = group_by_law(phases, eval_options.law);
+  if (groups.size() > 1 && !o.surrogate.path.empty()) {
+    throw InputError("--surrogate names one file, but the phases use " +
+                     std::to_string(groups.size()) +
+                     " contact laws (one surrogate each): leave --surrogate out");
+  }
   const std::string folder = o.table.empty()
                                  ? cache_folder(o.evaluation)
                                  : std::filesystem::path(o.table).parent_path().string();
-  const std::string path = surrogate_path(o.surrogate, folder.empty() ? "." : folder, pool);
-  bool is_built = false;
-  const calibrate::PhaseSurrogate surrogate = calibrate::obtain_phase_surrogate(
-      pool, o.surrogate.design, path, o.surrogate.is_rebuild, pool.progress(), &is_built);
-  const double seconds_surrogate =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
   calibrate::BatchOptions options;
   options.base.gap_ratio = o.gap;
   options.base.radius_factor = o.surrogate.design.radius_factor;
   options.max_dem_runs = o.max_dem_runs;
-  const auto design_start = std::chrono::steady_clock::now();
-  const calibrate::BatchRun result =
-      calibrate::design_phases(phases, options, surrogate, pool, o.table, pool.progress());
-  const double seconds_design =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - design_start).count();
+
+  // One law: its phases go straight into the table. Several: each law's phases are designed on
+  // its own surrogate and the table is merged once at the end, in the phases file's order.
+  const bool is_one_law = groups.size() == 1;
+  calibrate::BatchRun result;
+  result.phases.resize(phases.size());
+  std::vector<calibrate::PhaseSurrogate> surrogates;
+  ordered surrogate_summaries = ordered::array();
+  double seconds_surrogate = 0.0, seconds_design = 0.0;
+  for (const LawGroup& group : groups) {
+    const auto group_start = std::chrono::steady_clock::now();
+    calibrate::EvaluatorOptions group_options = eval_options;
+    group_options.law = group.law;
+    calibrate::EvaluatorPool pool(packing_source(o.evaluation), group_options,
+                                  job_count(o.surrogate));
+    const std::string path = surrogate_path(o.surrogate, folder.empty() ? "." : folder, pool);
+    bool is_built = false;
+    surrogates.push_back(calibrate::obtain_phase_surrogate(
+        pool, o.surrogate.design, path, o.surrogate.is_rebuild, pool.progress(), &is_built));
+    ordered summary = surrogate_summary(surrogates.back(), path, is_built);
+    if (!is_one_law) summary["law"] = key_text(group.law);
+    surrogate_summaries.push_back(summary);
+    const auto design_start = std::chrono::steady_clock::now();
+    seconds_surrogate +=
+        std::chrono::duration<double>(design_start - (is_one_law ? start : group_start)).count();
+    const calibrate::BatchRun group_run = calibrate::design_phases(
+        group.phases, options, surrogates.back(), pool, is_one_law ? o.table : "",
+        pool.progress());
+    seconds_design +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - design_start).count();
+    for (std::size_t k = 0; k < group.index.size(); ++k)
+      result.phases[group.index[k]] = group_run.phases[k];
+    result.is_table_written = group_run.is_table_written;
+  }
+  if (!is_one_law && !o.table.empty()) {
+    std::vector<calibrate::PhaseCalibration> to_write;
+    for (const calibrate::BatchPhase& p : result.phases)
+      if (p.calibration && p.calibration->is_converged) to_write.push_back(*p.calibration);
+    if (!to_write.empty()) {
+      if (farm::is_writer()) calibrate::merge_into_table_file(o.table, to_write);
+      result.is_table_written = true;
+    }
+  }
 
   ordered summary = {{"format", "dempc-batch-summary"}, {"version", 1}, {"units", "SI"}};
-  summary["surrogate"] = surrogate_summary(surrogate, path, is_built);
+  // One law: its surrogate's summary; several: one per law, each naming its law.
+  summary["surrogate"] = is_one_law ? surrogate_summaries[0] : surrogate_summaries;
   summary["phases"] = ordered::array();
   summary["failed"] = ordered::array();
   std::size_t failed = 0;
@@ -122,7 +192,8 @@ void run(const BatchCommandOptions& o) {
   }
 
   if (farm::is_writer()) {  // the report of the job, once
-    print_surrogate_report(surrogate, std::cerr);
+    for (const calibrate::PhaseSurrogate& surrogate : surrogates)
+      print_surrogate_report(surrogate, std::cerr);
     for (const calibrate::BatchPhase& p : result.phases) {
       if (p.calibration) {
         std::cerr << "[" << p.method << "] ";
@@ -131,9 +202,9 @@ void run(const BatchCommandOptions& o) {
         std::cerr << "FAILED " << p.name << ": " << p.error << "\n";
       }
     }
-    std::fprintf(stderr, "batch: %zu phases, %zu failed; surrogate %.2f s (%s), design %.2f s\n",
-                 result.phases.size(), failed, seconds_surrogate, is_built ? "built" : "loaded",
-                 seconds_design);
+    std::fprintf(stderr, "batch: %zu phases, %zu failed; surrogate%s %.2f s (%s), design %.2f s\n",
+                 result.phases.size(), failed, is_one_law ? "" : "s", seconds_surrogate,
+                 built_or_loaded(surrogate_summaries).c_str(), seconds_design);
     if (!o.table.empty()) {
       std::cerr << (result.is_table_written ? "table written: "
                                             : "table not written (no phase within tolerance): ")

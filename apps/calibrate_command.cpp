@@ -56,11 +56,18 @@ void run(const CalibrateOptions& o, CLI::App* cmd) {
       throw InputError("--phases replaces --name, --E and --nu; give one or the other");
     }
     phases = calibrate::load_phase_targets(o.phases);
+    for (std::size_t k = 0; k < phases.size(); ++k) {
+      if (phases[k].law) {
+        throw InputError(o.phases + ": phases[" + std::to_string(k) +
+                         "].law: a per-phase law is read by `dempc batch`; calibrate --phases "
+                         "calibrates every phase under --law");
+      }
+    }
   } else {
     if (o.name.empty() || !cmd->count("--E") || !cmd->count("--nu")) {
       throw InputError("calibrate needs --name, --E [Pa] and --nu, or --phases FILE");
     }
-    phases.push_back({{o.name, o.E, o.nu}, {}, {}, false, {}});
+    phases.push_back({{o.name, o.E, o.nu}, {}, {}, false, {}, {}});
   }
   // Every input and output checked before the first DEM run.
   require_valid_table(o.table, "--table");

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/io/contact_law_io.hpp"
 #include "core/io/json_fields.hpp"
 
 namespace dem::calibrate {
@@ -59,6 +60,7 @@ std::vector<PhaseTarget> parse_phase_targets(const std::string& text, const std:
     t.is_free_gap = p.flag_or("free_gap", false);
     if (t.is_free_gap) ++choices;
     if (p.has("modulus_ratio")) t.modulus_ratio = p.number("modulus_ratio", ranges::kModulusRatio);
+    if (p.has("law")) t.law = read_named_law(p.member("law"), p.path("law"));
     if (choices > 1) {
       throw InputError(p.path("gap_ratio") +
                        ": give at most one of gap_ratio, coordination and free_gap");

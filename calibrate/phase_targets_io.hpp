@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "calibrate/calibrator.hpp"
+#include "core/network/contact_law.hpp"
 
 namespace dem::calibrate {
 
@@ -16,15 +17,19 @@ namespace dem::calibrate {
 ///     "phases": [ { "name": "glass", "E": 78e9, "nu": 0.206 },
 ///                 { "name": "alumina", "E": 340e9, "nu": 0.24, "gap_ratio": 0.4 },
 ///                 { "name": "x", "E": 1e11, "nu": 0.1, "coordination": 9.0 },
-///                 { "name": "y", "E": 1e11, "nu": 0.2, "free_gap": true, "modulus_ratio": 1 } ] }
+///                 { "name": "y", "E": 1e11, "nu": 0.2, "free_gap": true, "modulus_ratio": 1 },
+///                 { "name": "z", "E": 7e10, "nu": 0.2, "law": { "name": "yade_cohfrict",
+///                   "parameters": { "interactionDetectionFactor": 1.2 } } } ] }
 /// At most one of gap_ratio, coordination, free_gap per phase; without any, the command-line
-/// choice applies.
+/// choice applies. "law" (read_named_law: the law's common keys, as --law-parameters) calibrates
+/// the phase under its own contact law; without it the command line's --law applies.
 struct PhaseTarget {
   CalibrationTarget target;
   std::optional<double> gap_ratio;      ///< fixed gap [-] (of the mean radius)
   std::optional<double> coordination;   ///< target coordination number [-]
   bool is_free_gap = false;             ///< free gap
   std::optional<double> modulus_ratio;  ///< E* / E for a free gap [-]
+  std::optional<ContactLaw> law;        ///< the phase's own contact law
 };
 
 /// The options for `phase`: `base` with the phase's own gap choice applied.

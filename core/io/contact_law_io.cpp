@@ -70,6 +70,19 @@ ContactLaw read_contact_law(const nlohmann::json& object, const std::string& whe
   return law;
 }
 
+ContactLaw read_named_law(const nlohmann::json& object, const std::string& where) {
+  JsonFields f(object, where);
+  ContactLaw law;
+  law.name = contact_law_name_from_string(f.text("name"), f.path("name"));
+  const nlohmann::json none = nlohmann::json::object();
+  JsonFields p(f.has("parameters") ? f.member("parameters") : none, f.path("parameters"));
+  read_law_keys(p, law, nullptr);
+  p.finish();
+  f.finish();
+  validate(law, f.path("parameters"));
+  return law;
+}
+
 ContactLaw read_table_law(const nlohmann::json& object, const std::string& where,
                           const BondMaterial& material) {
   JsonFields f(object, where);

@@ -18,6 +18,12 @@ namespace dem {
 /// @throws InputError naming the key and the allowed range; an unknown key is refused.
 ContactLaw read_contact_law(const nlohmann::json& object, const std::string& where);
 
+/// Reads a {"name", "parameters"} block holding the law's common keys only (read_contact_law's,
+/// e.g. a phase's "law" in a phases file): the table's layout without per-phase keys, the same
+/// keys as --law-parameters. "parameters" may be left out when the law needs none.
+/// @throws InputError naming the key (e.g. "p.json: phases[1].law.parameters.rmax").
+ContactLaw read_named_law(const nlohmann::json& object, const std::string& where);
+
 /// Reads the law_json() form of a table row: {"name", "parameters"}. The per-phase keys
 /// (young, poisson; Kr, Ks, Kt, Kb; E_star, K_star, radius_factor) must agree exactly with the
 /// row's `material`.

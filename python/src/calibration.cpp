@@ -31,7 +31,7 @@ calibrate::PhaseCalibration calibrate_one(const CalibrateChoice& o, calibrate::P
     throw InputError("calibrate: give at most one of gap, coordination and free_gap");
   }
   std::vector<calibrate::PhaseTarget> phases;
-  phases.push_back({{o.name, o.E, o.nu}, {}, {}, false, {}});
+  phases.push_back({{o.name, o.E, o.nu}, {}, {}, false, {}, {}});
   calibrate::CalibrationOptions base;
   base.gap_ratio = o.gap.value_or(BondingOptions{}.gap_ratio);
   base.modulus_ratio = o.modulus_ratio;

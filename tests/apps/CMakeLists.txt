@@ -86,6 +86,14 @@ if(Python3_Interpreter_FOUND)
                    ${CMAKE_CURRENT_BINARY_DIR}/export_files)
   set_tests_properties(apps_export_files PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive"
                                                     TIMEOUT 300)
+  # dempc batch with per-phase contact laws: each phase as calibrate --law gives it alone; bad
+  # per-phase laws refused by name (about 5 s on 2 cores).
+  add_test(NAME apps_batch_laws
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_batch_laws.py
+                   $<TARGET_FILE:dempc> ${CMAKE_CURRENT_SOURCE_DIR}/data
+                   ${CMAKE_CURRENT_BINARY_DIR}/batch_laws)
+  set_tests_properties(apps_batch_laws PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive"
+                                                  TIMEOUT 300)
   # The Yade judge (tests/apps/peer_yade_export.py): dempc export -> yade on a 2k packing, and a
   # Yade-made packing and law -> dempc; Yade's converged C, E, nu within 1e-4 of dempc's both
   # ways. Exit 77 (skipped) where yade is not installed (.ci/install --peers installs it).
