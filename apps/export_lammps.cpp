@@ -46,13 +46,16 @@ ExportFiles lammps_export(const ExportPhase& phase, const Packing& packing) {
     throw InputError(
         "export --to lammps: the cell is not upper triangular (LAMMPS' triclinic box has edge a "
         "along x and edge b in the xy plane)");
-  const LammpsBpmLaw& law = phase.lammps_bpm.value();  // law checked by export_command
+  const LawPhase& lammps = phase.lammps_bpm.value();  // law checked by export_command
+  const LammpsBondCoeff coeff = lammps_bond_coeff(lammps.law, lammps.material);
+  const bool normalize = lammps.law.normalize;
+  const double rmin = lammps.law.r_min, rmax = lammps.law.r_max;
   const double r_min = *std::min_element(packing.radius.begin(), packing.radius.end());
   const double r_max = *std::max_element(packing.radius.begin(), packing.radius.end());
   // Critical step of the stiffest bond on the lightest sphere, with 12 bonds: dt = 0.1 of
   // sqrt(m / (12 k)); with normalize the force is Kr (r - r0) / r0, stiffness Kr / r0.
   const double mass = kExportDensity * 4.0 / 3.0 * M_PI * std::pow(r_min, 3);
-  const double stiffness = law.normalize ? law.Kr / std::max(law.rmin, 2.0 * r_min) : law.Kr;
+  const double stiffness = normalize ? coeff.Kr / std::max(rmin, 2.0 * r_min) : coeff.Kr;
   const double dt = 0.1 * std::sqrt(mass / (12.0 * stiffness));
   const double strain = 1e-6;
   std::string in =
@@ -71,19 +74,19 @@ ExportFiles lammps_export(const ExportPhase& phase, const Packing& packing) {
       "atom_style      bpm/sphere\n"
       "special_bonds   lj 0.0 1.0 1.0 coul 0.0 1.0 1.0\n"
       "newton          on off\n" +
-      format("comm_modify     vel yes cutoff %.17g\n", 1.2 * std::max(law.rmax, 2.0 * r_max)) +
+      format("comm_modify     vel yes cutoff %.17g\n", 1.2 * std::max(rmax, 2.0 * r_max)) +
       "read_data       packing.data extra/bond/per/atom 32 extra/special/per/atom 128\n" +
       format("neighbor        %.17g bin\n", 0.1 * r_min) +
-      format("pair_style      zero %.17g\n", law.rmax) +
+      format("pair_style      zero %.17g\n", rmax) +
       "pair_coeff      * *\n"
       "bond_style      bpm/rotational" +
-      (law.normalize ? " normalize yes" : "") +
+      (normalize ? " normalize yes" : "") +
       "\n"
       "# bond_coeff 1 Kr Ks Kt Kb, then breaking thresholds Fcr Fcs Tct Tcb never reached and\n"
       "# no bond damping (gnorm gslide groll gtwist): the relaxation is damped by fix viscous.\n" +
-      format("bond_coeff      1 %.17g %.17g %.17g", law.Kr, law.Ks, law.Kt) +
-      format(" %.17g 1e300 1e300 1e300 1e300 0 0 0 0\n", law.Kb) +
-      format("create_bonds    many all all 1 %.17g %.17g\n", law.rmin, law.rmax) +
+      format("bond_coeff      1 %.17g %.17g %.17g", coeff.Kr, coeff.Ks, coeff.Kt) +
+      format(" %.17g 1e300 1e300 1e300 1e300 0 0 0 0\n", coeff.Kb) +
+      format("create_bonds    many all all 1 %.17g %.17g\n", rmin, rmax) +
       "fix             integrate all nve/bpm/sphere\n" +
       format("fix             damping all viscous %.17g\n", 2.0 * std::sqrt(stiffness * mass)) +
       format("timestep        %.17g\n", dt) +

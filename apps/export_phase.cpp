@@ -25,8 +25,8 @@ FlatJointLaw flat_joint_law(JsonFields f) {
 
 // With a "local" row (calibrate --law) the law block must agree with it; a table written by
 // hand carries the per-phase keys in the law block only.
-YadeCohFrictPhase yade_phase(JsonFields& phase, const std::string& where) {
-  YadeCohFrictPhase out;
+LawPhase law_phase(JsonFields& phase, const std::string& where) {
+  LawPhase out;
   if (phase.has("local")) {
     JsonFields local(phase.member("local"), where + ".local");
     out.material.E_star = local.number("E_star", ranges::kBondModulus);
@@ -37,21 +37,6 @@ YadeCohFrictPhase yade_phase(JsonFields& phase, const std::string& where) {
     out.law = read_law_block(phase.member("law"), where + ".law", out.material);
   }
   return out;
-}
-
-LammpsBpmLaw lammps_law(JsonFields f) {
-  LammpsBpmLaw law;
-  law.Kr = f.number("Kr", 1e-300, kHuge);
-  law.Ks = f.number("Ks", 0.0, kHuge);
-  law.Kt = f.number("Kt", 0.0, kHuge);
-  law.Kb = f.number("Kb", 0.0, kHuge);
-  law.normalize = f.flag_or("normalize", false);
-  law.rmin = f.number("rmin", 0.0, kHuge);
-  law.rmax = f.number("rmax", 1e-300, kHuge);
-  if (!(law.rmax > law.rmin))
-    throw InputError(f.path("rmax") + " must exceed rmin (" + std::to_string(law.rmin) + ")");
-  f.finish();
-  return law;
 }
 
 }  // namespace
@@ -79,9 +64,9 @@ ExportPhase read_export_phase(const std::string& path, const std::string& name) 
     const ContactLawName name = contact_law_name_from_string(law.text("name"), law.path("name"));
     out.law = to_string(name);
     if (name == ContactLawName::yade_cohfrict) {
-      out.yade_cohfrict = yade_phase(phase, where);
+      out.yade_cohfrict = law_phase(phase, where);
     } else if (name == ContactLawName::lammps_bpm_rotational) {
-      out.lammps_bpm = lammps_law(JsonFields(law.member("parameters"), law.path("parameters")));
+      out.lammps_bpm = law_phase(phase, where);
     } else {
       out.flat_joint =
           flat_joint_law(JsonFields(law.member("parameters"), law.path("parameters")));

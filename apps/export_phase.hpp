@@ -20,29 +20,20 @@ struct FlatJointLaw {
   double radius_factor = 1.0;  ///< PFC fj_rmul [-]
 };
 
-/// Yade 2023.02a CohFrictMat + Ip2_CohFrictMat_CohFrictMat_CohFrictPhys +
-/// Law2_ScGeom6D_CohFrictPhys_CohesionMoment: the core law (law_bond, is_bonded in
-/// core/network/contact_law.hpp) and the phase's material (young = E_star, poisson = 1/K_star).
-struct YadeCohFrictPhase {
+/// A phase under a law of core/network/contact_law.hpp, as contact_law_io reads it: the law and
+/// the phase's material in dempc's terms (yade_cohfrict: young = E_star, poisson = 1/K_star;
+/// lammps_bpm_rotational: lammps_bond_coeff gives Kr Ks Kt Kb).
+struct LawPhase {
   ContactLaw law;
   BondMaterial material;
-};
-
-/// LAMMPS (>= 4 May 2022, BPM package) bond_style bpm/rotational: bond_coeff Kr Ks Kt Kb;
-/// bonds from `create_bonds many all all 1 rmin rmax` on centre distance.
-struct LammpsBpmLaw {
-  double Kr = 0.0, Ks = 0.0;      ///< [N/m], or [N] with normalize (divided by r0)
-  double Kt = 0.0, Kb = 0.0;      ///< [N m/rad]
-  bool normalize = false;         ///< bond_style bpm/rotational normalize yes
-  double rmin = 0.0, rmax = 0.0;  ///< [m]
 };
 
 struct ExportPhase {
   std::string table, name;
   std::string law;  ///< "flat_joint", "yade_cohfrict" or "lammps_bpm_rotational"
   std::optional<FlatJointLaw> flat_joint;
-  std::optional<YadeCohFrictPhase> yade_cohfrict;
-  std::optional<LammpsBpmLaw> lammps_bpm;
+  std::optional<LawPhase> yade_cohfrict;  ///< Yade 2023.02a CohFrictMat + CohFrictPhys
+  std::optional<LawPhase> lammps_bpm;     ///< LAMMPS (>= 4 May 2022) bond_style bpm/rotational
   double E_target = 0.0, nu_target = 0.0;        ///< the calibration's targets [Pa, -]
   std::optional<PackingSpec> generated_packing;  ///< when the table's packing was generated
   std::string packing_file;  ///< when it came from a file: the path the table records
@@ -50,8 +41,8 @@ struct ExportPhase {
 };
 
 /// Reads phase `name` of the table at `path`: its "law" block {"name", "parameters"} (the layout
-/// of calibrate --law; yade_cohfrict by contact_law_io, against the "local" row when there is
-/// one), or, without one, its "local" block as the flat joint. Only the keys
+/// of calibrate --law; yade_cohfrict and lammps_bpm_rotational by contact_law_io, against the
+/// "local" row when there is one), or, without one, its "local" block as the flat joint. Only the keys
 /// export needs are read here; the lead unifies this with calibration_table_io at merge.
 /// @throws InputError naming the table, the phase and the key for a missing phase, an unknown
 /// law, or a parameter missing, unknown or out of range.

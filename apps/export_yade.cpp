@@ -25,7 +25,7 @@ void require_diagonal_cell(const Packing& packing, const std::string& target) {
 
 // dempc on the same network: C, the uniaxial tests and the lab means (solver tolerance 1e-10,
 // far below any comparison made with it).
-nlohmann::json prediction(const Packing& packing, const YadeCohFrictPhase& yade) {
+nlohmann::json prediction(const Packing& packing, const LawPhase& yade) {
   const auto start = std::chrono::steady_clock::now();
   Sample sample;
   sample.packing = packing;
@@ -78,7 +78,7 @@ std::string sphere_rows(const Packing& packing, const std::string& separator, bo
 
 ExportFiles yade_export(const ExportPhase& phase, const Packing& packing) {
   require_diagonal_cell(packing, "yade");
-  const YadeCohFrictPhase& yade = phase.yade_cohfrict.value();  // law checked by export_command
+  const LawPhase& yade = phase.yade_cohfrict.value();  // law checked by export_command
   const Eigen::Matrix3d& h = packing.cell.h();
   // Yade SpherePack text; to be unified with the `formats` branch's writer at merge.
   char header[160];

@@ -19,8 +19,20 @@ void expect_equal(JsonFields& f, const std::string& key, double expected) {
   }
 }
 
+// Kb_per_Kr or Kt_per_Ks of a block that carries its own per-phase keys: the ratio, or LAMMPS'
+// value itself (Kb = ratio Kr with `base` = Kr); given both, they must agree.
+double ratio_or_value(JsonFields& k, const char* ratio_key, const char* value_key, double base) {
+  if (!k.has(ratio_key)) return k.number(value_key, 0.0, kHuge) / base;
+  const double ratio = k.number(ratio_key, 0.0, kHuge);
+  if (k.has(value_key)) expect_equal(k, value_key, ratio * base);
+  return ratio;
+}
+
 // The common keys of `law` (named already) from `k`; with `row`, the row's per-phase keys too.
-void read_law_keys(JsonFields& k, ContactLaw& law, const BondMaterial* row) {
+// `block`: the per-phase material a hand-written block gave (read_law_block), whose LAMMPS Kt,
+// Kb may stand for the ratios.
+void read_law_keys(JsonFields& k, ContactLaw& law, const BondMaterial* row,
+                   const BondMaterial* block = nullptr) {
   switch (law.name) {
     case ContactLawName::flat_joint:
       if (row) {
@@ -42,17 +54,22 @@ void read_law_keys(JsonFields& k, ContactLaw& law, const BondMaterial* row) {
       }
       return;
     case ContactLawName::lammps_bpm_rotational:
-      law.Kb_per_Kr = k.number("Kb_per_Kr", 0.0, kHuge);
-      law.Kt_per_Ks = k.number("Kt_per_Ks", 0.0, kHuge);
+      if (block) {
+        law.Kb_per_Kr = ratio_or_value(k, "Kb_per_Kr", "Kb", block->E_star);
+        law.Kt_per_Ks = ratio_or_value(k, "Kt_per_Ks", "Kt", block->E_star / block->K_star);
+      } else {
+        law.Kb_per_Kr = k.number("Kb_per_Kr", 0.0, kHuge);
+        law.Kt_per_Ks = k.number("Kt_per_Ks", 0.0, kHuge);
+      }
       law.normalize = k.flag_or("normalize", law.normalize);
       law.r_min = k.number("rmin", 0.0, kHuge);
       law.r_max = k.number("rmax", 0.0, kHuge);
       if (row) {
-        const double Ks = row->E_star / row->K_star;
-        expect_equal(k, "Kr", row->E_star);
-        expect_equal(k, "Ks", Ks);
-        expect_equal(k, "Kt", law.Kt_per_Ks * Ks);
-        expect_equal(k, "Kb", law.Kb_per_Kr * row->E_star);
+        const LammpsBondCoeff c = lammps_bond_coeff(law, *row);
+        expect_equal(k, "Kr", c.Kr);
+        expect_equal(k, "Ks", c.Ks);
+        expect_equal(k, "Kt", c.Kt);
+        expect_equal(k, "Kb", c.Kb);
       }
       return;
   }
@@ -105,8 +122,8 @@ ContactLaw read_law_block(const nlohmann::json& object, const std::string& where
   // always read these blocks (scenes and calibrate rows keep dempc's default, false).
   law.avoid_granular_ratcheting = true;
   JsonFields p(f.member("parameters"), f.path("parameters"));
-  read_law_keys(p, law, nullptr);
   material = read_law_material(p, law);
+  read_law_keys(p, law, nullptr, &material);
   p.finish();
   f.finish();
   validate(law, f.path("parameters"));
@@ -151,11 +168,11 @@ nlohmann::json law_json(const ContactLaw& law, const BondMaterial& material) {
       p["avoidGranularRatcheting"] = law.avoid_granular_ratcheting;
       break;
     case ContactLawName::lammps_bpm_rotational: {
-      const double Ks = material.E_star / material.K_star;
-      p["Kr"] = material.E_star;
-      p["Ks"] = Ks;
-      p["Kt"] = law.Kt_per_Ks * Ks;
-      p["Kb"] = law.Kb_per_Kr * material.E_star;
+      const LammpsBondCoeff c = lammps_bond_coeff(law, material);
+      p["Kr"] = c.Kr;
+      p["Ks"] = c.Ks;
+      p["Kt"] = c.Kt;
+      p["Kb"] = c.Kb;
       p["Kb_per_Kr"] = law.Kb_per_Kr;
       p["Kt_per_Ks"] = law.Kt_per_Ks;
       p["normalize"] = law.normalize;

@@ -33,7 +33,9 @@ ContactLaw read_table_law(const nlohmann::json& object, const std::string& where
 /// Reads a {"name", "parameters"} block that carries its per-phase keys itself (a table without
 /// a "local" row, e.g. a Yade user's law written by hand): the law, and its per-phase keys
 /// (read_law_material's) into `material`. "avoidGranularRatcheting" defaults to true here
-/// (Yade's default, as export read such blocks before), false elsewhere (ContactLaw).
+/// (Yade's default, as export read such blocks before), false elsewhere (ContactLaw). A LAMMPS
+/// block may give bond_coeff's Kt and Kb in place of Kt_per_Ks and Kb_per_Kr (with both, they
+/// must agree exactly).
 ContactLaw read_law_block(const nlohmann::json& object, const std::string& where,
                           BondMaterial& material);
 

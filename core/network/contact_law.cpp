@@ -120,6 +120,15 @@ Bond law_bond(const ContactLaw& law, double r1, const BondMaterial& m1, double r
   return b;
 }
 
+LammpsBondCoeff lammps_bond_coeff(const ContactLaw& law, const BondMaterial& material) {
+  LammpsBondCoeff c;
+  c.Kr = material.E_star;
+  c.Ks = material.E_star / material.K_star;
+  c.Kt = law.Kt_per_Ks * c.Ks;
+  c.Kb = law.Kb_per_Kr * c.Kr;
+  return c;
+}
+
 ContactPoint contact_point(const ContactLaw& law) {
   return law.name == ContactLawName::lammps_bpm_rotational ? ContactPoint::bond_midpoint
                                                            : ContactPoint::mid_gap;

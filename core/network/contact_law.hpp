@@ -75,6 +75,13 @@ Bond law_bond(const ContactLaw& law, double r1, const BondMaterial& m1, double r
 /// 0.5 r x F_s on both particles, i.e. du_s = (u_1 - u_2)_s + (r/2) x (theta_1 + theta_2).
 ContactPoint contact_point(const ContactLaw& law);
 
+/// LAMMPS' `bond_coeff` stiffnesses of one lammps_bpm_rotational phase: Kr = E_star, Ks = Kr / K_star
+/// [N/m, normalize: N], Kt = Kt_per_Ks Ks, Kb = Kb_per_Kr Kr [N m/rad].
+struct LammpsBondCoeff {
+  double Kr = 0.0, Ks = 0.0, Kt = 0.0, Kb = 0.0;
+};
+LammpsBondCoeff lammps_bond_coeff(const ContactLaw& law, const BondMaterial& material);
+
 /// The law's installation rule on one neighbour pair of radii r1, r2 at centre distance
 /// `length` [m]; flat_joint: surface gap <= `flat_joint_max_gap` [m].
 bool is_bonded(const ContactLaw& law, double r1, double r2, double length,

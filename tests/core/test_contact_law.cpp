@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "core/error.hpp"
+#include "core/io/contact_law_io.hpp"
 #include "core/io/scene.hpp"
 #include "core/network/bond_network.hpp"
 #include "core/network/contact_law.hpp"
@@ -219,4 +220,37 @@ TEST_CASE("A scene selects its law and gives materials in the law's own names",
                          "\"matrix\": \"glass\", \"inclusions\": {\"fraction\": 0.1, "
                          "\"material\": \"glass\"}"),
           "inclusions");
+}
+
+TEST_CASE("A hand-written LAMMPS law block gives bond_coeff's Kt, Kb or their ratios",
+          "[core][law][io]") {
+  // Export reads such blocks (no "local" row): Kr, Ks per phase, and Kt, Kb as LAMMPS takes
+  // them, which must come back as lammps_bond_coeff gives them.
+  nlohmann::json block = {{"name", "lammps_bpm_rotational"},
+                          {"parameters",
+                           {{"Kr", 1.25e7}, {"Ks", 3.5e6}, {"Kt", 2.5e-2}, {"Kb", 1.75e-2},
+                            {"normalize", true}, {"rmin", 0.0}, {"rmax", 2.4e-4}}}};
+  dem::BondMaterial m;
+  const dem::ContactLaw law = dem::read_law_block(block, "t.json: law", m);
+  const dem::LammpsBondCoeff c = dem::lammps_bond_coeff(law, m);
+  CHECK(c.Kr == 1.25e7);
+  CHECK(c.Ks == 3.5e6);
+  CHECK(c.Kt == 2.5e-2);
+  CHECK(c.Kb == 1.75e-2);
+  CHECK(law.normalize);
+  // The ratios instead: Kb = Kb_per_Kr Kr.
+  block["parameters"].erase("Kb");
+  block["parameters"]["Kb_per_Kr"] = 1.5e-9;
+  CHECK(dem::lammps_bond_coeff(dem::read_law_block(block, "t.json: law", m), m).Kb ==
+        1.5e-9 * 1.25e7);
+  // Both, disagreeing: refused naming the value.
+  block["parameters"]["Kb"] = 1.75e-2;
+  CHECK_THROWS_WITH(dem::read_law_block(block, "t.json: law", m),
+                    Catch::Contains("t.json: law.parameters.Kb") &&
+                        Catch::Contains("disagrees"));
+  // A law block without per-phase keys (a phases file's "law"): the ratios are required.
+  const nlohmann::json named = {{"name", "lammps_bpm_rotational"},
+                                {"parameters", {{"Kb", 1.75e-2}, {"rmin", 0.0}, {"rmax", 1.0}}}};
+  CHECK_THROWS_WITH(dem::read_named_law(named, "p.json: phases[0].law"),
+                    Catch::Contains("p.json: phases[0].law.parameters.Kb_per_Kr"));
 }
