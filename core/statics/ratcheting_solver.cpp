@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace dem {
 namespace {
@@ -190,19 +191,31 @@ RatchetingSolution solve_ratcheting(const BondOperator& op, const std::vector<Bo
                                     const std::vector<double>& radius,
                                     const RatchetingSolverOptions& options) {
   const Operator K(op, bonds, radius, options.avoid_granular_ratcheting);
+  // The load cases are independent solves, each run start to end by one thread with serial
+  // sums: in parallel over the cases, the result is bitwise that of a serial run for any thread
+  // count (up to six threads busy).
+  const int cases = options.cases;
+  std::vector<int> iterations(cases, 0);
+  std::vector<double> relative(cases, 0.0);
+  std::vector<Eigen::Matrix3d> sigma(cases);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < cases; ++k) {
+    const Eigen::Matrix3d G = unit_voigt_strain(k);
+    Vector x;
+    double scale = 0.0;
+    const Vector b = K.load(G, scale);
+    iterations[k] = bicgstab(K, b, scale, x, options, relative[k]);
+    sigma[k] = K.stress(G, x, op.volume());
+  }
   RatchetingSolution out;
   out.converged = true;
   static const int a[6] = {0, 1, 2, 1, 0, 0}, c[6] = {0, 1, 2, 2, 2, 1};
-  for (int k = 0; k < options.cases; ++k) {
-    const Eigen::Matrix3d G = unit_voigt_strain(k);
-    Vector x;
-    double relative = 0.0, scale = 0.0;
-    const Vector b = K.load(G, scale);
-    out.iterations = std::max(out.iterations, bicgstab(K, b, scale, x, options, relative));
-    out.relative_residual = std::max(out.relative_residual, relative);
-    out.converged = out.converged && relative <= options.tolerance;
-    const Eigen::Matrix3d sigma = K.stress(G, x, op.volume());
-    for (int m = 0; m < 6; ++m) out.C(m, k) = 0.5 * (sigma(a[m], c[m]) + sigma(c[m], a[m]));
+  for (int k = 0; k < cases; ++k) {
+    out.iterations = std::max(out.iterations, iterations[k]);
+    out.relative_residual = std::max(out.relative_residual, relative[k]);
+    out.converged = out.converged && relative[k] <= options.tolerance;
+    for (int m = 0; m < 6; ++m)
+      out.C(m, k) = 0.5 * (sigma[k](a[m], c[m]) + sigma[k](c[m], a[m]));
   }
   const double scale = out.C.cwiseAbs().maxCoeff();
   out.asymmetry = (out.C - out.C.transpose()).cwiseAbs().maxCoeff() / scale;

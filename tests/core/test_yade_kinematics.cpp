@@ -4,6 +4,7 @@
 
 #include "core/network/bond_network.hpp"
 #include "core/network/sample.hpp"
+#include "core/parallel.hpp"
 #include "core/statics/ratcheting_solver.hpp"
 #include "core/statics/static_network.hpp"
 #include "lattices.hpp"
@@ -73,4 +74,27 @@ TEST_CASE("The non-symmetric solver with the mid-gap kinematics is the symmetric
       dem::solve_ratcheting(net.bond_operator(), net.bonds(), p.radius, o);
   REQUIRE(yade.converged);
   CHECK((yade.C - C_sym).cwiseAbs().maxCoeff() >= 1e-4 * scale);
+}
+
+TEST_CASE("The non-symmetric solve is bitwise the same for any thread count",
+          "[core][static][law][threads]") {
+  // The load cases run in parallel, each by one thread with serial sums.
+  const dem::Packing p = dem::testing::jittered_fcc(1e-3, 3, 0.2, 0.3, 13);
+  const dem::StaticNetwork net(yade_sample(p, 1.4, true));
+  dem::RatchetingSolverOptions o;
+  o.tolerance = 1e-12;
+  const int threads = dem::max_threads();
+  dem::set_max_threads(1);
+  const dem::RatchetingSolution serial =
+      dem::solve_ratcheting(net.bond_operator(), net.bonds(), p.radius, o);
+  for (int t : {2, 3, 6}) {
+    dem::set_max_threads(t);
+    const dem::RatchetingSolution parallel =
+        dem::solve_ratcheting(net.bond_operator(), net.bonds(), p.radius, o);
+    CHECK(parallel.C == serial.C);
+    CHECK(parallel.iterations == serial.iterations);
+    CHECK(parallel.relative_residual == serial.relative_residual);
+  }
+  dem::set_max_threads(threads);
+  REQUIRE(serial.converged);
 }
