@@ -42,8 +42,8 @@ struct ExportPhase {
 
 /// Reads phase `name` of the table at `path`: its "law" block {"name", "parameters"} (the layout
 /// of calibrate --law; yade_cohfrict and lammps_bpm_rotational by contact_law_io, against the
-/// "local" row when there is one), or, without one, its "local" block as the flat joint. Only the keys
-/// export needs are read here; the lead unifies this with calibration_table_io at merge.
+/// "local" row when there is one), or, without one, its "local" block as the flat joint. Only
+/// the keys export needs are read here; the lead unifies this with calibration_table_io at merge.
 /// @throws InputError naming the table, the phase and the key for a missing phase, an unknown
 /// law, or a parameter missing, unknown or out of range.
 ExportPhase read_export_phase(const std::string& path, const std::string& name);

@@ -75,8 +75,8 @@ Bond law_bond(const ContactLaw& law, double r1, const BondMaterial& m1, double r
 /// 0.5 r x F_s on both particles, i.e. du_s = (u_1 - u_2)_s + (r/2) x (theta_1 + theta_2).
 ContactPoint contact_point(const ContactLaw& law);
 
-/// LAMMPS' `bond_coeff` stiffnesses of one lammps_bpm_rotational phase: Kr = E_star, Ks = Kr / K_star
-/// [N/m, normalize: N], Kt = Kt_per_Ks Ks, Kb = Kb_per_Kr Kr [N m/rad].
+/// LAMMPS' `bond_coeff` stiffnesses of one lammps_bpm_rotational phase: Kr = E_star,
+/// Ks = Kr / K_star [N/m, normalize: N], Kt = Kt_per_Ks Ks, Kb = Kb_per_Kr Kr [N m/rad].
 struct LammpsBondCoeff {
   double Kr = 0.0, Ks = 0.0, Kt = 0.0, Kb = 0.0;
 };

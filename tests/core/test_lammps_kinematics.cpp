@@ -2,8 +2,8 @@
 // (lever arms d/2), not mid-gap. Checked against LAMMPS' own force expressions, linearised, and
 // against a closed-form shear modulus on a lattice of two radii where the two contact points
 // give different answers.
-#include <catch2/catch.hpp>
 #include <Eigen/Geometry>
+#include <catch2/catch.hpp>
 #include <random>
 
 #include "core/explicit/bonds.hpp"
@@ -19,9 +19,9 @@ using Catch::Matchers::WithinRel;
 
 namespace {
 
-constexpr double kD = 1e-3;                   // lattice spacing = bond length d [m]
-constexpr double kRa = 0.3 * kD, kRb = 0.45 * kD;  // the two radii [m]
-constexpr double kKr = 5e5, kKs = 2e5;        // bond_coeff Kr, Ks [N/m]
+constexpr double kD = 1e-3;                         // lattice spacing = bond length d [m]
+constexpr double kRa = 0.3 * kD, kRb = 0.45 * kD;   // the two radii [m]
+constexpr double kKr = 5e5, kKs = 2e5;              // bond_coeff Kr, Ks [N/m]
 constexpr double kKbPerKr = 1e-7, kKtPerKs = 2e-7;  // [m^2]
 
 // Simple cubic of spacing d, 4 x 2 x 2 sites: radius Ra on even x layers, Rb on odd ones, so
@@ -75,8 +75,8 @@ Loads lammps_loads(const dem::Packing& p, const std::vector<dem::Bond>& bonds,
     const Eigen::Matrix3d perp = Eigen::Matrix3d::Identity() - rhat * rhat.transpose();
     const Eigen::Vector3d du = u[b.j] - u[b.i], dphi = phi[b.j] - phi[b.i];
     const Eigen::Vector3d F_rot = b.normal * rhat.dot(du) * rhat;
-    const Eigen::Vector3d Fs = b.shear * (perp * du - phi[b.i].cross(r)) +
-                               0.5 * b.shear * r.cross(dphi);
+    const Eigen::Vector3d Fs =
+        b.shear * (perp * du - phi[b.i].cross(r)) + 0.5 * b.shear * r.cross(dphi);
     const Eigen::Vector3d Ts = 0.5 * r.cross(Fs);
     const Eigen::Vector3d Tbt = b.bending * perp * dphi + b.twisting * rhat.dot(dphi) * rhat;
     out.force[b.i] += F_rot + Fs;
@@ -118,8 +118,8 @@ double operator_mismatch(const dem::BondOperator& op, const std::vector<Eigen::V
       const std::uint32_t p = op.sphere_of(s);
       worst = std::max(worst, std::abs(Kq[6 * s + a] + expected.force[p][a]) * kD);
       worst = std::max(worst, std::abs(Kq[6 * s + 3 + a] + expected.torque[p][a]));
-      scale = std::max({scale, std::abs(expected.force[p][a]) * kD,
-                        std::abs(expected.torque[p][a])});
+      scale =
+          std::max({scale, std::abs(expected.force[p][a]) * kD, std::abs(expected.torque[p][a])});
     }
   return worst / scale;
 }
@@ -211,10 +211,10 @@ TEST_CASE("On a lattice of two radii the LAMMPS shear modulus is Ks / (2d), mid-
   const Eigen::Vector2d rhs(ks * kD * (2 * aA - kD), ks * kD * (2 * aB - kD));  // eps = 1
   const Eigen::Vector2d theta = M.ldlt().solve(rhs);
   const double shear = kD - aA * theta[0] - aB * theta[1];
-  const double W = ks * shear * shear +
-                   0.5 * ks * kD * kD * ((1 + theta[0]) * (1 + theta[0]) +
-                                         (1 + theta[1]) * (1 + theta[1])) +
-                   kb * (theta[1] - theta[0]) * (theta[1] - theta[0]);
+  const double W =
+      ks * shear * shear +
+      0.5 * ks * kD * kD * ((1 + theta[0]) * (1 + theta[0]) + (1 + theta[1]) * (1 + theta[1])) +
+      kb * (theta[1] - theta[0]) * (theta[1] - theta[0]);
   const double C66_mid_gap = W / (4 * kD * kD * kD);
   const dem::BondOperator mid_gap(p.cell, p.x, p.radius, net.bonds(), net.topology(),
                                   dem::ContactPoint::mid_gap);
@@ -240,6 +240,7 @@ TEST_CASE("Rigid motion loads no lammps_bpm_rotational bond on a polydisperse pa
   op.bond_forces(G, w, theta, f, m);
   REQUIRE(f.size() > 3 * p.x.size());
   double worst = 0.0;
-  for (std::size_t b = 0; b < f.size(); ++b) worst = std::max({worst, f[b].norm(), m[b].norm() / kD});
+  for (std::size_t b = 0; b < f.size(); ++b)
+    worst = std::max({worst, f[b].norm(), m[b].norm() / kD});
   CHECK_THAT(worst, WithinAbs(0.0, 1e-12 * kKr * omega.norm() * kD));
 }
