@@ -143,7 +143,7 @@ TEST_CASE("An unreachable Poisson ratio is refused with the reachable range; not
                           Catch::Contains("over the whole box"));
   }
   SECTION("even after moving the gap") {
-    const CalibrationRun run = calibrate_phases({{{"rubber", 1e9, 0.45}, {}, {}, false, {}}},
+    const CalibrationRun run = calibrate_phases({{{"rubber", 1e9, 0.45}, {}, {}, false, {}, {}}},
                                                 CalibrationOptions{}, evaluator, table);
     REQUIRE(run.failures.size() == 1);
     CHECK_THAT(run.failures[0].error, Catch::Contains("out of reach") &&
