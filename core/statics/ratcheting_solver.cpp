@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/parallel.hpp"
+
 namespace dem {
 namespace {
 
@@ -87,14 +89,18 @@ class Operator {
 
   std::size_t dofs() const { return 6 * size_; }
 
-  Vector apply(const Vector& x) const {
-    Vector y = Vector::Zero(dofs());
+  // y_c = K x_c for several vectors at once: each bond's K is read once for all of them (the
+  // solve is bound by reading K), and every y_c gets the sums a single product would give.
+  std::vector<Vector> apply(const std::vector<const Vector*>& x) const {
+    std::vector<Vector> y(x.size(), Vector::Zero(dofs()));
     Eigen::Matrix<double, 12, 1> q;
     for (const BondTerms& t : terms_) {
-      q << x.segment<6>(6 * t.i), x.segment<6>(6 * t.j);
-      const Eigen::Matrix<double, 12, 1> f = t.K * q;
-      y.segment<6>(6 * t.i) += f.head<6>();
-      y.segment<6>(6 * t.j) += f.tail<6>();
+      for (std::size_t c = 0; c < x.size(); ++c) {
+        q << x[c]->segment<6>(6 * t.i), x[c]->segment<6>(6 * t.j);
+        const Eigen::Matrix<double, 12, 1> f = t.K * q;
+        y[c].segment<6>(6 * t.i) += f.head<6>();
+        y[c].segment<6>(6 * t.j) += f.tail<6>();
+      }
     }
     return y;
   }
@@ -141,37 +147,91 @@ class Operator {
   std::vector<Matrix6d> blocks_, inverse_;
 };
 
-// Right-preconditioned BiCGStab from zero until |b - K x| <= tolerance * scale; returns the
-// iterations and sets relative = |b - K x| / scale.
-int bicgstab(const Operator& K, const Vector& b, double scale, Vector& x,
-             const RatchetingSolverOptions& o, double& relative) {
-  x = Vector::Zero(K.dofs());
-  Vector r = b, r0 = b, p = Vector::Zero(K.dofs()), v = Vector::Zero(K.dofs());
-  const double norm_b = scale;
-  double rho = 1.0, alpha = 1.0, omega = 1.0;
-  relative = b.norm() / norm_b;
-  if (!(relative > o.tolerance)) return 0;
-  for (int k = 1; k <= o.max_iterations; ++k) {
-    const double rho_new = r0.dot(r);
-    const double beta = (rho_new / rho) * (alpha / omega);
-    rho = rho_new;
-    p = r + beta * (p - omega * v);
-    const Vector p_hat = K.precondition(p);
-    v = K.apply(p_hat);
-    alpha = rho / r0.dot(v);
-    const Vector s = r - alpha * v;
-    const Vector s_hat = K.precondition(s);
-    const Vector t = K.apply(s_hat);
-    omega = t.dot(s) / t.dot(t);
-    x += alpha * p_hat + omega * s_hat;
-    r = s - omega * t;
-    // The true residual, so the stopping rule does not trust the recurrence.
-    if (k % 10 == 0 || r.norm() <= o.tolerance * norm_b) {
-      relative = (b - K.apply(x)).norm() / norm_b;
-      if (relative <= o.tolerance) return k;
-    }
+// Right-preconditioned BiCGStab from zero for one load case, run until |b - K x| <= tolerance *
+// scale, as steps around the products with K so that several cases can share them (lockstep).
+class CaseSolve {
+ public:
+  CaseSolve(const Operator& K, Vector b, double scale, const RatchetingSolverOptions& o)
+      : K_(K), o_(o), b_(std::move(b)), norm_b_(scale) {
+    x = Vector::Zero(K.dofs());
+    r_ = b_;
+    r0_ = b_;
+    p_ = Vector::Zero(K.dofs());
+    v_ = Vector::Zero(K.dofs());
+    relative = b_.norm() / norm_b_;
+    is_done = !(relative > o.tolerance);
   }
-  return o.max_iterations;
+
+  // Iteration `k` up to the first product: the vector to multiply by K.
+  const Vector& direction(int k) {
+    iterations = k;
+    const double rho_new = r0_.dot(r_);
+    const double beta = (rho_new / rho_) * (alpha_ / omega_);
+    rho_ = rho_new;
+    p_ = r_ + beta * (p_ - omega_ * v_);
+    p_hat_ = K_.precondition(p_);
+    return p_hat_;
+  }
+  // With v = K p_hat: the vector of the second product.
+  const Vector& half_step(Vector v) {
+    v_ = std::move(v);
+    alpha_ = rho_ / r0_.dot(v_);
+    s_ = r_ - alpha_ * v_;
+    s_hat_ = K_.precondition(s_);
+    return s_hat_;
+  }
+  // With t = K s_hat: the step; true if the true residual is to be checked (K x wanted).
+  bool step(const Vector& t) {
+    omega_ = t.dot(s_) / t.dot(t);
+    x += alpha_ * p_hat_ + omega_ * s_hat_;
+    r_ = s_ - omega_ * t;
+    // The true residual, so the stopping rule does not trust the recurrence.
+    const bool is_check = iterations % 10 == 0 || r_.norm() <= o_.tolerance * norm_b_;
+    if (!is_check && iterations == o_.max_iterations) is_done = true;
+    return is_check;
+  }
+  void check(const Vector& Kx) {
+    relative = (b_ - Kx).norm() / norm_b_;
+    if (relative <= o_.tolerance || iterations == o_.max_iterations) is_done = true;
+  }
+
+  Vector x;
+  double relative = 0.0;  // |b - K x| / scale at the last check
+  int iterations = 0;
+  bool is_done = false;
+
+ private:
+  const Operator& K_;
+  const RatchetingSolverOptions& o_;
+  Vector b_, r_, r0_, p_, v_, p_hat_, s_, s_hat_;
+  double norm_b_, rho_ = 1.0, alpha_ = 1.0, omega_ = 1.0;
+};
+
+// Runs the cases in lockstep, the products of all unfinished ones in one pass over K. Each case
+// follows its own iterates and stops on its own, exactly as if it ran alone.
+void solve_in_lockstep(const Operator& K, std::vector<CaseSolve*> cases, int max_iterations) {
+  for (int k = 1; k <= max_iterations; ++k) {
+    std::vector<CaseSolve*> active;
+    for (CaseSolve* c : cases)
+      if (!c->is_done) active.push_back(c);
+    if (active.empty()) return;
+    std::vector<const Vector*> in;
+    for (CaseSolve* c : active) in.push_back(&c->direction(k));
+    std::vector<Vector> out = K.apply(in);
+    for (std::size_t c = 0; c < active.size(); ++c) in[c] = &active[c]->half_step(std::move(out[c]));
+    out = K.apply(in);
+    std::vector<CaseSolve*> checked;
+    in.clear();
+    for (std::size_t c = 0; c < active.size(); ++c) {
+      if (active[c]->step(out[c])) {
+        checked.push_back(active[c]);
+        in.push_back(&active[c]->x);
+      }
+    }
+    if (checked.empty()) continue;
+    const std::vector<Vector> Kx = K.apply(in);
+    for (std::size_t c = 0; c < checked.size(); ++c) checked[c]->check(Kx[c]);
+  }
 }
 
 Eigen::Matrix3d unit_voigt_strain(int k) {
@@ -191,21 +251,34 @@ RatchetingSolution solve_ratcheting(const BondOperator& op, const std::vector<Bo
                                     const std::vector<double>& radius,
                                     const RatchetingSolverOptions& options) {
   const Operator K(op, bonds, radius, options.avoid_granular_ratcheting);
-  // The load cases are independent solves, each run start to end by one thread with serial
-  // sums: in parallel over the cases, the result is bitwise that of a serial run for any thread
-  // count (up to six threads busy).
+  // The load cases are independent solves. Each runs with serial sums in its own order, in
+  // lockstep with the others of its thread (sharing the passes over K), so the result is
+  // bitwise that of one case at a time for any thread count: the cases are split into one
+  // contiguous group per thread (up to six threads busy).
   const int cases = options.cases;
+  std::vector<CaseSolve> solves;
+  std::vector<Eigen::Matrix3d> G(cases);
+  solves.reserve(cases);
+  for (int k = 0; k < cases; ++k) {
+    G[k] = unit_voigt_strain(k);
+    double scale = 0.0;
+    Vector b = K.load(G[k], scale);
+    solves.emplace_back(K, std::move(b), scale, options);
+  }
+  const int groups = std::max(1, std::min(cases, max_threads()));
+#pragma omp parallel for schedule(static, 1) num_threads(groups)
+  for (int g = 0; g < groups; ++g) {
+    std::vector<CaseSolve*> mine;
+    for (int k = g * cases / groups; k < (g + 1) * cases / groups; ++k) mine.push_back(&solves[k]);
+    solve_in_lockstep(K, mine, options.max_iterations);
+  }
   std::vector<int> iterations(cases, 0);
   std::vector<double> relative(cases, 0.0);
   std::vector<Eigen::Matrix3d> sigma(cases);
-#pragma omp parallel for schedule(dynamic, 1)
   for (int k = 0; k < cases; ++k) {
-    const Eigen::Matrix3d G = unit_voigt_strain(k);
-    Vector x;
-    double scale = 0.0;
-    const Vector b = K.load(G, scale);
-    iterations[k] = bicgstab(K, b, scale, x, options, relative[k]);
-    sigma[k] = K.stress(G, x, op.volume());
+    iterations[k] = solves[k].iterations;
+    relative[k] = solves[k].relative;
+    sigma[k] = K.stress(G[k], solves[k].x, op.volume());
   }
   RatchetingSolution out;
   out.converged = true;

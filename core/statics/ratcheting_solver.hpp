@@ -46,8 +46,9 @@ struct RatchetingSolution {
 
 /// Solves the loaded network of `op` (built from `bonds` on spheres of radii `radius` [m]) under
 /// the kinematics of `options` by BiCGStab, preconditioned by the inverse 6x6 diagonal blocks of
-/// the same operator, the cases in parallel (one thread per case, serial sums in bond order):
-/// bitwise the same result for any thread count.
+/// the same operator: the cases in lockstep (one pass over the bonds for all their products),
+/// one group of cases per thread, each case with serial sums in bond order: bitwise the same
+/// result for any thread count.
 RatchetingSolution solve_ratcheting(const BondOperator& op, const std::vector<Bond>& bonds,
                                     const std::vector<double>& radius,
                                     const RatchetingSolverOptions& options = {});
