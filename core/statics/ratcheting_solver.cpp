@@ -218,7 +218,8 @@ void solve_in_lockstep(const Operator& K, std::vector<CaseSolve*> cases, int max
     std::vector<const Vector*> in;
     for (CaseSolve* c : active) in.push_back(&c->direction(k));
     std::vector<Vector> out = K.apply(in);
-    for (std::size_t c = 0; c < active.size(); ++c) in[c] = &active[c]->half_step(std::move(out[c]));
+    for (std::size_t c = 0; c < active.size(); ++c)
+      in[c] = &active[c]->half_step(std::move(out[c]));
     out = K.apply(in);
     std::vector<CaseSolve*> checked;
     in.clear();
