@@ -35,8 +35,35 @@ struct BatchCommandOptions {
 
 using ordered = nlohmann::ordered_json;
 
+// A gap-node surrogate: its nodes, and per output the largest leave-one-out errors over them.
+ordered node_summary(const calibrate::PhaseSurrogate& s, const std::string& path,
+                     bool is_built) {
+  const surrogate::NodeModel& nodes = s.node_model();
+  ordered outputs = ordered::array();
+  for (std::size_t k = 0; k < nodes.output_names().size(); ++k) {
+    ordered per_node = ordered::array();
+    for (std::size_t i = 0; i < nodes.node_count(); ++i) {
+      per_node.push_back(nodes.model(i).report().outputs[k].cv_max_abs_error);
+    }
+    outputs.push_back({{"name", nodes.output_names()[k]},
+                       {"cv_max_abs_error", nodes.max_cv_error(k)},
+                       {"cv_max_abs_error_per_node", per_node}});
+  }
+  return {{"path", path},
+          {"built_now", is_built},
+          {"build_seconds", std::stod(nodes.metadata().at("build_seconds"))},
+          {"form", "gap nodes: answers only at the node gaps"},
+          {"gap_nodes", nodes.nodes()},
+          {"K_samples_per_node", nodes.model(0).report().sample_count},
+          {"cross_validation", "leave-one-out per node"},
+          {"K_star_range", {s.K_min(), s.K_max()}},
+          {"outputs", outputs},
+          {"note", "ln_ outputs: the absolute error of ln(E/E*) is the relative error of E/E*"}};
+}
+
 ordered surrogate_summary(const calibrate::PhaseSurrogate& s, const std::string& path,
                           bool is_built) {
+  if (s.has_gap_nodes()) return node_summary(s, path, is_built);
   const surrogate::FitReport& r = s.model().report();
   ordered outputs = ordered::array();
   for (std::size_t k = 0; k < r.outputs.size(); ++k) {
@@ -69,10 +96,12 @@ void run(const BatchCommandOptions& o) {
   const std::string folder = o.table.empty()
                                  ? cache_folder(o.evaluation)
                                  : std::filesystem::path(o.table).parent_path().string();
-  const std::string path = surrogate_path(o.surrogate, folder.empty() ? "." : folder, pool);
+  SurrogateChoice choice = o.surrogate;
+  choice.design.node_gap = o.gap;  // the batch's default gap is a node of a gap-node surrogate
+  const std::string path = surrogate_path(choice, folder.empty() ? "." : folder, pool);
   bool is_built = false;
   const calibrate::PhaseSurrogate surrogate = calibrate::obtain_phase_surrogate(
-      pool, o.surrogate.design, path, o.surrogate.is_rebuild, pool.progress(), &is_built);
+      pool, choice.design, path, choice.is_rebuild, pool.progress(), &is_built);
   const double seconds_surrogate =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

@@ -39,6 +39,14 @@ void add_surrogate_options(CLI::App* cmd, SurrogateChoice& choice) {
          "Gap ratio box of the surrogate's design, of the mean radius [-] (default 0.2 0.8)")
       ->expected(2)
       ->check(in_range(ranges::kGapRatio));
+  cmd->add_option("--gap-nodes", choice.design.gap_nodes,
+                  "Build a gap-node surrogate: a fit in ln K* at each of this many gaps (for "
+                  "wide boxes; it answers only at its nodes); 0 = one polynomial")
+      ->check(CLI::Range(2, 64));
+  cmd->add_option("--node-K-samples", choice.design.node_K_samples,
+                  "K* samples per gap node (Chebyshev-Lobatto in ln K*)")
+      ->capture_default_str()
+      ->check(CLI::Range(4, 64));
   cmd->add_option("--surrogate", choice.path,
                   "Surrogate file (default: surrogates/<hash>.json next to the table or cache)");
   cmd->add_flag("--rebuild-surrogate", choice.is_rebuild,
@@ -61,7 +69,46 @@ int job_count(const SurrogateChoice& choice) {
   return max_threads();
 }
 
+namespace {
+
+// Per node: gap, Z, and the leave-one-out max errors of nu and E/E*; then the max over nodes.
+void print_node_report(const calibrate::PhaseSurrogate& surrogate, std::ostream& os) {
+  const surrogate::NodeModel& nodes = surrogate.node_model();
+  const surrogate::FitReport& first = nodes.model(0).report();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "gap-node surrogate over K* in [%g, %g] (log) at %zu gap nodes in [%g, %g] (of the "
+                "mean radius; it answers only at the nodes); %zu K* samples per node, "
+                "leave-one-out CV\n",
+                surrogate.K_min(), surrogate.K_max(), nodes.node_count(), surrogate.gap_min(),
+                surrogate.gap_max(), first.sample_count);
+  os << line;
+  os << "  gap node   Z        nu CV max (degree)   E/E* CV max (degree)   G/E* CV max (degree)\n";
+  for (std::size_t i = 0; i < nodes.node_count(); ++i) {
+    const surrogate::PolynomialModel& m = nodes.model(i);
+    const auto& o = m.report().outputs;
+    const double Z = surrogate.predict(surrogate.K_min(), nodes.nodes()[i]).coordination;
+    std::snprintf(line, sizeof line,
+                  "  %-8.4g %7.3f   %.2e (%2d)          %.4f %% (%2d)          %.4f %% (%2d)\n",
+                  nodes.nodes()[i], Z, o[0].cv_max_abs_error, o[0].degree,
+                  100.0 * o[1].cv_max_abs_error, o[1].degree, 100.0 * o[2].cv_max_abs_error,
+                  o[2].degree);
+    os << line;
+  }
+  std::snprintf(line, sizeof line,
+                "  max over nodes: nu %.2e (absolute), E/E* %.4f %%, G/E* %.4f %% (relative)\n",
+                nodes.max_cv_error(0), 100.0 * nodes.max_cv_error(1),
+                100.0 * nodes.max_cv_error(2));
+  os << line;
+}
+
+}  // namespace
+
 void print_surrogate_report(const calibrate::PhaseSurrogate& surrogate, std::ostream& os) {
+  if (surrogate.has_gap_nodes()) {
+    print_node_report(surrogate, os);
+    return;
+  }
   const surrogate::PolynomialModel& m = surrogate.model();
   const surrogate::FitReport& r = m.report();
   char line[256];

@@ -16,8 +16,8 @@ struct SurrogateChoice {
   int jobs = 0;  ///< parallel evaluations; 0 = one per OpenMP thread
 };
 
-/// Adds --samples, --max-degree, --surrogate-K, --surrogate-gap, --surrogate,
-/// --rebuild-surrogate and --jobs.
+/// Adds --samples, --max-degree, --surrogate-K, --surrogate-gap, --gap-nodes, --node-K-samples,
+/// --surrogate, --rebuild-surrogate and --jobs.
 void add_surrogate_options(CLI::App* cmd, SurrogateChoice& choice);
 
 /// The surrogate file: --surrogate, else phase_surrogate_path() in `folder`.
@@ -27,7 +27,8 @@ std::string surrogate_path(const SurrogateChoice& choice, const std::string& fol
 /// --jobs, or the number of OpenMP threads.
 int job_count(const SurrogateChoice& choice);
 
-/// One line per output: chosen degree, CV RMS and max error (relative for E/E* and G/E*).
+/// One line per output: chosen degree, CV RMS and max error (relative for E/E* and G/E*); for a
+/// gap-node surrogate one line per node (gap, Z, CV max errors) and the max over nodes.
 void print_surrogate_report(const calibrate::PhaseSurrogate& surrogate, std::ostream& os);
 
 }  // namespace dem::app

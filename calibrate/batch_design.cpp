@@ -62,6 +62,34 @@ std::optional<double> rule_gap(const PhaseSurrogate& s, double nu, double gap, d
   return far;
 }
 
+// Free gap by the same rule on a gap-node surrogate, among its nodes: the given gap if nu is
+// reachable there, else the node nearest to it (above the reach: the largest smaller node; below:
+// the smallest larger one) whose reach passes nu by `margin`. The given gap must be a node (the
+// default gap is one): it is not known between nodes. None, with the reason, otherwise.
+std::optional<double> rule_node(const PhaseSurrogate& s, double nu, double gap, double margin,
+                                std::string& why) {
+  if (!s.node_model().find_node(gap)) {
+    why = fmt("the gap ratio %.4g is not a node of the gap-node surrogate", gap);
+    return std::nullopt;
+  }
+  const bool is_high = nu > s.predict(s.K_max(), gap).nu;
+  const bool is_low = nu < s.predict(s.K_min(), gap).nu;
+  if (!is_high && !is_low) return gap;
+  const double K = is_high ? s.K_max() : s.K_min();
+  const std::vector<double> nodes = s.gap_nodes();
+  const auto at = static_cast<std::ptrdiff_t>(*s.node_model().find_node(gap));
+  const std::ptrdiff_t step = is_high ? -1 : 1;
+  for (std::ptrdiff_t i = at + step; i >= 0 && i < static_cast<std::ptrdiff_t>(nodes.size());
+       i += step) {
+    const double reach = s.predict(K, nodes[static_cast<std::size_t>(i)]).nu;
+    if (is_high ? reach >= nu + margin : reach <= nu - margin) {
+      return nodes[static_cast<std::size_t>(i)];
+    }
+  }
+  why = fmt("no gap node of the surrogate reaches nu = %.5g", nu);
+  return std::nullopt;
+}
+
 BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator& evaluator) {
   const auto start = std::chrono::steady_clock::now();
   const EvaluatorStats before = evaluator.stats();
@@ -111,8 +139,18 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
                              beyond_text);
   } else if (o.gap_mode == GapMode::coordination) {
     gap = cached_gap_for_coordination(evaluator, o.coordination, o.gap_min, o.gap_max).gap_ratio;
+  } else if (o.gap_mode == GapMode::free && o.modulus_ratio > 0.0 && s.has_gap_nodes()) {
+    found = calibrate_beyond("a gap-node surrogate cannot impose E*/E by moving the gap");
   } else if (o.gap_mode == GapMode::free && o.modulus_ratio > 0.0) {
     gap = modulus_ratio_gap(s, t.nu, o.modulus_ratio);
+  } else if (o.gap_mode == GapMode::free && s.has_gap_nodes()) {
+    std::string why;
+    const std::optional<double> g = rule_node(s, t.nu, o.gap_ratio, o.gap_move_margin, why);
+    if (g) {
+      gap = *g;
+    } else {
+      found = calibrate_beyond(why);
+    }
   } else if (o.gap_mode == GapMode::free) {
     const std::optional<double> g = rule_gap(s, t.nu, o.gap_ratio, o.gap_move_margin);
     if (g) {
@@ -141,8 +179,10 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
   if (found) {
     // Designed by the calibrator over its box.
   } else if (!s.is_inside(o.K_min, gap)) {
-    found = fall_back(fmt("gap ratio %.4g lies outside the surrogate's [%g, %g]", gap,
-                          o.gap_min, o.gap_max));
+    found = fall_back(s.has_gap_nodes()
+                          ? fmt("gap ratio %.4g is not a node of the gap-node surrogate", gap)
+                          : fmt("gap ratio %.4g lies outside the surrogate's [%g, %g]", gap,
+                                o.gap_min, o.gap_max));
   } else {
     const surrogate::InversionResult inverse = invert_nu(s, t.nu, gap);
     row.reachable_nu_min = s.predict(o.K_min, gap).nu;
@@ -241,8 +281,8 @@ BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOption
     throw InputError("the surrogate was built under " + surrogate.law() + ", not under this "
                      "batch's " + key_text(primary.options().law) + "; build one for this law");
   }
-  const auto& cv = surrogate.model().report().outputs[0];
-  const double cv_error = std::isfinite(cv.cv_max_abs_error) ? cv.cv_max_abs_error : 0.0;
+  const double cv_nu = surrogate.cv_max_error(0);
+  const double cv_error = std::isfinite(cv_nu) ? cv_nu : 0.0;
   // Phases report from several threads: one line at a time.
   std::mutex lock;
   const Progress locked = [&](const std::string& line) {
@@ -250,7 +290,7 @@ BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOption
     std::lock_guard<std::mutex> guard(lock);
     progress(line);
   };
-  const Shared shared{options, surrogate, surrogate::reachable_range(surrogate.model(), 0),
+  const Shared shared{options, surrogate, surrogate.nu_range(),
                       3.0 * cv_error + options.base.nu_tolerance, locked};
 
   // One phase, its refusal or breakdown recorded (the other phases still run).

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "surrogate/node_model.hpp"
 #include "surrogate/polynomial_basis.hpp"
 
 #ifndef DEM_VERSION
@@ -50,11 +51,17 @@ nlohmann::ordered_json number_or_null(double value) {
 /// Checked access to a parsed document; every error names the source and the JSON path.
 class Reader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+  /// `prefix`: the JSON path of the document read, for a model nested in another file.
+  explicit Reader(std::string source, std::string prefix = "")
+      : source_(std::move(source)), prefix_(std::move(prefix)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
-    throw ModelFileError(source_, key, reason);
+    throw ModelFileError(source_, prefix_.empty() || key.empty() ? prefix_ + key
+                                                                 : prefix_ + "." + key,
+                         reason);
   }
+
+  const std::string& source() const { return source_; }
 
   const json& object(const json& value, const std::string& key,
                      const std::set<std::string>& allowed) const {
@@ -135,10 +142,11 @@ class Reader {
 
  private:
   std::string source_;
+  std::string prefix_;
 };
 
-PolynomialModel parse_model(const json& doc, const Reader& in) {
-  // Format and version first: for a foreign file they are the only meaningful complaint.
+// Format and version first: for a foreign file they are the only meaningful complaint.
+void check_format_and_version(const json& doc, const Reader& in) {
   if (!doc.is_object()) in.fail("", "expected a JSON object, got " + std::string(doc.type_name()));
   if (!doc.contains("format")) in.fail("format", "missing (not a dempc-surrogate file)");
   if (in.string(doc["format"], "format") != kModelFormat) {
@@ -153,6 +161,33 @@ PolynomialModel parse_model(const json& doc, const Reader& in) {
                            (version.is_primitive() ? version.dump() : version.type_name()) +
                            " (this build reads " +
                            std::to_string(kModelFormatVersion) + ")");
+  }
+}
+
+std::map<std::string, std::string> parse_metadata(const json& meta, const Reader& in) {
+  if (!meta.is_object()) in.fail("metadata", "expected an object of strings");
+  std::map<std::string, std::string> metadata;
+  for (const auto& item : meta.items()) {
+    metadata[item.key()] = in.string(item.value(), Reader::join("metadata", item.key()));
+  }
+  return metadata;
+}
+
+ModelForm form_of(const json& doc, const Reader& in) {
+  check_format_and_version(doc, in);
+  if (!doc.contains("form")) return ModelForm::kPolynomial;  // files from before forms
+  const std::string form = in.string(doc["form"], "form");
+  if (form != kNodeForm) {
+    in.fail("form", "unknown form \"" + form + "\" (this build reads \"" + kNodeForm +
+                        "\", or no form for one polynomial)");
+  }
+  return ModelForm::kNodes;
+}
+
+PolynomialModel parse_model(const json& doc, const Reader& in) {
+  if (form_of(doc, in) != ModelForm::kPolynomial) {
+    in.fail("form", "a \"" + std::string(kNodeForm) +
+                        "\" model (one polynomial per node): read it with load_node_model()");
   }
   in.object(doc, "",
             {"format", "version", "writer", "inputs", "outputs", "basis", "cross_validation",
@@ -307,12 +342,7 @@ PolynomialModel parse_model(const json& doc, const Reader& in) {
   }
 
   // Metadata.
-  const json& meta = doc["metadata"];
-  if (!meta.is_object()) in.fail("metadata", "expected an object of strings");
-  std::map<std::string, std::string> metadata;
-  for (const auto& item : meta.items()) {
-    metadata[item.key()] = in.string(item.value(), Reader::join("metadata", item.key()));
-  }
+  std::map<std::string, std::string> metadata = parse_metadata(doc["metadata"], in);
 
   try {
     PolynomialModel model(std::move(*space), names, degrees, coefficients, report);
@@ -330,7 +360,9 @@ ModelFileError::ModelFileError(std::string source, std::string key, const std::s
       source_(std::move(source)),
       key_(std::move(key)) {}
 
-std::string model_to_json(const PolynomialModel& model) {
+namespace {
+
+ordered_json model_document(const PolynomialModel& model) {
   // Insertion order, so a reader sees format and version first.
   const FitReport& report = model.report();
   ordered_json doc;
@@ -391,23 +423,50 @@ std::string model_to_json(const PolynomialModel& model) {
   ordered_json metadata = ordered_json::object();
   for (const auto& [key, value] : model.metadata()) metadata[key] = value;
   doc["metadata"] = metadata;
-  return doc.dump(2) + "\n";
+  return doc;
 }
 
-PolynomialModel model_from_json(const std::string& text, const std::string& source) {
-  const Reader in(source);
-  json doc;
+json parse_text(const std::string& text, const Reader& in) {
   try {
-    doc = json::parse(text);
+    return json::parse(text);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e400
     in.fail("", std::string("not valid JSON: ") + e.what());
   }
-  return parse_model(doc, in);
 }
 
-void save_model(const PolynomialModel& model, const std::string& path) {
+NodeModel parse_node_model(const json& doc, const Reader& in) {
+  if (form_of(doc, in) != ModelForm::kNodes) {
+    in.fail("form", "missing: a model of one polynomial (read it with load_model())");
+  }
+  in.object(doc, "",
+            {"format", "version", "form", "writer", "node_input", "nodes", "metadata"});
+  in.string(doc["writer"], "writer");
+  const std::string node_input = in.string(doc["node_input"], "node_input");
+  const json& items = in.array(doc["nodes"], "nodes");
+  if (items.empty()) in.fail("nodes", "at least one node is needed");
+  std::vector<double> values;
+  std::vector<PolynomialModel> models;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string key = Reader::index("nodes", i);
+    const json& item = in.object(items[i], key, {"value", "model"});
+    values.push_back(in.number(item["value"], key + ".value"));
+    if (i > 0 && !(values[i] > values[i - 1])) {
+      in.fail(key + ".value", "nodes must be strictly increasing");
+    }
+    models.push_back(parse_model(item["model"], Reader(in.source(), key + ".model")));
+  }
+  std::map<std::string, std::string> metadata = parse_metadata(doc["metadata"], in);
+  try {
+    NodeModel model(node_input, std::move(values), std::move(models));
+    model.set_metadata(std::move(metadata));
+    return model;
+  } catch (const std::invalid_argument& e) {
+    in.fail("nodes", e.what());
+  }
+}
+
+void save_text(const std::string& text, const std::string& path) {
   namespace fs = std::filesystem;
-  const std::string text = model_to_json(model);
   // Unique per process and call; the same directory keeps std::rename atomic (one filesystem).
   // The PID comes first so that a later run can tell a temporary left by a killed writer.
   static std::atomic<unsigned long long> counter{0};
@@ -438,13 +497,73 @@ void save_model(const PolynomialModel& model, const std::string& path) {
   }
 }
 
-PolynomialModel load_model(const std::string& path) {
+std::string load_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelFileError(path, "", std::string("cannot open: ") + std::strerror(errno));
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) throw ModelFileError(path, "", "read error");
-  return model_from_json(buffer.str(), path);
+  return buffer.str();
+}
+
+
+}  // namespace
+
+std::string model_to_json(const PolynomialModel& model) {
+  return model_document(model).dump(2) + "\n";
+}
+
+std::string node_model_to_json(const NodeModel& model) {
+  ordered_json doc;
+  doc["format"] = kModelFormat;
+  doc["version"] = kModelFormatVersion;
+  doc["form"] = kNodeForm;
+  doc["writer"] = std::string("dempc ") + DEM_VERSION;
+  doc["node_input"] = model.node_input();
+  ordered_json nodes = ordered_json::array();
+  for (std::size_t i = 0; i < model.node_count(); ++i) {
+    nodes.push_back({{"value", model.nodes()[i]}, {"model", model_document(model.model(i))}});
+  }
+  doc["nodes"] = nodes;
+  ordered_json metadata = ordered_json::object();
+  for (const auto& [key, value] : model.metadata()) metadata[key] = value;
+  doc["metadata"] = metadata;
+  return doc.dump(2) + "\n";
+}
+
+ModelForm model_form(const std::string& text, const std::string& source) {
+  const Reader in(source);
+  return form_of(parse_text(text, in), in);
+}
+
+ModelForm load_model_form(const std::string& path) {
+  return model_form(load_text(path), path);
+}
+
+NodeModel node_model_from_json(const std::string& text, const std::string& source) {
+  const Reader in(source);
+  return parse_node_model(parse_text(text, in), in);
+}
+
+void save_node_model(const NodeModel& model, const std::string& path) {
+  save_text(node_model_to_json(model), path);
+}
+
+NodeModel load_node_model(const std::string& path) {
+  return node_model_from_json(load_text(path), path);
+}
+
+PolynomialModel model_from_json(const std::string& text, const std::string& source) {
+  const Reader in(source);
+  return parse_model(parse_text(text, in), in);
+}
+
+void save_model(const PolynomialModel& model, const std::string& path) {
+  save_text(model_to_json(model), path);
+}
+
+PolynomialModel load_model(const std::string& path) {
+  return model_from_json(load_text(path), path);
 }
 
 }  // namespace dem::surrogate

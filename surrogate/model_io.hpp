@@ -1,9 +1,11 @@
-// Versioned JSON files of polynomial surrogates ("format": "dempc-surrogate", "version": 1).
+// Versioned JSON files of surrogates ("format": "dempc-surrogate", "version": 1): one polynomial,
+// or one polynomial per node of a discrete input ("form": "nodes").
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <stdexcept>
 #include <string>
 
+#include "surrogate/node_model.hpp"
 #include "surrogate/polynomial_model.hpp"
 
 namespace dem::surrogate {
@@ -25,6 +27,14 @@ class ModelFileError : public std::runtime_error {
 /// Format tag and version written and accepted.
 inline constexpr const char* kModelFormat = "dempc-surrogate";
 inline constexpr int kModelFormatVersion = 1;
+/// The "form" of a node-model file; a file without "form" holds one polynomial.
+inline constexpr const char* kNodeForm = "nodes";
+
+/// What a model file holds.
+enum class ModelForm {
+  kPolynomial,  ///< no "form" key: one PolynomialModel (every file written before forms)
+  kNodes,       ///< "form": "nodes": a NodeModel
+};
 
 /// The model as JSON text (2-space indent). Doubles are written in shortest round-trip form, so
 /// model_from_json(model_to_json(m)) evaluates bit-for-bit like m. Layout:
@@ -42,7 +52,8 @@ std::string model_to_json(const PolynomialModel& model);
 
 /// Parses and validates model_to_json() text: format and version must match, every key listed
 /// above must be present and no other key may appear, sizes must agree, numbers must be finite,
-/// the stored basis exponents must equal PolynomialBasis' order.
+/// the stored basis exponents must equal PolynomialBasis' order; a file with a "form" is refused
+/// naming that key.
 /// @throws ModelFileError naming `source` and the key otherwise.
 PolynomialModel model_from_json(const std::string& text, const std::string& source = "<string>");
 
@@ -53,5 +64,27 @@ void save_model(const PolynomialModel& model, const std::string& path);
 
 /// Reads a file written by save_model(). @throws ModelFileError (unreadable file or bad content).
 PolynomialModel load_model(const std::string& path);
+
+/// The form of a model file's text, after its format and version are checked.
+/// @throws ModelFileError naming `source` and the key ("form" for an unknown form).
+ModelForm model_form(const std::string& text, const std::string& source = "<string>");
+/// model_form() of a file. @throws ModelFileError (unreadable file, bad format or form).
+ModelForm load_model_form(const std::string& path);
+
+/// A NodeModel as JSON text, in the same number form as model_to_json(). Layout:
+///   { "format": "dempc-surrogate", "version": 1, "form": "nodes", "writer": "dempc <version>",
+///     "node_input": name,
+///     "nodes": [ {"value": number, "model": <model_to_json() document>} ... ],
+///     "metadata": {string: string} }
+std::string node_model_to_json(const NodeModel& model);
+
+/// Parses and validates node_model_to_json() text as model_from_json() does, every node's model
+/// included (its keys named "nodes[i].model.<key>"); node values must strictly increase.
+/// @throws ModelFileError naming `source` and the key.
+NodeModel node_model_from_json(const std::string& text, const std::string& source = "<string>");
+
+/// save_model() and load_model() for a NodeModel.
+void save_node_model(const NodeModel& model, const std::string& path);
+NodeModel load_node_model(const std::string& path);
 
 }  // namespace dem::surrogate
