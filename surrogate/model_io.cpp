@@ -455,6 +455,9 @@ NodeModel parse_node_model(const json& doc, const Reader& in) {
     }
     models.push_back(parse_model(item["model"], Reader(in.source(), key + ".model")));
   }
+  for (const InputDimension& dim : models.front().inputs().dimensions()) {
+    if (dim.name == node_input) in.fail("node_input", "is also an input of the node models");
+  }
   std::map<std::string, std::string> metadata = parse_metadata(doc["metadata"], in);
   try {
     NodeModel model(node_input, std::move(values), std::move(models));
