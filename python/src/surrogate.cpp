@@ -3,6 +3,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "calibrate/phase_surrogate.hpp"
@@ -23,6 +24,47 @@ constexpr const char* kPredictionNames[] = {"nu",           "E_ratio",  "G_ratio
 void store(const SurrogatePrediction& p, double* out[6], std::size_t i) {
   const double values[6] = {p.nu, p.E_ratio, p.G_ratio, p.coordination, p.dnu_dlnK, p.dlnE_dlnK};
   for (int k = 0; k < 6; ++k) out[k][i] = values[k];
+}
+
+// Per output: degree, cv_rms and cv_max_abs_error; for a gap-node surrogate the largest over
+// the nodes, with the per-node values beside.
+py::dict cv_errors(const PhaseSurrogate& s) {
+  py::dict d;
+  if (!s.has_gap_nodes()) {
+    const surrogate::PolynomialModel& model = s.model();
+    for (std::size_t k = 0; k < model.output_count(); ++k) {
+      const surrogate::OutputReport& o = model.report().outputs[k];
+      py::dict entry;
+      entry["degree"] = o.degree;
+      entry["cv_rms"] = o.cv_rms;
+      entry["cv_max_abs_error"] = o.cv_max_abs_error;
+      d[py::str(model.output_names()[k])] = entry;
+    }
+    return d;
+  }
+  const surrogate::NodeModel& nodes = s.node_model();
+  for (std::size_t k = 0; k < nodes.output_names().size(); ++k) {
+    py::list degrees, rms, worst;
+    int degree = 0;
+    double rms_max = 0.0;
+    for (std::size_t i = 0; i < nodes.node_count(); ++i) {
+      const surrogate::OutputReport& o = nodes.model(i).report().outputs[k];
+      degrees.append(o.degree);
+      rms.append(o.cv_rms);
+      worst.append(o.cv_max_abs_error);
+      degree = std::max(degree, o.degree);
+      rms_max = std::max(rms_max, o.cv_rms);
+    }
+    py::dict entry;
+    entry["degree"] = degree;
+    entry["cv_rms"] = rms_max;
+    entry["cv_max_abs_error"] = nodes.max_cv_error(k);
+    entry["degree_per_node"] = degrees;
+    entry["cv_rms_per_node"] = rms;
+    entry["cv_max_abs_error_per_node"] = worst;
+    d[py::str(nodes.output_names()[k])] = entry;
+  }
+  return d;
 }
 
 py::dict predict(const PhaseSurrogate& s, const py::object& K_star, const py::object& gap) {
@@ -56,6 +98,10 @@ py::dict predict(const PhaseSurrogate& s, const py::object& K_star, const py::ob
 }
 
 double invert(const PhaseSurrogate& s, double nu, double gap) {
+  if (s.has_gap_nodes() && !s.is_inside(s.K_min(), gap)) {
+    throw InputError("Surrogate.invert: gap must be one of the gap-node surrogate's nodes "
+                     "(Surrogate.gap_nodes), got " + std::to_string(gap));
+  }
   if (!s.is_inside(s.K_min(), gap)) {
     throw InputError("Surrogate.invert: gap must be in [" + std::to_string(s.gap_min()) + ", " +
                      std::to_string(s.gap_max()) + "] (the surrogate's box), got " +
@@ -79,7 +125,8 @@ void bind_surrogate(py::module_& m) {
                              R"(The surrogate (K*, gap) -> (nu, E/E*, G/E*, Z) of one packing.
 
 Polynomials in ln K* and the gap ratio fitted to cached DEM runs, as `dempc batch` and
-`dempc surrogate build` write them (surrogates/<hash>.json). Apparent values are lab-test
+`dempc surrogate build` write them (surrogates/<hash>.json); or, for a gap-node surrogate
+(`--gap-nodes`), a polynomial in ln K* at each gap node, answering only at those gaps. Apparent values are lab-test
 means: E = mean of the three uniaxial E_i, nu = mean of the six uniaxial nu_ij, G = mean of
 C44, C55, C66; Z = 2 loaded bonds / loaded spheres. The gap is of the MEAN radius.)")
       .def_static(
@@ -108,23 +155,16 @@ finds it. Raises InputError if nu is out of reach there (naming the reachable ra
           },
           "The training box: {\"K_star\": (min, max), \"gap_ratio\": (min, max)} [-].")
       .def_property_readonly(
-          "cv_errors",
-          [](const PhaseSurrogate& s) {
-            const surrogate::PolynomialModel& model = s.model();
-            py::dict d;
-            for (std::size_t k = 0; k < model.output_count(); ++k) {
-              const surrogate::OutputReport& o = model.report().outputs[k];
-              py::dict entry;
-              entry["degree"] = o.degree;
-              entry["cv_rms"] = o.cv_rms;
-              entry["cv_max_abs_error"] = o.cv_max_abs_error;
-              d[py::str(model.output_names()[k])] = entry;
-            }
-            return d;
-          },
+          "gap_nodes", [](const PhaseSurrogate& s) { return py::tuple(py::cast(s.gap_nodes())); },
+          "The gap nodes of a gap-node surrogate, increasing (it answers only at these gaps: "
+          "predict and invert refuse others); () for one polynomial over the box [-].")
+      .def_property_readonly(
+          "cv_errors", &cv_errors,
           "Cross-validated errors per output (nu, ln_E_over_E_star, ln_G_over_E_star, "
           "coordination): degree, cv_rms and cv_max_abs_error in the output's units (for the ln "
-          "outputs: the relative error of E/E* and G/E*).")
+          "outputs: the relative error of E/E* and G/E*). For a gap-node surrogate: the largest "
+          "over the nodes (leave-one-out per node), with degree_per_node, cv_rms_per_node and "
+          "cv_max_abs_error_per_node.")
       .def_property_readonly("packing_identity", &PhaseSurrogate::packing_identity,
                              "The run cache's identity of the training packing.")
       .def_property_readonly("solver_tolerance", &PhaseSurrogate::solver_tolerance,

@@ -1,6 +1,7 @@
 # The module's API: array shapes, dtypes and ownership, errors naming the field, the GIL
 # released during long calls, and no memory growth over 1000 calls.
 import json
+import subprocess
 import threading
 import time
 
@@ -245,3 +246,27 @@ def test_no_memory_growth_over_1000_runs(tmp_path):
         dempc.run(scene)
     grown = rss_bytes() - before
     assert grown < 4 * 1024 * 1024, "RSS grew by %d bytes over 1000 runs" % grown
+
+
+def test_gap_node_surrogate_answers_at_its_nodes_only(cli, small_packing_file, surrogate_file,
+                                                      tmp_path):
+    path = tmp_path / "nodes.json"
+    subprocess.run([cli, "surrogate", "build", "--packing", str(small_packing_file), "--no-cache",
+                    "--surrogate-K", "1", "50", "--surrogate-gap", "0.3", "0.6", "--gap-nodes", "3",
+                    "--node-K-samples", "6", "--max-degree", "3", "--surrogate", str(path)],
+                   check=True, capture_output=True)
+    s = dempc.Surrogate.load(path)
+    nodes = s.gap_nodes
+    assert len(nodes) == 3 and 0.4 in nodes  # the default gap is a node
+    assert s.domain["gap_ratio"] == (nodes[0], nodes[-1])
+    p = s.predict([2.0, 20.0], 0.4)
+    assert p["nu"][0] < p["nu"][1]  # stiffer normal springs raise nu
+    assert s.invert(nu=float(p["nu"][1]), gap=0.4) == pytest.approx(20.0, rel=1e-5)
+    with pytest.raises(dempc.InputError, match="not a node"):
+        s.predict(2.0, 0.45)
+    with pytest.raises(dempc.InputError, match="gap nodes|nodes"):
+        s.invert(nu=0.2, gap=0.45)
+    nu = s.cv_errors["nu"]
+    assert len(nu["cv_max_abs_error_per_node"]) == 3
+    assert nu["cv_max_abs_error"] == max(nu["cv_max_abs_error_per_node"])
+    assert dempc.Surrogate.load(surrogate_file).gap_nodes == ()  # one polynomial
