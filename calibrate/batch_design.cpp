@@ -38,52 +38,67 @@ double modulus_ratio_gap(const PhaseSurrogate& s, double nu, double modulus_rati
   return r.inputs[1];  // the best compromise if not exact: the K* search at this gap fixes nu
 }
 
+// Where nu lies against the surrogate's reach at `gap`: within it, or above (below) the nu
+// of its K* = K_max (K_min) bound; and whether another gap's reach on that bound passes nu by
+// `margin`.
+struct ReachSide {
+  bool is_high = false, is_low = false;
+  double K = 0.0;     // the bound the target lies beyond
+  double goal = 0.0;  // nu +- margin
+  bool is_reachable() const { return !is_high && !is_low; }
+  bool passes(const PhaseSurrogate& s, double gap) const {
+    const double reach = s.predict(K, gap).nu;
+    return is_high ? reach >= goal : reach <= goal;
+  }
+};
+
+ReachSide reach_side(const PhaseSurrogate& s, double nu, double gap, double margin) {
+  ReachSide r;
+  r.is_high = nu > s.predict(s.K_max(), gap).nu;
+  r.is_low = nu < s.predict(s.K_min(), gap).nu;
+  r.K = r.is_high ? s.K_max() : s.K_min();
+  r.goal = r.is_high ? nu + margin : nu - margin;
+  return r;
+}
+
 // Free gap by the calibrator's rule, on the surrogate: the given gap if nu is reachable there,
 // else the gap nearest to it whose reach on the K* bound the target lies beyond passes nu by
 // `margin` (nu falls with the gap on both bounds, so bisection); none if the surrogate's box
 // has no such gap.
 std::optional<double> rule_gap(const PhaseSurrogate& s, double nu, double gap, double margin) {
   gap = std::clamp(gap, s.gap_min(), s.gap_max());
-  const bool is_high = nu > s.predict(s.K_max(), gap).nu;
-  const bool is_low = nu < s.predict(s.K_min(), gap).nu;
-  if (!is_high && !is_low) return gap;
-  const double K = is_high ? s.K_max() : s.K_min();
-  const double goal = is_high ? nu + margin : nu - margin;
-  auto passes = [&](double g) {
-    const double reach = s.predict(K, g).nu;
-    return is_high ? reach >= goal : reach <= goal;
-  };
-  double near = gap, far = is_high ? s.gap_min() : s.gap_max();  // fails at near
-  if (!passes(far)) return std::nullopt;
+  const ReachSide side = reach_side(s, nu, gap, margin);
+  if (side.is_reachable()) return gap;
+  double near = gap, far = side.is_high ? s.gap_min() : s.gap_max();  // fails at near
+  if (!side.passes(s, far)) return std::nullopt;
   for (int k = 0; k < 40; ++k) {
     const double mid = 0.5 * (near + far);
-    (passes(mid) ? far : near) = mid;
+    (side.passes(s, mid) ? far : near) = mid;
   }
   return far;
 }
 
-// Free gap by the same rule on a gap-node surrogate, among its nodes: the given gap if nu is
-// reachable there, else the node nearest to it (above the reach: the largest smaller node; below:
-// the smallest larger one) whose reach passes nu by `margin`. The given gap must be a node (the
-// default gap is one): it is not known between nodes. None, with the reason, otherwise.
+// The same rule on a gap-node surrogate, among its nodes: the given gap if nu is reachable
+// there, else the node nearest to it (above the reach: the largest smaller node; below: the
+// smallest larger one) whose reach passes nu by `margin`. The given gap must be a node (the
+// default gap is one): the reach is not known between nodes. None, with the reason, otherwise.
 std::optional<double> rule_node(const PhaseSurrogate& s, double nu, double gap, double margin,
                                 std::string& why) {
-  if (!s.node_model().find_node(gap)) {
+  const std::optional<std::size_t> at = s.node_model().find_node(gap);
+  if (!at) {
     why = fmt("the gap ratio %.4g is not a node of the gap-node surrogate", gap);
     return std::nullopt;
   }
-  const bool is_high = nu > s.predict(s.K_max(), gap).nu;
-  const bool is_low = nu < s.predict(s.K_min(), gap).nu;
-  if (!is_high && !is_low) return gap;
-  const double K = is_high ? s.K_max() : s.K_min();
+  const ReachSide side = reach_side(s, nu, gap, margin);
+  if (side.is_reachable()) return gap;
   const std::vector<double> nodes = s.gap_nodes();
-  const auto at = static_cast<std::ptrdiff_t>(*s.node_model().find_node(gap));
-  const std::ptrdiff_t step = is_high ? -1 : 1;
-  for (std::ptrdiff_t i = at + step; i >= 0 && i < static_cast<std::ptrdiff_t>(nodes.size());
-       i += step) {
-    const double reach = s.predict(K, nodes[static_cast<std::size_t>(i)]).nu;
-    if (is_high ? reach >= nu + margin : reach <= nu - margin) {
-      return nodes[static_cast<std::size_t>(i)];
+  if (side.is_high) {
+    for (std::size_t i = *at; i-- > 0;) {
+      if (side.passes(s, nodes[i])) return nodes[i];
+    }
+  } else {
+    for (std::size_t i = *at + 1; i < nodes.size(); ++i) {
+      if (side.passes(s, nodes[i])) return nodes[i];
     }
   }
   why = fmt("no gap node of the surrogate reaches nu = %.5g", nu);

@@ -39,8 +39,8 @@ std::vector<double> gap_node_values(const SurrogateDesign& d) {
   const std::size_t intervals = d.gap_nodes - 1;
   const double low = std::log(d.node_gap / d.gap_min), high = std::log(d.gap_max / d.node_gap);
   // Each side that has a length gets at least one interval.
-  std::size_t below = static_cast<std::size_t>(
-      std::lround(static_cast<double>(intervals) * low / (low + high)));
+  std::size_t below =
+      static_cast<std::size_t>(std::lround(static_cast<double>(intervals) * low / (low + high)));
   if (low > 0.0) below = std::max<std::size_t>(below, 1);
   if (high > 0.0) below = std::min(below, intervals - 1);
   std::vector<double> nodes;
@@ -49,9 +49,10 @@ std::vector<double> gap_node_values(const SurrogateDesign& d) {
   nodes.push_back(d.gap_max);
   for (std::size_t i = 1; i < nodes.size(); ++i) {
     if (!(nodes[i] > nodes[i - 1])) {
-      throw InputError(fmt("surrogate design: %zu gap nodes over [%g, %g] collide at 3 "
-                           "significant digits (gap %g); use fewer nodes",
-                           d.gap_nodes, d.gap_min, d.gap_max, nodes[i]));
+      throw InputError(
+          fmt("surrogate design: %zu gap nodes over [%g, %g] collide at 3 "
+              "significant digits (gap %g); use fewer nodes",
+              d.gap_nodes, d.gap_min, d.gap_max, nodes[i]));
     }
   }
   return nodes;
@@ -63,8 +64,8 @@ std::vector<double> node_K_values(const SurrogateDesign& d) {
   std::vector<double> K(n);
   for (std::size_t i = 0; i < n; ++i) {
     // cos from pi to 0: increasing; the ends exact so that the box ends are sampled.
-    const double u = 0.5 * (1.0 - std::cos(M_PI * static_cast<double>(i) /
-                                           static_cast<double>(n - 1)));
+    const double u =
+        0.5 * (1.0 - std::cos(M_PI * static_cast<double>(i) / static_cast<double>(n - 1)));
     K[i] = std::clamp(std::exp(t0 + u * (t1 - t0)), d.K_min, d.K_max);
   }
   K.front() = d.K_min;

@@ -499,7 +499,9 @@ PhaseSurrogate obtain_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign
     }
   }
   if (progress) {
-    progress("surrogate: building from " + std::to_string(design.samples) +
+    const std::size_t samples =
+        design.gap_nodes > 0 ? design.gap_nodes * design.node_K_samples : design.samples;
+    progress("surrogate: building from " + std::to_string(samples) +
              " DEM evaluations (cached ones are read back)");
   }
   PhaseSurrogate s = build_phase_surrogate(pool, design, progress);

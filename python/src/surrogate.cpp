@@ -126,9 +126,9 @@ void bind_surrogate(py::module_& m) {
 
 Polynomials in ln K* and the gap ratio fitted to cached DEM runs, as `dempc batch` and
 `dempc surrogate build` write them (surrogates/<hash>.json); or, for a gap-node surrogate
-(`--gap-nodes`), a polynomial in ln K* at each gap node, answering only at those gaps. Apparent values are lab-test
-means: E = mean of the three uniaxial E_i, nu = mean of the six uniaxial nu_ij, G = mean of
-C44, C55, C66; Z = 2 loaded bonds / loaded spheres. The gap is of the MEAN radius.)")
+(`--gap-nodes`), a polynomial in ln K* at each gap node, answering only at those gaps.
+Apparent values are lab-test means: E = mean of the three uniaxial E_i, nu = mean of the
+six uniaxial nu_ij, G = mean of C44, C55, C66; Z = 2 loaded bonds / loaded spheres. The gap is of the MEAN radius.)")
       .def_static(
           "load",
           [](const py::object& path) {

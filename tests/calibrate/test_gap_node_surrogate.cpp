@@ -109,7 +109,8 @@ TEST_CASE("At its nodes the gap-node surrogate predicts fresh DEM runs within it
   CHECK(range.max > 0.31);
 }
 
-TEST_CASE("The gap-node surrogate refuses gaps between its nodes", "[calibrate][surrogate][nodes]") {
+TEST_CASE("The gap-node surrogate refuses gaps between its nodes",
+          "[calibrate][surrogate][nodes]") {
   const PhaseSurrogate& s = node_surrogate();
   CHECK(s.is_inside(5.0, 0.4));
   CHECK_FALSE(s.is_inside(5.0, 0.41));
@@ -168,7 +169,8 @@ TEST_CASE("Batch free gaps on a gap-node surrogate pick nodes by the calibrator'
   const PhaseSurrogate& s = node_surrogate();
   // 0.206: reachable at the default gap 0.4; 0.31: beyond gap 0.4's reach at K* = 1e4.
   std::vector<PhaseTarget> phases{free_phase("kept", 78e9, 0.206),
-                                  free_phase("zirconia", 200e9, 0.31), free_phase("off", 1e11, 0.2)};
+                                  free_phase("zirconia", 200e9, 0.31),
+                                  free_phase("off", 1e11, 0.2)};
   phases[2].is_free_gap = false;
   phases[2].gap_ratio = 0.3;  // not a node: the DEM calibrator at that gap
   EvaluatorPool pool(PackingSource::memory(test_packing()), EvaluatorOptions{}, 2);

@@ -75,8 +75,8 @@ TEST_CASE("A node model answers exactly at its nodes and refuses values between 
   CHECK_FALSE(m.find_node(0.3).has_value());
   CHECK_THROWS_AS(m.model_at(0.3), OffNode);
   CHECK_THROWS_AS(m.model_at(0.3), OutOfDomain);  // so every domain check refuses it too
-  CHECK_THROWS_WITH(m.model_at(0.3), Contains("gap_ratio = 0.3 is not a node") &&
-                                         Contains("nodes: 0.05, 0.4, 1"));
+  CHECK_THROWS_WITH(m.model_at(0.3),
+                    Contains("gap_ratio = 0.3 is not a node") && Contains("nodes: 0.05, 0.4, 1"));
   // Exact data: the leave-one-out errors are round-off.
   CHECK(m.max_cv_error(0) < 1e-9);
 }
@@ -89,8 +89,7 @@ TEST_CASE("A node model is refused with unsorted nodes or mismatched models",
   CHECK_THROWS_AS(NodeModel("K_star", {0.05}, {fit_at(0.05)}), std::invalid_argument);
 }
 
-TEST_CASE("A saved node model loads bit-for-bit and says its form",
-          "[surrogate][nodes][io]") {
+TEST_CASE("A saved node model loads bit-for-bit and says its form", "[surrogate][nodes][io]") {
   const NodeModel m = three_nodes();
   const std::string path =
       (std::filesystem::temp_directory_path() / "dempc_test_node_model.json").string();
