@@ -1,6 +1,6 @@
 # `dempc batch` with one unreachable phase: the others are designed and tabled, the exit status
 # says one failed; `dempc table list|show` and `dempc surrogate show` (and its --plot) read
-# what it wrote.
+# what it wrote; a gap-node surrogate is built, shown and mapped.
 # Arguments: -DDEMPC=<binary> -DDATA=<folder> -DOUT=<scratch folder>.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
@@ -66,6 +66,23 @@ if(GNUPLOT)
   require_text("${svg}" "coordination Z every 1")
 else()
   refused("needs gnuplot" ${DEMPC} surrogate show ${OUT}/surrogate.json --plot ${OUT}/reach.svg)
+endif()
+
+# A gap-node surrogate over a wide box: shown per node, refused between nodes, mapped by row.
+run(0 ${DEMPC} surrogate build --particles 1500 --no-cache --surrogate-K 0.2 1e4
+    --surrogate-gap 0.1 1 --gap-nodes 3 --node-K-samples 9 --max-degree 6
+    --surrogate ${OUT}/nodes.json)
+run(0 ${DEMPC} surrogate show ${OUT}/nodes.json --K 5 --gap 0.4)
+require_text("${last_output}" "gap-node surrogate over K* in [0.2, 10000]")
+require_text("${last_output}" "max over nodes: nu")
+require_text("${last_output}" "at K* = 5, gap ratio 0.4: nu =")
+run(2 ${DEMPC} surrogate show ${OUT}/nodes.json --K 5 --gap 0.45)
+require_text("${last_error}" "gap_ratio = 0.45 is not a node of the surrogate (nodes: 0.1, 0.4, 1)")
+if(GNUPLOT)
+  run(0 ${DEMPC} surrogate show ${OUT}/nodes.json --plot ${OUT}/reach_nodes.svg)
+  file(READ ${OUT}/reach_nodes.svg svg)
+  require_text("${svg}" "linear between the gap nodes")
+  require_text("${svg}" "coordination Z at each gap node")
 endif()
 
 # A second batch reads the surrogate instead of building it.
