@@ -36,8 +36,7 @@ struct BatchCommandOptions {
 using ordered = nlohmann::ordered_json;
 
 // A gap-node surrogate: its nodes, and per output the largest leave-one-out errors over them.
-ordered node_summary(const calibrate::PhaseSurrogate& s, const std::string& path,
-                     bool is_built) {
+ordered node_summary(const calibrate::PhaseSurrogate& s, const std::string& path, bool is_built) {
   const surrogate::NodeModel& nodes = s.node_model();
   ordered outputs = ordered::array();
   for (std::size_t k = 0; k < nodes.output_names().size(); ++k) {

@@ -66,11 +66,11 @@ void write_reach_plot(const calibrate::PhaseSurrogate& s, const std::string& svg
                   s.predict(s.K_min(), gap).coordination, gap);
     z_tics << tic;
   }
-  const std::string colour_layer =
-      is_nodes ? "using 1:2:3 with points pt 5 ps 0.45 lc palette notitle"
-               : "using 1:2:3 with image notitle";
-  const std::string nu_title = is_nodes ? "nu every 0.05 (linear between the gap nodes)"
-                                        : "nu every 0.05";
+  const std::string colour_layer = is_nodes
+                                       ? "using 1:2:3 with points pt 5 ps 0.45 lc palette notitle"
+                                       : "using 1:2:3 with image notitle";
+  const std::string nu_title =
+      is_nodes ? "nu every 0.05 (linear between the gap nodes)" : "nu every 0.05";
   std::ostringstream z_layer;
   if (is_nodes) {
     z_layer << "\n";
@@ -111,10 +111,12 @@ void write_reach_plot(const calibrate::PhaseSurrogate& s, const std::string& svg
   gp << "plot '" << dat << "' " << colour_layer << ", \\\n"
      << "     '" << stem
      << "_nu_contours.dat' using 1:2 with lines lw 1.5 lc rgb '#000000' "
-        "title '" << nu_title << "', \\\n"
+        "title '"
+     << nu_title << "', \\\n"
      << "     '" << stem
      << "_nu_contours.dat' using 1:2:(sprintf('%.2f', $3)) every 40 with "
-        "labels font ',9' notitle" << z_layer.str();
+        "labels font ',9' notitle"
+     << z_layer.str();
   const std::string script = (dir / (stem + ".gp")).string();
   write_file_atomically(script, gp.str());
 

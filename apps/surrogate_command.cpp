@@ -79,8 +79,9 @@ void add_surrogate_command(CLI::App& app) {
   CLI::App* build_cmd = cmd->add_subcommand("build", "Evaluate the design by DEM and fit it");
   add_evaluation_options(build_cmd, b->evaluation);
   add_surrogate_options(build_cmd, b->surrogate);
-  build_cmd->add_option("--node-gap", b->surrogate.design.node_gap,
-                        "With --gap-nodes: a gap that is a node (batch's --gap; default 0.4) [-]")
+  build_cmd
+      ->add_option("--node-gap", b->surrogate.design.node_gap,
+                   "With --gap-nodes: a gap that is a node (batch's --gap; default 0.4) [-]")
       ->capture_default_str();
   build_cmd->callback([b]() { build(*b); });
 

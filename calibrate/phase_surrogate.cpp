@@ -340,11 +340,11 @@ PhaseSurrogate build_gap_node_surrogate(EvaluatorPool& pool, const SurrogateDesi
     models.back().set_metadata({{surrogate_input::kGap, decimal(gaps[i])}});
     if (progress) {
       const surrogate::FitReport& r = models.back().report();
-      progress(fmt("surrogate: gap node %.4g (Z %.3f): leave-one-out max nu %.1e (degree %d), "
-                   "E/E* %.4f %% (degree %d)",
-                   gaps[i], y(static_cast<Eigen::Index>(i) * n, 3), r.outputs[0].cv_max_abs_error,
-                   r.outputs[0].degree, 100.0 * r.outputs[1].cv_max_abs_error,
-                   r.outputs[1].degree));
+      progress(
+          fmt("surrogate: gap node %.4g (Z %.3f): leave-one-out max nu %.1e (degree %d), "
+              "E/E* %.4f %% (degree %d)",
+              gaps[i], y(static_cast<Eigen::Index>(i) * n, 3), r.outputs[0].cv_max_abs_error,
+              r.outputs[0].degree, 100.0 * r.outputs[1].cv_max_abs_error, r.outputs[1].degree));
     }
   }
   surrogate::NodeModel nodes(surrogate_input::kGap, gaps, std::move(models));
@@ -360,9 +360,10 @@ PhaseSurrogate build_gap_node_surrogate(EvaluatorPool& pool, const SurrogateDesi
   metadata["node_gap"] = decimal(design.node_gap);
   nodes.set_metadata(std::move(metadata));
   if (progress) {
-    progress(fmt("surrogate: fitted in %.1f s; leave-one-out max over %zu nodes: nu %.1e, "
-                 "E/E* %.4f %%",
-                 seconds, gaps.size(), nodes.max_cv_error(0), 100.0 * nodes.max_cv_error(1)));
+    progress(
+        fmt("surrogate: fitted in %.1f s; leave-one-out max over %zu nodes: nu %.1e, "
+            "E/E* %.4f %%",
+            seconds, gaps.size(), nodes.max_cv_error(0), 100.0 * nodes.max_cv_error(1)));
   }
   return PhaseSurrogate(std::move(nodes));
 }
@@ -393,10 +394,10 @@ PhaseSurrogate build_phase_surrogate(EvaluatorPool& pool, const SurrogateDesign&
       surrogate::fit_with_cross_validation(inputs, output_names(), x, y, cv);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  model.set_metadata(training_metadata(
-      pool.primary(), design,
-      "4 box corners + Sobol' (Joe-Kuo) points, uniform in ln K* and gap_ratio", design.samples,
-      seconds));
+  model.set_metadata(
+      training_metadata(pool.primary(), design,
+                        "4 box corners + Sobol' (Joe-Kuo) points, uniform in ln K* and gap_ratio",
+                        design.samples, seconds));
   if (progress) {
     const surrogate::FitReport& r = model.report();
     char line[256];
@@ -429,18 +430,15 @@ std::string phase_surrogate_path(const std::string& folder, const std::string& p
   // Flat-joint paths stay as before laws, so existing surrogates are found.
   const std::string law_key =
       law.name == ContactLawName::flat_joint ? std::string() : " " + key_text(law);
-  const std::string key = std::string(kKind) + " v1 packing=" + packing_identity + law_key +
-                          " tolerance=" + exact(solver_tolerance) + " K=" + exact(d.K_min) + "," +
-                          exact(d.K_max) + " gap=" + exact(d.gap_min) + "," + exact(d.gap_max) +
-                          " lambda=" + exact(d.radius_factor) +
-                          " samples=" + std::to_string(d.samples) +
-                          " degree=" + std::to_string(d.max_degree) +
-                          " folds=" + std::to_string(d.folds) +
-                          (d.gap_nodes == 0 ? std::string()
-                                            : " gap_nodes=" + std::to_string(d.gap_nodes) +
-                                                  " node_K_samples=" +
-                                                  std::to_string(d.node_K_samples) +
-                                                  " node_gap=" + exact(d.node_gap));
+  const std::string key =
+      std::string(kKind) + " v1 packing=" + packing_identity + law_key +
+      " tolerance=" + exact(solver_tolerance) + " K=" + exact(d.K_min) + "," + exact(d.K_max) +
+      " gap=" + exact(d.gap_min) + "," + exact(d.gap_max) + " lambda=" + exact(d.radius_factor) +
+      " samples=" + std::to_string(d.samples) + " degree=" + std::to_string(d.max_degree) +
+      " folds=" + std::to_string(d.folds) +
+      (d.gap_nodes == 0 ? std::string()
+                        : " gap_nodes=" + std::to_string(d.gap_nodes) + " node_K_samples=" +
+                              std::to_string(d.node_K_samples) + " node_gap=" + exact(d.node_gap));
   return (std::filesystem::path(folder) / "surrogates" / (fnv1a64_hex(key) + ".json")).string();
 }
 

@@ -56,9 +56,8 @@ class Reader {
       : source_(std::move(source)), prefix_(std::move(prefix)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
-    throw ModelFileError(source_, prefix_.empty() || key.empty() ? prefix_ + key
-                                                                 : prefix_ + "." + key,
-                         reason);
+    throw ModelFileError(
+        source_, prefix_.empty() || key.empty() ? prefix_ + key : prefix_ + "." + key, reason);
   }
 
   const std::string& source() const { return source_; }
@@ -438,8 +437,7 @@ NodeModel parse_node_model(const json& doc, const Reader& in) {
   if (form_of(doc, in) != ModelForm::kNodes) {
     in.fail("form", "missing: a model of one polynomial (read it with load_model())");
   }
-  in.object(doc, "",
-            {"format", "version", "form", "writer", "node_input", "nodes", "metadata"});
+  in.object(doc, "", {"format", "version", "form", "writer", "node_input", "nodes", "metadata"});
   in.string(doc["writer"], "writer");
   const std::string node_input = in.string(doc["node_input"], "node_input");
   const json& items = in.array(doc["nodes"], "nodes");
@@ -509,7 +507,6 @@ std::string load_text(const std::string& path) {
   return buffer.str();
 }
 
-
 }  // namespace
 
 std::string model_to_json(const PolynomialModel& model) {
@@ -539,9 +536,7 @@ ModelForm model_form(const std::string& text, const std::string& source) {
   return form_of(parse_text(text, in), in);
 }
 
-ModelForm load_model_form(const std::string& path) {
-  return model_form(load_text(path), path);
-}
+ModelForm load_model_form(const std::string& path) { return model_form(load_text(path), path); }
 
 NodeModel node_model_from_json(const std::string& text, const std::string& source) {
   const Reader in(source);

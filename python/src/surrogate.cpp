@@ -99,8 +99,10 @@ py::dict predict(const PhaseSurrogate& s, const py::object& K_star, const py::ob
 
 double invert(const PhaseSurrogate& s, double nu, double gap) {
   if (s.has_gap_nodes() && !s.is_inside(s.K_min(), gap)) {
-    throw InputError("Surrogate.invert: gap must be one of the gap-node surrogate's nodes "
-                     "(Surrogate.gap_nodes), got " + std::to_string(gap));
+    throw InputError(
+        "Surrogate.invert: gap must be one of the gap-node surrogate's nodes "
+        "(Surrogate.gap_nodes), got " +
+        std::to_string(gap));
   }
   if (!s.is_inside(s.K_min(), gap)) {
     throw InputError("Surrogate.invert: gap must be in [" + std::to_string(s.gap_min()) + ", " +
