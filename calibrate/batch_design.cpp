@@ -38,28 +38,71 @@ double modulus_ratio_gap(const PhaseSurrogate& s, double nu, double modulus_rati
   return r.inputs[1];  // the best compromise if not exact: the K* search at this gap fixes nu
 }
 
+// Where nu lies against the surrogate's reach at `gap`: within it, or above (below) the nu
+// of its K* = K_max (K_min) bound; and whether another gap's reach on that bound passes nu by
+// `margin`.
+struct ReachSide {
+  bool is_high = false, is_low = false;
+  double K = 0.0;     // the bound the target lies beyond
+  double goal = 0.0;  // nu +- margin
+  bool is_reachable() const { return !is_high && !is_low; }
+  bool passes(const PhaseSurrogate& s, double gap) const {
+    const double reach = s.predict(K, gap).nu;
+    return is_high ? reach >= goal : reach <= goal;
+  }
+};
+
+ReachSide reach_side(const PhaseSurrogate& s, double nu, double gap, double margin) {
+  ReachSide r;
+  r.is_high = nu > s.predict(s.K_max(), gap).nu;
+  r.is_low = nu < s.predict(s.K_min(), gap).nu;
+  r.K = r.is_high ? s.K_max() : s.K_min();
+  r.goal = r.is_high ? nu + margin : nu - margin;
+  return r;
+}
+
 // Free gap by the calibrator's rule, on the surrogate: the given gap if nu is reachable there,
 // else the gap nearest to it whose reach on the K* bound the target lies beyond passes nu by
 // `margin` (nu falls with the gap on both bounds, so bisection); none if the surrogate's box
 // has no such gap.
 std::optional<double> rule_gap(const PhaseSurrogate& s, double nu, double gap, double margin) {
   gap = std::clamp(gap, s.gap_min(), s.gap_max());
-  const bool is_high = nu > s.predict(s.K_max(), gap).nu;
-  const bool is_low = nu < s.predict(s.K_min(), gap).nu;
-  if (!is_high && !is_low) return gap;
-  const double K = is_high ? s.K_max() : s.K_min();
-  const double goal = is_high ? nu + margin : nu - margin;
-  auto passes = [&](double g) {
-    const double reach = s.predict(K, g).nu;
-    return is_high ? reach >= goal : reach <= goal;
-  };
-  double near = gap, far = is_high ? s.gap_min() : s.gap_max();  // fails at near
-  if (!passes(far)) return std::nullopt;
+  const ReachSide side = reach_side(s, nu, gap, margin);
+  if (side.is_reachable()) return gap;
+  double near = gap, far = side.is_high ? s.gap_min() : s.gap_max();  // fails at near
+  if (!side.passes(s, far)) return std::nullopt;
   for (int k = 0; k < 40; ++k) {
     const double mid = 0.5 * (near + far);
-    (passes(mid) ? far : near) = mid;
+    (side.passes(s, mid) ? far : near) = mid;
   }
   return far;
+}
+
+// The same rule on a gap-node surrogate, among its nodes: the given gap if nu is reachable
+// there, else the node nearest to it (above the reach: the largest smaller node; below: the
+// smallest larger one) whose reach passes nu by `margin`. The given gap must be a node (the
+// default gap is one): the reach is not known between nodes. None, with the reason, otherwise.
+std::optional<double> rule_node(const PhaseSurrogate& s, double nu, double gap, double margin,
+                                std::string& why) {
+  const std::optional<std::size_t> at = s.node_model().find_node(gap);
+  if (!at) {
+    why = fmt("the gap ratio %.4g is not a node of the gap-node surrogate", gap);
+    return std::nullopt;
+  }
+  const ReachSide side = reach_side(s, nu, gap, margin);
+  if (side.is_reachable()) return gap;
+  const std::vector<double> nodes = s.gap_nodes();
+  if (side.is_high) {
+    for (std::size_t i = *at; i-- > 0;) {
+      if (side.passes(s, nodes[i])) return nodes[i];
+    }
+  } else {
+    for (std::size_t i = *at + 1; i < nodes.size(); ++i) {
+      if (side.passes(s, nodes[i])) return nodes[i];
+    }
+  }
+  why = fmt("no gap node of the surrogate reaches nu = %.5g", nu);
+  return std::nullopt;
 }
 
 BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator& evaluator) {
@@ -111,8 +154,18 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
                              beyond_text);
   } else if (o.gap_mode == GapMode::coordination) {
     gap = cached_gap_for_coordination(evaluator, o.coordination, o.gap_min, o.gap_max).gap_ratio;
+  } else if (o.gap_mode == GapMode::free && o.modulus_ratio > 0.0 && s.has_gap_nodes()) {
+    found = calibrate_beyond("a gap-node surrogate cannot impose E*/E by moving the gap");
   } else if (o.gap_mode == GapMode::free && o.modulus_ratio > 0.0) {
     gap = modulus_ratio_gap(s, t.nu, o.modulus_ratio);
+  } else if (o.gap_mode == GapMode::free && s.has_gap_nodes()) {
+    std::string why;
+    const std::optional<double> g = rule_node(s, t.nu, o.gap_ratio, o.gap_move_margin, why);
+    if (g) {
+      gap = *g;
+    } else {
+      found = calibrate_beyond(why);
+    }
   } else if (o.gap_mode == GapMode::free) {
     const std::optional<double> g = rule_gap(s, t.nu, o.gap_ratio, o.gap_move_margin);
     if (g) {
@@ -141,8 +194,10 @@ BatchPhase design_one(const PhaseTarget& phase, const Shared& shared, Evaluator&
   if (found) {
     // Designed by the calibrator over its box.
   } else if (!s.is_inside(o.K_min, gap)) {
-    found = fall_back(fmt("gap ratio %.4g lies outside the surrogate's [%g, %g]", gap,
-                          o.gap_min, o.gap_max));
+    found = fall_back(s.has_gap_nodes()
+                          ? fmt("gap ratio %.4g is not a node of the gap-node surrogate", gap)
+                          : fmt("gap ratio %.4g lies outside the surrogate's [%g, %g]", gap,
+                                o.gap_min, o.gap_max));
   } else {
     const surrogate::InversionResult inverse = invert_nu(s, t.nu, gap);
     row.reachable_nu_min = s.predict(o.K_min, gap).nu;
@@ -241,8 +296,8 @@ BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOption
     throw InputError("the surrogate was built under " + surrogate.law() + ", not under this "
                      "batch's " + key_text(primary.options().law) + "; build one for this law");
   }
-  const auto& cv = surrogate.model().report().outputs[0];
-  const double cv_error = std::isfinite(cv.cv_max_abs_error) ? cv.cv_max_abs_error : 0.0;
+  const double cv_nu = surrogate.cv_max_error(0);
+  const double cv_error = std::isfinite(cv_nu) ? cv_nu : 0.0;
   // Phases report from several threads: one line at a time.
   std::mutex lock;
   const Progress locked = [&](const std::string& line) {
@@ -250,7 +305,7 @@ BatchRun design_phases(const std::vector<PhaseTarget>& phases, const BatchOption
     std::lock_guard<std::mutex> guard(lock);
     progress(line);
   };
-  const Shared shared{options, surrogate, surrogate::reachable_range(surrogate.model(), 0),
+  const Shared shared{options, surrogate, surrogate.nu_range(),
                       3.0 * cv_error + options.base.nu_tolerance, locked};
 
   // One phase, its refusal or breakdown recorded (the other phases still run).
