@@ -16,9 +16,11 @@ namespace dem::app {
 
 void add_solver_option(CLI::App* cmd, std::string& choice) {
   cmd->add_option("--solver", choice,
-                  "Static solver: threaded (SSOR-CG, default), petsc-gamg or petsc-hypre (CG with "
-                  "PETSc's GAMG or hypre BoomerAMG over the ranks of mpirun; MPI builds only)")
-      ->check(CLI::IsMember({"threaded", "petsc-gamg", "petsc-hypre"}));
+                  "Static solver: threaded (SSOR-CG, default), petsc-gamg, petsc-hypre or "
+                  "petsc-shell (CG on PETSc over the ranks of mpirun, MPI builds only: the "
+                  "assembled matrix with GAMG or hypre BoomerAMG, or the matrix-free operator "
+                  "with SSOR per rank)")
+      ->check(CLI::IsMember({"threaded", "petsc-gamg", "petsc-hypre", "petsc-shell"}));
 }
 
 void apply_solver_choice(const std::string& choice, StaticSolverOptions& options) {
@@ -35,14 +37,15 @@ void apply_solver_choice(const std::string& choice, StaticSolverOptions& options
   if (petsc_rank() != 0 && !std::freopen("/dev/null", "w", stdout)) {
     throw NumericalError("cannot silence stdout on rank " + std::to_string(petsc_rank()));
   }
-  set_petsc_preconditioner(choice == "petsc-hypre" ? PetscPreconditioner::hypre
-                                                   : PetscPreconditioner::gamg);
+  set_petsc_method(choice == "petsc-hypre"   ? PetscMethod::hypre
+                   : choice == "petsc-shell" ? PetscMethod::shell
+                                             : PetscMethod::gamg);
   options.backend = &solve_static_petsc;
 #else
   (void)options;
   throw InputError("--solver " + choice +
                    ": this dempc is built without MPI; allowed: threaded (rebuild with "
-                   "-DDEM_WITH_MPI=ON for petsc-gamg and petsc-hypre)");
+                   "-DDEM_WITH_MPI=ON for petsc-gamg, petsc-hypre and petsc-shell)");
 #endif
 }
 

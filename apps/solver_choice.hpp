@@ -8,7 +8,7 @@
 
 namespace dem::app {
 
-/// Adds --solver threaded | petsc-gamg | petsc-hypre (default threaded) to `cmd`.
+/// Adds --solver threaded | petsc-gamg | petsc-hypre | petsc-shell (default threaded) to `cmd`.
 void add_solver_option(CLI::App* cmd, std::string& choice);
 
 /// Sets the backend of `options` for `choice`.

@@ -4,6 +4,8 @@
 
 #include <petscsys.h>
 
+#include <string>
+
 #include "core/error.hpp"
 
 namespace dem {
@@ -13,6 +15,11 @@ PetscSession::PetscSession() {
 }
 
 PetscSession::~PetscSession() { PetscFinalize(); }
+
+void petsc_check(int code, const char* what) {
+  if (code != 0) throw NumericalError(std::string("PETSc: ") + what + " failed (code " +
+                                      std::to_string(code) + ")");
+}
 
 int petsc_rank() {
   PetscBool initialised = PETSC_FALSE;

@@ -15,6 +15,9 @@ class PetscSession {
   PetscSession& operator=(const PetscSession&) = delete;
 };
 
+/// Throws NumericalError naming the PETSc call `what` if `code` is not 0.
+void petsc_check(int code, const char* what);
+
 /// This process's rank in PETSC_COMM_WORLD (0 before a session or without MPI).
 int petsc_rank();
 

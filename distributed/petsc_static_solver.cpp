@@ -1,4 +1,5 @@
-// PETSc static solve: tile-block decomposition, row-local assembly, CG + AMG, energy C.
+// PETSc static solve: tile-block decomposition, row-local assembly + AMG or matrix-free + SSOR,
+// CG, energy C.
 // SPDX-License-Identifier: MIT
 #include "distributed/petsc_static_solver.hpp"
 
@@ -9,54 +10,24 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
 #include "core/elasticity/voigt.hpp"
 #include "core/error.hpp"
 #include "core/statics/solver_kernels.hpp"
+#include "distributed/petsc_decomposition.hpp"
+#include "distributed/petsc_session.hpp"
+#include "distributed/petsc_shell_operator.hpp"
 
 namespace dem {
 namespace {
 
-PetscPreconditioner chosen_pc = PetscPreconditioner::gamg;
-
-void check(PetscErrorCode code, const char* what) {
-  if (code != 0) throw NumericalError(std::string("PETSc: ") + what + " failed (code " +
-                                      std::to_string(int(code)) + ")");
-}
+PetscMethod chosen = PetscMethod::gamg;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// Owner rank of every loaded sphere and the global (PETSc) number of each: by rank, then in
-// operator order. A tile (tx, ty, tz) of an n-tile axis goes to sub-box floor(t p / n) of p.
-struct Decomposition {
-  std::vector<int> owner;
-  std::vector<PetscInt> global;  // global block row of loaded sphere s
-  std::vector<PetscInt> first;   // first global block row of each rank, and the total
-};
-
-Decomposition decompose(const detail::OperatorLayout& layout, int ranks) {
-  int dims[3] = {0, 0, 0};
-  MPI_Dims_create(ranks, 3, dims);
-  Decomposition d;
-  d.owner.resize(layout.spheres);
-  const std::array<int, 3>& n = layout.tiles_per_axis;
-  for (std::size_t t = 0; t < layout.tile_count(); ++t) {
-    const std::array<int, 3>& c = layout.tile_coord[t];
-    const int box =
-        ((c[2] * dims[2] / n[2]) * dims[1] + c[1] * dims[1] / n[1]) * dims[0] + c[0] * dims[0] / n[0];
-    for (std::uint32_t s = layout.tile_first[t]; s < layout.tile_first[t + 1]; ++s) d.owner[s] = box;
-  }
-  d.first.assign(ranks + 1, 0);
-  for (int o : d.owner) ++d.first[o + 1];
-  for (int r = 0; r < ranks; ++r) d.first[r + 1] += d.first[r];
-  std::vector<PetscInt> fill(d.first.begin(), d.first.end() - 1);
-  d.global.resize(layout.spheres);
-  for (std::size_t s = 0; s < layout.spheres; ++s) d.global[s] = fill[d.owner[s]]++;
-  return d;
 }
 
 // The owned block rows: the diagonal block and one coupling block per half-bond (several bonds
@@ -74,16 +45,16 @@ Mat assemble(const detail::OperatorLayout& layout, const Decomposition& d, int r
     }
   }
   Mat K;
-  check(MatCreate(PETSC_COMM_WORLD, &K), "MatCreate");
-  check(MatSetSizes(K, 6 * rows, 6 * rows, PETSC_DETERMINE, PETSC_DETERMINE), "MatSetSizes");
+  petsc_check(MatCreate(PETSC_COMM_WORLD, &K), "MatCreate");
+  petsc_check(MatSetSizes(K, 6 * rows, 6 * rows, PETSC_DETERMINE, PETSC_DETERMINE), "MatSetSizes");
   // AIJ with block size 6 (the 6 rows of a sphere share their column pattern, "inodes"): PETSc
   // 3.18's GAMG cannot build its graph from a MATMPIBAIJ ("No method creategraph"), and hypre
   // converts from AIJ.
-  check(MatSetType(K, MATAIJ), "MatSetType");
-  check(MatSetBlockSize(K, 6), "MatSetBlockSize");
-  check(MatXAIJSetPreallocation(K, 6, diagonal_nz.data(), off_nz.data(), nullptr, nullptr),
+  petsc_check(MatSetType(K, MATAIJ), "MatSetType");
+  petsc_check(MatSetBlockSize(K, 6), "MatSetBlockSize");
+  petsc_check(MatXAIJSetPreallocation(K, 6, diagonal_nz.data(), off_nz.data(), nullptr, nullptr),
         "MatXAIJSetPreallocation");
-  check(MatSetOption(K, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+  petsc_check(MatSetOption(K, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
   double block[36];
   for (std::size_t s = 0; s < layout.spheres; ++s) {
     if (d.owner[s] != rank) continue;
@@ -91,16 +62,16 @@ Mat assemble(const detail::OperatorLayout& layout, const Decomposition& d, int r
     const double* packed = &layout.block[detail::kBlockStride * s];
     for (int r = 0; r < 6; ++r)
       for (int c = 0; c < 6; ++c) block[6 * r + c] = packed[detail::packed_index(r, c)];
-    check(MatSetValuesBlocked(K, 1, &row, 1, &row, block, ADD_VALUES), "MatSetValuesBlocked");
+    petsc_check(MatSetValuesBlocked(K, 1, &row, 1, &row, block, ADD_VALUES), "MatSetValuesBlocked");
     for (std::uint32_t k = layout.first[s]; k < layout.first[s + 1]; ++k) {
       detail::coupling_block(layout.half[k], block);
       const PetscInt column = d.global[layout.half[k].other];
-      check(MatSetValuesBlocked(K, 1, &row, 1, &column, block, ADD_VALUES),
+      petsc_check(MatSetValuesBlocked(K, 1, &row, 1, &column, block, ADD_VALUES),
             "MatSetValuesBlocked");
     }
   }
-  check(MatAssemblyBegin(K, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
-  check(MatAssemblyEnd(K, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+  petsc_check(MatAssemblyBegin(K, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+  petsc_check(MatAssemblyEnd(K, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
   return K;
 }
 
@@ -113,17 +84,17 @@ MatNullSpace translations(const BondOperator& op, const Decomposition& d, int ra
   for (int c = 0; c < components; ++c)
     for (int a = 0; a < 3; ++a) {
       Vec& v = basis[3 * c + a];
-      check(MatCreateVecs(K, &v, nullptr), "MatCreateVecs");
-      check(VecSet(v, 0.0), "VecSet");
+      petsc_check(MatCreateVecs(K, &v, nullptr), "MatCreateVecs");
+      petsc_check(VecSet(v, 0.0), "VecSet");
       const double value = 1.0 / std::sqrt(members[c]);
       for (std::size_t s = 0; s < op.sphere_count(); ++s)
         if (d.owner[s] == rank && op.component_of(s) == c)
-          check(VecSetValue(v, 6 * d.global[s] + a, value, INSERT_VALUES), "VecSetValue");
-      check(VecAssemblyBegin(v), "VecAssemblyBegin");
-      check(VecAssemblyEnd(v), "VecAssemblyEnd");
+          petsc_check(VecSetValue(v, 6 * d.global[s] + a, value, INSERT_VALUES), "VecSetValue");
+      petsc_check(VecAssemblyBegin(v), "VecAssemblyBegin");
+      petsc_check(VecAssemblyEnd(v), "VecAssemblyEnd");
     }
   MatNullSpace space;
-  check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, PetscInt(basis.size()), basis.data(),
+  petsc_check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, PetscInt(basis.size()), basis.data(),
                            &space),
         "MatNullSpaceCreate");
   for (Vec& v : basis) VecDestroy(&v);
@@ -133,42 +104,49 @@ MatNullSpace translations(const BondOperator& op, const Decomposition& d, int ra
 // Near-null space of the AMG: the constant vector of each dof (translations, uniform rotations).
 MatNullSpace dof_constants(Mat K) {
   Vec v;
-  check(MatCreateVecs(K, &v, nullptr), "MatCreateVecs");
+  petsc_check(MatCreateVecs(K, &v, nullptr), "MatCreateVecs");
   PetscInt lo = 0, hi = 0;
-  check(VecGetOwnershipRange(v, &lo, &hi), "VecGetOwnershipRange");
+  petsc_check(VecGetOwnershipRange(v, &lo, &hi), "VecGetOwnershipRange");
   std::vector<Vec> basis(6);
   for (int a = 0; a < 6; ++a) {
-    check(VecDuplicate(v, &basis[a]), "VecDuplicate");
-    check(VecSet(basis[a], 0.0), "VecSet");
+    petsc_check(VecDuplicate(v, &basis[a]), "VecDuplicate");
+    petsc_check(VecSet(basis[a], 0.0), "VecSet");
     for (PetscInt i = lo + a; i < hi; i += 6)
-      check(VecSetValue(basis[a], i, 1.0, INSERT_VALUES), "VecSetValue");
-    check(VecAssemblyBegin(basis[a]), "VecAssemblyBegin");
-    check(VecAssemblyEnd(basis[a]), "VecAssemblyEnd");
-    check(VecNormalize(basis[a], nullptr), "VecNormalize");
+      petsc_check(VecSetValue(basis[a], i, 1.0, INSERT_VALUES), "VecSetValue");
+    petsc_check(VecAssemblyBegin(basis[a]), "VecAssemblyBegin");
+    petsc_check(VecAssemblyEnd(basis[a]), "VecAssemblyEnd");
+    petsc_check(VecNormalize(basis[a], nullptr), "VecNormalize");
   }
   MatNullSpace space;
-  check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, 6, basis.data(), &space),
+  petsc_check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, 6, basis.data(), &space),
         "MatNullSpaceCreate");
   for (Vec& b : basis) VecDestroy(&b);
   VecDestroy(&v);
   return space;
 }
 
-void configure_preconditioner(KSP ksp) {
+// The AMG of an assembled matrix.
+void configure_amg(KSP ksp) {
   PC pc;
-  check(KSPGetPC(ksp, &pc), "KSPGetPC");
-  if (chosen_pc == PetscPreconditioner::hypre) {
-    check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
-    check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
+  petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
+  if (chosen == PetscMethod::hypre) {
+    petsc_check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
+    petsc_check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
     // Nodal coarsening over the 6 dofs of a sphere (the option has no C setter in 3.18).
     PetscBool set = PETSC_FALSE;
-    check(PetscOptionsHasName(nullptr, nullptr, "-pc_hypre_boomeramg_nodal_coarsen", &set),
+    petsc_check(PetscOptionsHasName(nullptr, nullptr, "-pc_hypre_boomeramg_nodal_coarsen", &set),
           "PetscOptionsHasName");
-    if (!set) check(PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_nodal_coarsen", "1"),
+    if (!set) petsc_check(PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_nodal_coarsen", "1"),
                     "PetscOptionsSetValue");
   } else {
-    check(PCSetType(pc, PCGAMG), "PCSetType(gamg)");
+    petsc_check(PCSetType(pc, PCGAMG), "PCSetType(gamg)");
   }
+}
+
+const char* method_name(const PetscShellOperator* shell) {
+  if (shell) return shell->uses_ssor() ? "matrix-free CG + rank-local SSOR"
+                                       : "matrix-free CG + block Jacobi";
+  return chosen == PetscMethod::hypre ? "CG + BoomerAMG" : "CG + GAMG";
 }
 
 long peak_kilobytes() {
@@ -179,7 +157,7 @@ long peak_kilobytes() {
 
 }  // namespace
 
-void set_petsc_preconditioner(PetscPreconditioner pc) { chosen_pc = pc; }
+void set_petsc_method(PetscMethod method) { chosen = method; }
 
 StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOptions& options) {
   int rank = 0, ranks = 1;
@@ -191,11 +169,19 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
 
   auto start = std::chrono::steady_clock::now();
   const Decomposition d = decompose(layout, ranks);
-  Mat K = assemble(layout, d, rank);
+  std::unique_ptr<PetscShellOperator> shell;
+  Mat K = nullptr;
+  MatNullSpace near_null = nullptr;
+  if (chosen == PetscMethod::shell) {
+    shell = std::make_unique<PetscShellOperator>(layout, d, rank, options.relaxation);
+    K = shell->matrix();
+  } else {
+    K = assemble(layout, d, rank);
+    near_null = dof_constants(K);
+    petsc_check(MatSetNearNullSpace(K, near_null), "MatSetNearNullSpace");
+  }
   MatNullSpace null_space = translations(op, d, rank, K);
-  check(MatSetNullSpace(K, null_space), "MatSetNullSpace");
-  MatNullSpace near_null = dof_constants(K);
-  check(MatSetNearNullSpace(K, near_null), "MatSetNearNullSpace");
+  petsc_check(MatSetNullSpace(K, null_space), "MatSetNullSpace");
   // The loads of the threaded solver (every rank forms them for its replicated operator).
   Eigen::Matrix3d strains[6];
   for (int r = 0; r < R; ++r) strains[r] = voigt_unit_strain(r);
@@ -210,16 +196,22 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
 
   start = std::chrono::steady_clock::now();
   KSP ksp;
-  check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
-  check(KSPSetOperators(ksp, K, K), "KSPSetOperators");
-  check(KSPSetType(ksp, KSPCG), "KSPSetType");
-  check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+  petsc_check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
+  petsc_check(KSPSetOperators(ksp, K, K), "KSPSetOperators");
+  petsc_check(KSPSetType(ksp, KSPCG), "KSPSetType");
+  petsc_check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
   const double rtol = std::sqrt(options.tolerance) / 30.0;
-  check(KSPSetTolerances(ksp, rtol, 0.0, PETSC_DEFAULT, options.max_iterations),
+  petsc_check(KSPSetTolerances(ksp, rtol, 0.0, PETSC_DEFAULT, options.max_iterations),
         "KSPSetTolerances");
-  configure_preconditioner(ksp);
-  check(KSPSetFromOptions(ksp), "KSPSetFromOptions");  // PETSC_OPTIONS may override
-  check(KSPSetUp(ksp), "KSPSetUp");
+  if (shell) {
+    PC pc;
+    petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    shell->use_as_preconditioner(pc);
+  } else {
+    configure_amg(ksp);
+  }
+  petsc_check(KSPSetFromOptions(ksp), "KSPSetFromOptions");  // PETSC_OPTIONS may override
+  petsc_check(KSPSetUp(ksp), "KSPSetUp");
   const double seconds_setup = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
@@ -229,27 +221,27 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   sol.converged = true;
   std::vector<int> iterations(R);
   for (int r = 0; r < R; ++r) {
-    check(MatCreateVecs(K, &q[r], &f[r]), "MatCreateVecs");
-    check(VecDuplicate(f[r], &kq[r]), "VecDuplicate");
+    petsc_check(MatCreateVecs(K, &q[r], &f[r]), "MatCreateVecs");
+    petsc_check(VecDuplicate(f[r], &kq[r]), "VecDuplicate");
     for (std::size_t s = 0; s < spheres; ++s)
       if (d.owner[s] == rank)
         for (int a = 0; a < 6; ++a)
-          check(VecSetValue(f[r], 6 * d.global[s] + a, load[(s * 6 + a) * R + r], INSERT_VALUES),
+          petsc_check(VecSetValue(f[r], 6 * d.global[s] + a, load[(s * 6 + a) * R + r], INSERT_VALUES),
                 "VecSetValue");
-    check(VecAssemblyBegin(f[r]), "VecAssemblyBegin");
-    check(VecAssemblyEnd(f[r]), "VecAssemblyEnd");
+    petsc_check(VecAssemblyBegin(f[r]), "VecAssemblyBegin");
+    petsc_check(VecAssemblyEnd(f[r]), "VecAssemblyEnd");
     Vec minus_f;
-    check(VecDuplicate(f[r], &minus_f), "VecDuplicate");
-    check(VecAXPBY(minus_f, -1.0, 0.0, f[r]), "VecAXPBY");
-    check(KSPSolve(ksp, minus_f, q[r]), "KSPSolve");
+    petsc_check(VecDuplicate(f[r], &minus_f), "VecDuplicate");
+    petsc_check(VecAXPBY(minus_f, -1.0, 0.0, f[r]), "VecAXPBY");
+    petsc_check(KSPSolve(ksp, minus_f, q[r]), "KSPSolve");
     VecDestroy(&minus_f);
     PetscInt its = 0;
     KSPConvergedReason reason;
-    check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
-    check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
+    petsc_check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
+    petsc_check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
     iterations[r] = int(its);
     sol.converged = sol.converged && reason > 0;
-    check(MatMult(K, q[r], kq[r]), "MatMult");
+    petsc_check(MatMult(K, q[r], kq[r]), "MatMult");
   }
   const double seconds_solve = seconds_since(start);
 
@@ -257,8 +249,8 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   Eigen::MatrixXd fq(R, R), qkq(R, R);
   for (int k = 0; k < R; ++k)
     for (int l = 0; l < R; ++l) {
-      check(VecDot(f[k], q[l], &fq(k, l)), "VecDot");
-      check(VecDot(q[k], kq[l], &qkq(k, l)), "VecDot");
+      petsc_check(VecDot(f[k], q[l], &fq(k, l)), "VecDot");
+      petsc_check(VecDot(q[k], kq[l], &qkq(k, l)), "VecDot");
     }
   const Eigen::MatrixXd C =
       affine.topLeftCorner(R, R) + (fq + fq.transpose() + qkq) / op.volume();
@@ -267,9 +259,9 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   sol.C.topLeftCorner(R, R) = 0.5 * (C + C.transpose());
   for (int r = 0; r < R; ++r) {
     double load_norm = 0.0, residual_norm = 0.0;
-    check(VecNorm(f[r], NORM_2, &load_norm), "VecNorm");
-    check(VecAXPY(kq[r], 1.0, f[r]), "VecAXPY");
-    check(VecNorm(kq[r], NORM_2, &residual_norm), "VecNorm");
+    petsc_check(VecNorm(f[r], NORM_2, &load_norm), "VecNorm");
+    petsc_check(VecAXPY(kq[r], 1.0, f[r]), "VecAXPY");
+    petsc_check(VecNorm(kq[r], NORM_2, &residual_norm), "VecNorm");
     if (load_norm > 0.0) sol.relative_residual = std::max(sol.relative_residual, residual_norm / load_norm);
   }
   sol.iterations = *std::max_element(iterations.begin(), iterations.end());
@@ -283,11 +275,11 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   for (int r = 0; r < R; ++r) {
     VecScatter to_all;
     Vec all;
-    check(VecScatterCreateToAll(q[r], &to_all, &all), "VecScatterCreateToAll");
-    check(VecScatterBegin(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
-    check(VecScatterEnd(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+    petsc_check(VecScatterCreateToAll(q[r], &to_all, &all), "VecScatterCreateToAll");
+    petsc_check(VecScatterBegin(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+    petsc_check(VecScatterEnd(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
     const double* values = nullptr;
-    check(VecGetArrayRead(all, &values), "VecGetArrayRead");
+    petsc_check(VecGetArrayRead(all, &values), "VecGetArrayRead");
     for (std::size_t s = 0; s < spheres; ++s)
       for (int a = 0; a < 3; ++a) {
         sol.w[r][s][a] = values[6 * d.global[s] + a];
@@ -306,7 +298,7 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
     std::fprintf(stderr,
                  "petsc: %d ranks, %s, %zu spheres: assembly %.3f s, preconditioner set-up %.3f "
                  "s, solve %.3f s, iterations per case",
-                 ranks, chosen_pc == PetscPreconditioner::hypre ? "CG + BoomerAMG" : "CG + GAMG",
+                 ranks, method_name(shell.get()),
                  spheres, seconds_assembly, seconds_setup, seconds_solve);
     for (int its : iterations) std::fprintf(stderr, " %d", its);
     std::fprintf(stderr, ", peak RSS %.1f MB max per rank, %.1f MB all ranks\n",
@@ -319,8 +311,8 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   }
   KSPDestroy(&ksp);
   MatNullSpaceDestroy(&null_space);
-  MatNullSpaceDestroy(&near_null);
-  MatDestroy(&K);
+  if (near_null) MatNullSpaceDestroy(&near_null);
+  if (!shell) MatDestroy(&K);
   return sol;
 }
 

@@ -1,5 +1,6 @@
-// The static solve on PETSc over MPI: the bond stiffness as a distributed block matrix, CG with
-// algebraic multigrid, C from the energy formula of the threaded solver.
+// The static solve on PETSc over MPI: the bond stiffness as a distributed block matrix with
+// algebraic multigrid, or matrix-free with per-rank SSOR; CG; C from the energy formula of the
+// threaded solver.
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <string>
@@ -8,26 +9,29 @@
 
 namespace dem {
 
-/// Preconditioner of the PETSc CG.
-enum class PetscPreconditioner {
-  gamg,   ///< PCGAMG (smoothed aggregation)
-  hypre,  ///< hypre BoomerAMG, nodal coarsening over the 6 dofs of a sphere
+/// Operator and preconditioner of the PETSc CG.
+enum class PetscMethod {
+  gamg,   ///< assembled MATAIJ, PCGAMG (smoothed aggregation)
+  hypre,  ///< assembled MATAIJ, hypre BoomerAMG, nodal coarsening over the 6 dofs of a sphere
+  /// MATSHELL: the threaded solver's matrix-free kernel; PCSHELL: SSOR over each rank's spheres,
+  /// block Jacobi over the ranks (PetscShellOperator)
+  shell,
 };
 
-/// Selects the preconditioner of every later solve_static_petsc (the program sets it once from
-/// --solver; a function pointer backend carries no state).
-void set_petsc_preconditioner(PetscPreconditioner pc);
+/// Selects the method of every later solve_static_petsc (the program sets it once from --solver;
+/// a function pointer backend carries no state).
+void set_petsc_method(PetscMethod method);
 
-/// Solves the load cases of `op` on PETSC_COMM_WORLD, the stiffness assembled as a MATAIJ of
-/// block size 6 (3.18's GAMG refuses MATMPIBAIJ) (PetscInitialize must have run; every rank
-/// passes the same operator). Decomposition: the operator's spatial tiles are split into a
+/// Solves the load cases of `op` on PETSC_COMM_WORLD (PetscInitialize must have run; every rank
+/// passes the same operator), the stiffness assembled as a MATAIJ of block size 6 (3.18's GAMG
+/// refuses MATMPIBAIJ) or applied matrix-free (PetscMethod::shell), one case after the other. Decomposition: the operator's spatial tiles are split into a
 /// px x py x pz grid of sub-boxes (MPI_Dims_create), each rank owns the rows of the spheres of
 /// its sub-box, and the columns of the far ends in other sub-boxes (across sub-box and periodic
 /// faces) are its ghosts; each rank inserts only its own rows, so assembly sends nothing.
 /// Stopping rule: unpreconditioned relative residual |K q + f| / |f| <= sqrt(tolerance) / 30
 /// per case (see README "Running on a cluster" for why that bounds the C error by tolerance).
 /// Null space: the three translations of each spanning component (set on the matrix, so the
-/// solution carries none of them); near-null space of the AMG: the constant vector of each of the
+/// solution carries none of them); near-null space of an AMG: the constant vector of each of the
 /// six dofs. Deterministic for a given rank count, not bitwise across rank counts.
 StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOptions& options);
 

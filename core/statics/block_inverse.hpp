@@ -11,4 +11,14 @@ namespace dem {
 /// constrained degree of freedom).
 Eigen::Matrix<double, 6, 6> invert_semidefinite(const Eigen::Matrix<double, 6, 6>& block);
 
+namespace detail {
+
+/// Inverse of a symmetric positive definite 6x6 block (packed, detail::packed_index) by Cholesky
+/// factorisation, scaled by `scale`, written packed (kBlockStride doubles). Returns false if a
+/// pivot is not positive relative to its diagonal entry (the rotational and translational entries
+/// differ by the squared radius, so no common threshold); `out` is then unspecified.
+bool invert_definite_block(const double* packed, double scale, double* out);
+
+}  // namespace detail
+
 }  // namespace dem

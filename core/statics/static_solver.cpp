@@ -27,48 +27,6 @@ Matrix6d unpack(const double* packed) {
   return M;
 }
 
-// Inverse of a symmetric positive definite 6x6 block (packed, detail::packed_index) by Cholesky
-// factorisation, scaled by `scale`, written packed. Returns false if a pivot is not positive
-// relative to its diagonal entry (the rotational and translational entries differ by the squared
-// radius, so no common threshold).
-bool invert_definite_block(const double* packed, double scale, double* out) {
-  double L[6][6] = {}, W[6][6] = {}, inv_diag[6];
-#pragma GCC unroll 6
-  for (int j = 0; j < 6; ++j) {
-    const double diagonal = packed[detail::packed_index(j, j)];
-    double d = diagonal;
-    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-    if (!(d > 1e-12 * diagonal)) return false;
-    L[j][j] = std::sqrt(d);
-    inv_diag[j] = 1.0 / L[j][j];
-#pragma GCC unroll 6
-    for (int i = j + 1; i < 6; ++i) {
-      double v = packed[detail::packed_index(i, j)];
-      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
-      L[i][j] = v * inv_diag[j];
-    }
-  }
-  // W = L^-1 (lower triangular), then M^-1 = W^T W.
-#pragma GCC unroll 6
-  for (int i = 0; i < 6; ++i) {
-    W[i][i] = inv_diag[i];
-#pragma GCC unroll 6
-    for (int j = 0; j < i; ++j) {
-      double v = 0.0;
-      for (int k = j; k < i; ++k) v += L[i][k] * W[k][j];
-      W[i][j] = -v * inv_diag[i];
-    }
-  }
-  for (int k = 21; k < detail::kBlockStride; ++k) out[k] = 0.0;
-  for (int i = 0; i < 6; ++i)
-    for (int j = i; j < 6; ++j) {
-      double v = 0.0;
-      for (int k = j; k < 6; ++k) v += W[k][i] * W[k][j];
-      out[detail::packed_index(i, j)] = scale * v;
-    }
-  return true;
-}
-
 // Per-tile partial sums added in tile order: the same rounding for any thread count.
 template <int R>
 std::array<double, R> sum_partials(const Buffer<double>& partial, std::size_t tiles) {
@@ -528,7 +486,7 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
     int singular = 0;
 #pragma omp parallel for schedule(static) reduction(+ : singular)
     for (std::size_t b = 0; b < spheres; ++b)
-      if (!invert_definite_block(&layout.block[detail::kBlockStride * b], options.relaxation,
+      if (!detail::invert_definite_block(&layout.block[detail::kBlockStride * b], options.relaxation,
                                  &inverse[detail::kBlockStride * b]))
         ++singular;
     if (singular > 0) {

@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """The PETSc static solve against the threaded one (ctest label mpi, MPI builds only).
 
-For each scene: C of `dempc run` with the threaded SSOR-CG and with --solver petsc-gamg on 1 and
-2 ranks (and petsc-hypre on 2) agree to 1e-8 relative to max |C| at tolerance 1e-10; two runs on
-2 ranks give bitwise the same C; the network counts (rattlers, floating clusters) are the
-threaded path's; a network that does not span the cell is refused alike (exit 3)."""
+For each scene: C of `dempc run` with the threaded SSOR-CG and with --solver petsc-gamg and
+petsc-shell (matrix-free, SSOR per rank) on 1 and 2 ranks (and petsc-hypre on 2) agree to 1e-8
+relative to max |C| at tolerance 1e-10; two runs on 2 ranks give bitwise the same C; the network
+counts (rattlers, floating clusters) are the threaded path's; a network that does not span the cell
+is refused alike (exit 3)."""
 import argparse
 import json
 import os
@@ -59,7 +60,8 @@ def main():
             network = threaded["network"]
             print(f"{name}: {network['rattlers']} rattlers, {network['floating_clusters']} "
                   f"floating clusters, {network['loaded_spheres']} loaded spheres")
-            runs = [("petsc-gamg", 1), ("petsc-gamg", 2), ("petsc-hypre", 2)]
+            runs = [("petsc-gamg", 1), ("petsc-gamg", 2), ("petsc-hypre", 2),
+                    ("petsc-shell", 1), ("petsc-shell", 2)]
             for solver, ranks in runs:
                 r = result(args, path, solver, ranks)
                 C = r["stiffness"]["voigt"]
@@ -69,15 +71,15 @@ def main():
                     failures.append(f"{name} {solver} {ranks} ranks: {error:.2e}")
                 if r["network"] != network:
                     failures.append(f"{name} {solver} {ranks} ranks: network counts differ")
-                if solver == "petsc-gamg" and ranks == 2:
+                if solver in ("petsc-gamg", "petsc-shell") and ranks == 2:
                     again = result(args, path, solver, ranks)["stiffness"]["voigt"]
                     if again != C:
-                        failures.append(f"{name}: two runs on 2 ranks differ")
+                        failures.append(f"{name} {solver}: two runs on 2 ranks differ")
             if name == "sparse" and network["floating_clusters"] == 0:
                 failures.append("sparse scene has no floating cluster: it tests nothing extra")
         # A gap too small for a spanning network: refused the same way by both paths.
         path = scene(folder, "loose", 2000, 0.002, 0.4)
-        for solver, ranks in (("threaded", None), ("petsc-gamg", 2)):
+        for solver, ranks in (("threaded", None), ("petsc-gamg", 2), ("petsc-shell", 2)):
             proc = run(args, [args.dempc, "run", path, "--solver", solver], ranks)
             if proc.returncode != 3 or "does not span" not in proc.stderr:
                 failures.append(f"non-spanning network with {solver}: exit {proc.returncode}, "
