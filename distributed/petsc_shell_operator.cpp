@@ -149,6 +149,13 @@ PetscErrorCode PetscShellOperator::multiply(Mat matrix, Vec in, Vec out) {
   PetscCall(VecGetArray(out, &result));
   self->gather_out(self->out_.data(), result);
   PetscCall(VecRestoreArray(out, &result));
+  // in.K in, summed in row order on each rank, then over the ranks: deterministic.
+  double local_curvature = 0.0;
+  for (std::uint32_t s : self->own_)
+    for (int a = 0; a < kDofs; ++a)
+      local_curvature += self->in_[kDofs * std::size_t{s} + a] * self->out_[kDofs * std::size_t{s} + a];
+  PetscCallMPI(MPI_Allreduce(&local_curvature, &self->curvature_, 1, MPI_DOUBLE, MPI_SUM,
+                             PetscObjectComm(PetscObject(matrix))));
   PetscFunctionReturn(0);
 }
 

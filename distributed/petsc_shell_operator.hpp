@@ -35,6 +35,8 @@ class PetscShellOperator {
   void use_as_preconditioner(PC pc);
   /// Whether the preconditioner is the SSOR (false: the block-Jacobi fallback).
   bool uses_ssor() const { return ssor_; }
+  /// in.K in of the last product (all ranks), for the energy stopping rule (EnergyStop).
+  const double* curvature() const { return &curvature_; }
 
  private:
   static PetscErrorCode multiply(Mat matrix, Vec in, Vec out);
@@ -50,6 +52,7 @@ class PetscShellOperator {
   std::array<std::vector<std::uint32_t>, 8> tiles_;  // own non-empty tiles of each colour
   std::vector<std::uint32_t> ghost_;                 // in the order of ghost_values_
   bool ssor_ = true;
+  double curvature_ = 0.0;
   Buffer<double> inverse_;  // omega D_s^-1 per sphere (packed), or D_s^+ (block Jacobi)
   // Full-length work vectors, 6 entries per loaded sphere; only the rank's own entries (and the
   // ghosts' in `in_`) are written, the others stay 0, so the sweeps see no other rank's values.

@@ -18,6 +18,7 @@
 #include "core/error.hpp"
 #include "core/statics/solver_kernels.hpp"
 #include "distributed/petsc_decomposition.hpp"
+#include "distributed/petsc_energy_stop.hpp"
 #include "distributed/petsc_session.hpp"
 #include "distributed/petsc_shell_operator.hpp"
 
@@ -203,10 +204,16 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   const double rtol = std::sqrt(options.tolerance) / 30.0;
   petsc_check(KSPSetTolerances(ksp, rtol, 0.0, PETSC_DEFAULT, options.max_iterations),
         "KSPSetTolerances");
+  EnergyStop energy_stop;
   if (shell) {
     PC pc;
     petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
     shell->use_as_preconditioner(pc);
+    energy_stop.tolerance = options.tolerance;
+    energy_stop.volume = op.volume();
+    energy_stop.persistence = detail::stop_persistence(layout);
+    energy_stop.curvature = shell->curvature();
+    energy_stop.attach(ksp);
   } else {
     configure_amg(ksp);
   }
@@ -220,6 +227,7 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   sol.cases = R;
   sol.converged = true;
   std::vector<int> iterations(R);
+  double energy_error = 0.0;  // the energy rule's estimate (matrix-free CG)
   for (int r = 0; r < R; ++r) {
     petsc_check(MatCreateVecs(K, &q[r], &f[r]), "MatCreateVecs");
     petsc_check(VecDuplicate(f[r], &kq[r]), "VecDuplicate");
@@ -233,7 +241,12 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
     Vec minus_f;
     petsc_check(VecDuplicate(f[r], &minus_f), "VecDuplicate");
     petsc_check(VecAXPBY(minus_f, -1.0, 0.0, f[r]), "VecAXPBY");
+    if (shell) energy_stop.reset(affine(r, r));
     petsc_check(KSPSolve(ksp, minus_f, q[r]), "KSPSolve");
+    if (shell) {
+      energy_stop.floor = std::max(energy_stop.floor, energy_stop.relaxed());
+      energy_error = std::max(energy_error, energy_stop.worst);
+    }
     VecDestroy(&minus_f);
     PetscInt its = 0;
     KSPConvergedReason reason;
@@ -265,8 +278,8 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
     if (load_norm > 0.0) sol.relative_residual = std::max(sol.relative_residual, residual_norm / load_norm);
   }
   sol.iterations = *std::max_element(iterations.begin(), iterations.end());
-  // No energy-tail estimate here: the residual rule's bound, stated in the header.
-  sol.estimated_error = sol.relative_residual;
+  // The energy rule's estimate; with an AMG the residual rule's bound, stated in the header.
+  sol.estimated_error = shell ? energy_error : sol.relative_residual;
 
   // Fields on every rank, in operator order (the translations were projected out by the null
   // space, so each component's mean translation is already zero).

@@ -28,8 +28,9 @@ void set_petsc_method(PetscMethod method);
 /// px x py x pz grid of sub-boxes (MPI_Dims_create), each rank owns the rows of the spheres of
 /// its sub-box, and the columns of the far ends in other sub-boxes (across sub-box and periodic
 /// faces) are its ghosts; each rank inserts only its own rows, so assembly sends nothing.
-/// Stopping rule: unpreconditioned relative residual |K q + f| / |f| <= sqrt(tolerance) / 30
-/// per case (see README "Running on a cluster" for why that bounds the C error by tolerance).
+/// Stopping rule: with an AMG, unpreconditioned relative residual |K q + f| / |f| <=
+/// sqrt(tolerance) / 30 per case (see README "Running on a cluster" for why that bounds the C
+/// error by tolerance); matrix-free, the threaded solver's energy rule per case (EnergyStop).
 /// Null space: the three translations of each spanning component (set on the matrix, so the
 /// solution carries none of them); near-null space of an AMG: the constant vector of each of the
 /// six dofs. Deterministic for a given rank count, not bitwise across rank counts.

@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/statics/block_inverse.hpp"
+#include "core/statics/energy_stop_rule.hpp"
 #include "core/statics/lockstep_pcg.hpp"
 #include "core/statics/solver_buffer.hpp"
 #include "core/statics/solver_kernels.hpp"
@@ -36,40 +37,6 @@ std::array<double, R> sum_partials(const Buffer<double>& partial, std::size_t ti
   return total;
 }
 
-// Per-case remaining-error estimate from the history of energy decreases of CG: the last decrease
-// times rho/(1 - rho), a geometric tail with ratio rho. The ratio of successive decreases grows
-// during the first iterations (from ~0.05 to ~0.5-0.8 on random packings), so rho is the larger
-// of the last two ratios plus their recent rise: without that rise the estimate stopped 1-2
-// iterations early at loose tolerances (true error 2-4x the tolerance at 1e-4), while at 1e-5 and
-// below it stops at the same iteration (measured on 5k-68k packings, K* = 1-12, gap 0.2-0.4).
-struct ErrorEstimate {
-  std::vector<double> decreases;
-  double remaining() const {
-    const std::size_t n = decreases.size();
-    if (n < 3) return INFINITY;
-    auto ratio = [&](std::size_t k) {
-      return decreases[k - 1] > 0.0 ? decreases[k] / decreases[k - 1] : 0.99;
-    };
-    const double last = ratio(n - 1), before = ratio(n - 2);
-    const double rho = std::min(std::max(last, before) + std::max(0.0, last - before), 0.99);
-    return decreases.back() * rho / (1.0 - rho);
-  }
-};
-
-// Iterations the error estimate must stay below the tolerance before CG stops, from the stiffness
-// contrast c = max / median over spheres of the trace of the translational diagonal block. Stiff
-// clusters in a soft network (inclusions 1e2-1e6 times stiffer) make CG converge in bursts: the
-// energy decreases fall geometrically for several iterations, then rise by orders of magnitude
-// when CG resolves the near-rigid motions of a cluster. Inside such a trough the geometric tail
-// reads converged while the true error is 1e2-1e3 times the tolerance (measured on 1500-sphere FCC
-// RVEs at 30 %: troughs stay below the tolerance for up to ~2 log10(c) iterations). Requiring the
-// estimate to hold that long waits out the trough; below c = 10 (one-phase packings, the paper's
-// glass/alumina) a single iteration suffices, as before.
-int persistence_for_contrast(double contrast) {
-  if (!(contrast > 10.0)) return 1;
-  return 2 + static_cast<int>(std::ceil(2.0 * std::log10(std::min(contrast, 1e12))));
-}
-
 // Convergence bookkeeping shared by the preconditioned CG variants (the Control of
 // detail::lockstep_pcg). Each CG step lowers the energy by alpha gamma / 2, i.e. the diagonal
 // C_rr by alpha gamma / V.
@@ -78,7 +45,7 @@ struct Monitor {
   double tolerance = 0.0;         // of the error estimate, relative to the largest C_rr [-]
   double volume = 0.0;            // cell volume [m^3]
   std::array<double, R> start{};  // diagonal of C at the initial guess [Pa]
-  std::array<ErrorEstimate, R> estimate;
+  std::array<detail::ErrorEstimate, R> estimate;
   std::array<bool, R> done{};
   double worst = INFINITY;
   int persistence = 1;  // iterations the estimate must stay below the tolerance
@@ -457,19 +424,7 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
   monitor.tolerance = options.tolerance;
   monitor.volume = volume;
   for (int r = 0; r < R; ++r) monitor.start[r] = affine(r, r);
-  {
-    std::vector<double> trace(spheres);
-    for (std::size_t b = 0; b < spheres; ++b) {
-      const Matrix6d block = unpack(&layout.block[detail::kBlockStride * b]);
-      trace[b] = block(0, 0) + block(1, 1) + block(2, 2);
-    }
-    if (!trace.empty()) {
-      const double largest = *std::max_element(trace.begin(), trace.end());
-      std::nth_element(trace.begin(), trace.begin() + trace.size() / 2, trace.end());
-      const double median = trace[trace.size() / 2];
-      monitor.persistence = persistence_for_contrast(median > 0.0 ? largest / median : INFINITY);
-    }
-  }
+  monitor.persistence = detail::stop_persistence(layout);
   if (guess) {
     // C_rr at the guess: affine + (2 f.q + q.K q) / V.
     op.apply<R>(q.data(), s.data());

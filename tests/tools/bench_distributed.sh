@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Side-by-side benchmark of the static solvers on random packings of N spheres, one table:
-# threaded SSOR-CG (2 threads), PETSc CG + GAMG (1 and 2 ranks) and CG + BoomerAMG (2 ranks).
+# threaded SSOR-CG (2 threads), then PETSc runs "solver:ranks" from $BENCH_RUNS (default CG +
+# GAMG and matrix-free CG + SSOR per rank, petsc-shell, on 1 and 2 ranks; add petsc-hypre:2 for
+# BoomerAMG), 2 / ranks OpenMP threads per rank.
 # Usage: tests/tools/bench_distributed.sh DEMPC [N ...]   (an MPI build of dempc; default 200000)
-# Per run: iterations, set-up (operator build; PETSc: + matrix assembly | AMG set-up), solve time,
-# peak RSS summed over the ranks per sphere. Packings are generated once (dempc pack, timed) and
-# kept in ${BENCH_DIR:-/tmp/dempc_bench}. Tolerance 1e-5 on C (see README "Running on a cluster").
+# Per run: iterations, set-up (operator build; PETSc: + matrix assembly or shell set-up |
+# preconditioner set-up), solve time, peak RSS summed over the ranks per sphere. Packings are
+# generated once (dempc pack, timed) and kept in ${BENCH_DIR:-/tmp/dempc_bench}. Tolerance 1e-5 on C (see README "Running on a cluster").
 set -euo pipefail
 dempc=$(realpath "$1"); shift
 sizes=("${@:-200000}")
+read -r -a runs <<<"${BENCH_RUNS:-petsc-gamg:1 petsc-gamg:2 petsc-shell:1 petsc-shell:2}"
 dir=${BENCH_DIR:-/tmp/dempc_bench}
 mkdir -p "$dir"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -33,10 +36,10 @@ JSON
   read -r its setup solve < <(json "" "d['solver']['iterations'], d['timings']['setup'], d['timings']['solve']" "$dir/threaded.json" | tr -d '(),')
   printf "%-9s %-22s %5s %9s %9.2f %9.2f %8.2f %9.0f\n" "$n" "threaded SSOR-CG" 1 "$its" "$setup" "$solve" \
     "$(echo "$kb/1048576" | bc -l)" "$(echo "$kb*1024/$n" | bc -l)"
-  for run in "petsc-gamg 1" "petsc-gamg 2" "petsc-hypre 2"; do
-    read -r solver ranks <<<"$run"
+  for run in "${runs[@]}"; do
+    solver=${run%%:*} ranks=${run##*:}
     OMP_NUM_THREADS=$((2 / ranks)) mpirun --oversubscribe -n "$ranks" "$dempc" run "$scene" \
-      --solver "$solver" --out "$dir/$solver.json" 2>"$dir/$solver.err" || { echo "$solver failed" >&2; continue; }
+      --solver "$solver" --out "$dir/$solver.json" 2>"$dir/$solver.err" || { echo "$run failed" >&2; continue; }
     line=$(grep '^petsc:' "$dir/$solver.err")
     # "petsc: R ranks, PC, N spheres: assembly A s, preconditioner set-up S s, solve T s,
     #  iterations per case i1 .. i6, peak RSS X MB max per rank, Y MB all ranks"
@@ -51,3 +54,4 @@ JSON
       "$(echo "$mb/1024" | bc -l)" "$(echo "$mb*1048576/$n" | bc -l)"
   done
 done
+echo "load at the end: $(uptime | sed 's/.*load/load/')"
