@@ -14,9 +14,10 @@ Decomposition decompose(const detail::OperatorLayout& layout, int ranks) {
   const std::array<int, 3>& n = layout.tiles_per_axis;
   for (std::size_t t = 0; t < layout.tile_count(); ++t) {
     const std::array<int, 3>& c = layout.tile_coord[t];
-    const int box =
-        ((c[2] * dims[2] / n[2]) * dims[1] + c[1] * dims[1] / n[1]) * dims[0] + c[0] * dims[0] / n[0];
-    for (std::uint32_t s = layout.tile_first[t]; s < layout.tile_first[t + 1]; ++s) d.owner[s] = box;
+    const int box = ((c[2] * dims[2] / n[2]) * dims[1] + c[1] * dims[1] / n[1]) * dims[0] +
+                    c[0] * dims[0] / n[0];
+    for (std::uint32_t s = layout.tile_first[t]; s < layout.tile_first[t + 1]; ++s)
+      d.owner[s] = box;
   }
   d.first.assign(ranks + 1, 0);
   for (int o : d.owner) ++d.first[o + 1];

@@ -17,8 +17,9 @@ PetscSession::PetscSession() {
 PetscSession::~PetscSession() { PetscFinalize(); }
 
 void petsc_check(int code, const char* what) {
-  if (code != 0) throw NumericalError(std::string("PETSc: ") + what + " failed (code " +
-                                      std::to_string(code) + ")");
+  if (code != 0)
+    throw NumericalError(std::string("PETSc: ") + what + " failed (code " + std::to_string(code) +
+                         ")");
 }
 
 int petsc_rank() {

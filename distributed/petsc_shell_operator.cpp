@@ -1,4 +1,4 @@
-// Matrix-free bond operator and rank-local SSOR behind PETSc's MATSHELL and PCSHELL.
+// Matrix-free bond operator, Eisenstat-SSOR per rank, behind PETSc's MATSHELL and PCSHELL.
 // SPDX-License-Identifier: MIT
 #include "distributed/petsc_shell_operator.hpp"
 
@@ -21,26 +21,45 @@ Matrix6d unpack(const double* packed) {
   return M;
 }
 
+// out = M in for a packed symmetric block M, one sphere (unrolled: the packed indices fold).
+void block_multiply(const double* M, const double* in, double* out) {
+#pragma GCC unroll 6
+  for (int r = 0; r < kDofs; ++r) {
+    double sum = 0.0;
+#pragma GCC unroll 6
+    for (int c = 0; c < kDofs; ++c) sum += M[detail::packed_index(r, c)] * in[c];
+    out[r] = sum;
+  }
+}
+
 }  // namespace
 
 PetscShellOperator::PetscShellOperator(const detail::OperatorLayout& layout, const Decomposition& d,
                                        int rank, double relaxation)
-    : layout_(layout), kernel_(detail::sweep_kernels<1>()) {
+    : layout_(layout), kernel_(detail::sweep_kernels<1>()), omega_(relaxation) {
   const std::size_t spheres = layout.spheres;
+  distributed_ = d.first.size() > 2;
   for (std::size_t s = 0; s < spheres; ++s)
     if (d.owner[s] == rank) own_.push_back(std::uint32_t(s));
   for (int c = 0; c < 8; ++c)
-    for (std::uint32_t t = layout.colour_first[c]; t < layout.colour_first[c + 1]; ++t)
-      if (layout.tile_first[t] < layout.tile_first[t + 1] &&
-          d.owner[layout.tile_first[t]] == rank)
-        tiles_[c].push_back(t);
-  for (std::uint32_t s : own_)
-    for (std::uint32_t k = layout.first[s]; k < layout.first[s + 1]; ++k)
-      if (d.owner[layout.half[k].other] != rank) ghost_.push_back(layout.half[k].other);
+    for (std::uint32_t t = layout.colour_first[c]; t < layout.colour_first[c + 1]; ++t) {
+      const std::uint32_t begin = layout.tile_first[t], end = layout.tile_first[t + 1];
+      if (begin == end || d.owner[begin] != rank) continue;
+      tiles_[c].push_back(t);
+      bool face = false;
+      for (std::uint32_t k = layout.first[begin]; k < layout.first[end]; ++k) {
+        const std::uint32_t o = layout.half[k].other;
+        if (d.owner[o] != rank) {
+          ghost_.push_back(o);
+          face = true;
+        }
+      }
+      if (face) face_tiles_.push_back(t);
+    }
   std::sort(ghost_.begin(), ghost_.end());
   ghost_.erase(std::unique(ghost_.begin(), ghost_.end()), ghost_.end());
 
-  // omega D^-1 for the SSOR sweeps; the block-Jacobi fallback if any own block is not definite.
+  // omega D^-1 for the SSOR sweeps; the block-Jacobi fallback if any block is not definite.
   inverse_.resize(detail::kBlockStride * spheres);
   int singular = 0;
 #pragma omp parallel for schedule(static) reduction(+ : singular)
@@ -61,18 +80,12 @@ PetscShellOperator::PetscShellOperator(const detail::OperatorLayout& layout, con
           inverse_[detail::kBlockStride * s + detail::packed_index(r, c)] = pseudo(r, c);
     }
   }
-  for (Buffer<double>* v : {&in_, &out_, &forward_, &scaled_, &backward_})
+  for (Buffer<double>* v : {&in_, &out_, &forward_, &backward_, &ghosts_})
     v->assign(kDofs * spheres, 0.0);
 
-  const PetscInt rows = PetscInt(own_.size());
-  petsc_check(MatCreateShell(PETSC_COMM_WORLD, kDofs * rows, kDofs * rows, PETSC_DETERMINE,
-                             PETSC_DETERMINE, this, &matrix_),
-              "MatCreateShell");
-  petsc_check(MatShellSetOperation(matrix_, MATOP_MULT, (void (*)(void))multiply),
-              "MatShellSetOperation");
-  petsc_check(MatSetOption(matrix_, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
-  Vec any;
-  petsc_check(MatCreateVecs(matrix_, &any, nullptr), "MatCreateVecs");
+  matrix_ = create_shell(multiply);
+  if (ssor_) transformed_ = create_shell(multiply_transformed);
+  petsc_check(MatCreateVecs(matrix_, &owned_, nullptr), "MatCreateVecs");
   std::vector<PetscInt> blocks(ghost_.size());
   for (std::size_t g = 0; g < ghost_.size(); ++g) blocks[g] = d.global[ghost_[g]];
   IS from;
@@ -81,23 +94,37 @@ PetscShellOperator::PetscShellOperator(const detail::OperatorLayout& layout, con
               "ISCreateBlock");
   petsc_check(VecCreateSeq(PETSC_COMM_SELF, kDofs * PetscInt(ghost_.size()), &ghost_values_),
               "VecCreateSeq");
-  petsc_check(VecScatterCreate(any, from, ghost_values_, nullptr, &to_ghosts_),
+  petsc_check(VecScatterCreate(owned_, from, ghost_values_, nullptr, &to_ghosts_),
               "VecScatterCreate");
   ISDestroy(&from);
-  VecDestroy(&any);
 }
 
 PetscShellOperator::~PetscShellOperator() {
   VecScatterDestroy(&to_ghosts_);
   VecDestroy(&ghost_values_);
+  VecDestroy(&owned_);
+  MatDestroy(&transformed_);
   MatDestroy(&matrix_);
+}
+
+Mat PetscShellOperator::create_shell(PetscErrorCode (*product)(Mat, Vec, Vec)) {
+  const PetscInt rows = kDofs * PetscInt(own_.size());
+  Mat shell;
+  petsc_check(
+      MatCreateShell(PETSC_COMM_WORLD, rows, rows, PETSC_DETERMINE, PETSC_DETERMINE, this, &shell),
+      "MatCreateShell");
+  petsc_check(MatShellSetOperation(shell, MATOP_MULT, (void (*)(void))product),
+              "MatShellSetOperation");
+  petsc_check(MatSetOption(shell, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
+  return shell;
 }
 
 void PetscShellOperator::use_as_preconditioner(PC pc) {
   petsc_check(PCSetType(pc, PCSHELL), "PCSetType(shell)");
   petsc_check(PCShellSetContext(pc, this), "PCShellSetContext");
   petsc_check(PCShellSetApply(pc, precondition), "PCShellSetApply");
-  petsc_check(PCShellSetName(pc, ssor_ ? "rank-local SSOR" : "block Jacobi"), "PCShellSetName");
+  petsc_check(PCShellSetName(pc, ssor_ ? "SSOR per rank (Eisenstat)" : "block Jacobi"),
+              "PCShellSetName");
 }
 
 // The rank's rows are its spheres in operator order (Decomposition), 6 entries each.
@@ -113,6 +140,34 @@ void PetscShellOperator::gather_out(const double* full, double* local) const {
     std::memcpy(local + kDofs * i, full + kDofs * std::size_t{own_[i]}, kDofs * sizeof(double));
 }
 
+PetscErrorCode PetscShellOperator::exchange_ghosts(Vec owned, double* ghost_full) {
+  PetscFunctionBeginUser;
+  PetscCall(VecScatterBegin(to_ghosts_, owned, ghost_values_, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(to_ghosts_, owned, ghost_values_, INSERT_VALUES, SCATTER_FORWARD));
+  const double* values = nullptr;
+  PetscCall(VecGetArrayRead(ghost_values_, &values));
+  for (std::size_t g = 0; g < ghost_.size(); ++g)
+    std::memcpy(ghost_full + kDofs * std::size_t{ghost_[g]}, values + kDofs * g,
+                kDofs * sizeof(double));
+  PetscCall(VecRestoreArrayRead(ghost_values_, &values));
+  PetscFunctionReturn(0);
+}
+
+// in.out, summed in row order on each rank, then over the ranks: deterministic.
+PetscErrorCode PetscShellOperator::record_curvature(Vec in, Vec out, Mat matrix) {
+  PetscFunctionBeginUser;
+  const double *a = nullptr, *b = nullptr;
+  PetscCall(VecGetArrayRead(in, &a));
+  PetscCall(VecGetArrayRead(out, &b));
+  double local = 0.0;
+  for (std::size_t k = 0; k < kDofs * own_.size(); ++k) local += a[k] * b[k];
+  PetscCall(VecRestoreArrayRead(out, &b));
+  PetscCall(VecRestoreArrayRead(in, &a));
+  PetscCallMPI(MPI_Allreduce(&local, &curvature_, 1, MPI_DOUBLE, MPI_SUM,
+                             PetscObjectComm(PetscObject(matrix))));
+  PetscFunctionReturn(0);
+}
+
 // Tiles of one colour are never adjacent, so they may run in parallel (OperatorLayout).
 template <typename Visit>
 void PetscShellOperator::for_own_tiles(int colour, Visit visit) const {
@@ -122,24 +177,28 @@ void PetscShellOperator::for_own_tiles(int colour, Visit visit) const {
     visit(layout_.tile_first[tiles[i]], layout_.tile_first[tiles[i] + 1]);
 }
 
+void PetscShellOperator::forward_sweep(const detail::ForwardArgs& args) const {
+  for (int c = 0; c < 8; ++c)
+    for_own_tiles(
+        c, [&](std::size_t begin, std::size_t end) { kernel_.forward(layout_, begin, end, args); });
+}
+
+void PetscShellOperator::backward_sweep(const detail::BackwardArgs& args) const {
+  for (int c = 7; c >= 0; --c)
+    for_own_tiles(c, [&](std::size_t begin, std::size_t end) {
+      kernel_.backward(layout_, begin, end, args);
+    });
+}
+
 PetscErrorCode PetscShellOperator::multiply(Mat matrix, Vec in, Vec out) {
   PetscFunctionBeginUser;
   PetscShellOperator* self = nullptr;
   PetscCall(MatShellGetContext(matrix, &self));
-  PetscCall(VecScatterBegin(self->to_ghosts_, in, self->ghost_values_, INSERT_VALUES,
-                            SCATTER_FORWARD));
   const double* local = nullptr;
   PetscCall(VecGetArrayRead(in, &local));
   self->scatter_in(local, self->in_.data());
   PetscCall(VecRestoreArrayRead(in, &local));
-  PetscCall(VecScatterEnd(self->to_ghosts_, in, self->ghost_values_, INSERT_VALUES,
-                          SCATTER_FORWARD));
-  const double* ghosts = nullptr;
-  PetscCall(VecGetArrayRead(self->ghost_values_, &ghosts));
-  for (std::size_t g = 0; g < self->ghost_.size(); ++g)
-    std::memcpy(&self->in_[kDofs * std::size_t{self->ghost_[g]}], ghosts + kDofs * g,
-                kDofs * sizeof(double));
-  PetscCall(VecRestoreArrayRead(self->ghost_values_, &ghosts));
+  PetscCall(self->exchange_ghosts(in, self->in_.data()));
   for (int c = 0; c < 8; ++c)
     self->for_own_tiles(c, [&](std::size_t begin, std::size_t end) {
       self->kernel_.apply(self->layout_, begin, end, 1.0, false, self->in_.data(),
@@ -149,18 +208,91 @@ PetscErrorCode PetscShellOperator::multiply(Mat matrix, Vec in, Vec out) {
   PetscCall(VecGetArray(out, &result));
   self->gather_out(self->out_.data(), result);
   PetscCall(VecRestoreArray(out, &result));
-  // in.K in, summed in row order on each rank, then over the ranks: deterministic.
-  double local_curvature = 0.0;
-  for (std::uint32_t s : self->own_)
-    for (int a = 0; a < kDofs; ++a)
-      local_curvature += self->in_[kDofs * std::size_t{s} + a] * self->out_[kDofs * std::size_t{s} + a];
-  PetscCallMPI(MPI_Allreduce(&local_curvature, &self->curvature_, 1, MPI_DOUBLE, MPI_SUM,
-                             PetscObjectComm(PetscObject(matrix))));
+  PetscCall(self->record_curvature(in, out, matrix));
   PetscFunctionReturn(0);
 }
 
-// SSOR: z = U^-1 D Lw^-1 r with Lw = D / omega + L and U = Lw^T over the own spheres: the
-// threaded preconditioner up to a constant factor (2 - omega) / omega^2, to which CG is blind.
+// Ah v = t + Lw^-1 (v - c D t + K_x t), t = U^-1 v.
+PetscErrorCode PetscShellOperator::multiply_transformed(Mat matrix, Vec in, Vec out) {
+  PetscFunctionBeginUser;
+  PetscShellOperator* self = nullptr;
+  PetscCall(MatShellGetContext(matrix, &self));
+  const detail::OperatorLayout& layout = self->layout_;
+  double* v = self->in_.data();
+  double* t = self->backward_.data();
+  const double* local = nullptr;
+  PetscCall(VecGetArrayRead(in, &local));
+  self->scatter_in(local, v);
+  PetscCall(VecRestoreArrayRead(in, &local));
+  detail::BackwardArgs backward;
+  backward.inverse = self->inverse_.data();
+  backward.v = v;
+  backward.t = t;
+  self->backward_sweep(backward);
+  if (self->distributed_) {
+    // v += K_x t at the sub-box faces: t's ghosts alone (own entries of ghosts_ stay 0).
+    double* owned = nullptr;
+    PetscCall(VecGetArray(self->owned_, &owned));
+    self->gather_out(t, owned);
+    PetscCall(VecRestoreArray(self->owned_, &owned));
+    PetscCall(self->exchange_ghosts(self->owned_, self->ghosts_.data()));
+    const std::vector<std::uint32_t>& faces = self->face_tiles_;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const std::size_t begin = layout.tile_first[faces[i]], end = layout.tile_first[faces[i] + 1];
+      self->kernel_.apply(layout, begin, end, 0.0, false, self->ghosts_.data(), self->out_.data());
+      for (std::size_t k = kDofs * begin; k < kDofs * end; ++k) v[k] += self->out_[k];
+    }
+  }
+  detail::ForwardArgs forward;
+  forward.inverse = self->inverse_.data();
+  forward.c = (2.0 - self->omega_) / self->omega_;
+  forward.v = v;
+  forward.t = t;
+  forward.y = self->forward_.data();
+  forward.s = self->out_.data();  // t + y
+  self->forward_sweep(forward);
+  double* result = nullptr;
+  PetscCall(VecGetArray(out, &result));
+  self->gather_out(self->out_.data(), result);
+  PetscCall(VecRestoreArray(out, &result));
+  PetscCall(self->record_curvature(in, out, matrix));
+  PetscFunctionReturn(0);
+}
+
+void PetscShellOperator::to_transformed(Vec b, Vec bh) {
+  const double* local = nullptr;
+  petsc_check(VecGetArrayRead(b, &local), "VecGetArrayRead");
+  scatter_in(local, in_.data());
+  petsc_check(VecRestoreArrayRead(b, &local), "VecRestoreArrayRead");
+  detail::ForwardArgs forward;
+  forward.inverse = inverse_.data();
+  forward.v = in_.data();
+  forward.y = forward_.data();
+  forward_sweep(forward);
+  double* result = nullptr;
+  petsc_check(VecGetArray(bh, &result), "VecGetArray");
+  gather_out(forward_.data(), result);
+  petsc_check(VecRestoreArray(bh, &result), "VecRestoreArray");
+}
+
+void PetscShellOperator::from_transformed(Vec xh, Vec q) {
+  const double* local = nullptr;
+  petsc_check(VecGetArrayRead(xh, &local), "VecGetArrayRead");
+  scatter_in(local, in_.data());
+  petsc_check(VecRestoreArrayRead(xh, &local), "VecRestoreArrayRead");
+  detail::BackwardArgs backward;
+  backward.inverse = inverse_.data();
+  backward.v = in_.data();
+  backward.t = backward_.data();
+  backward_sweep(backward);
+  double* result = nullptr;
+  petsc_check(VecGetArray(q, &result), "VecGetArray");
+  gather_out(backward_.data(), result);
+  petsc_check(VecRestoreArray(q, &result), "VecRestoreArray");
+}
+
+// With SSOR z = D r (the transformed system's block preconditioner), else z = D^+ r.
 PetscErrorCode PetscShellOperator::precondition(PC pc, Vec in, Vec out) {
   PetscFunctionBeginUser;
   PetscShellOperator* self = nullptr;
@@ -169,40 +301,11 @@ PetscErrorCode PetscShellOperator::precondition(PC pc, Vec in, Vec out) {
   PetscCall(VecGetArrayRead(in, &residual));
   double* result = nullptr;
   PetscCall(VecGetArray(out, &result));
-  if (self->ssor_) {
-    self->scatter_in(residual, self->in_.data());
-    detail::ForwardArgs forward;
-    forward.inverse = self->inverse_.data();
-    forward.v = self->in_.data();
-    forward.y = self->forward_.data();
-    for (int c = 0; c < 8; ++c)
-      self->for_own_tiles(c, [&](std::size_t begin, std::size_t end) {
-        self->kernel_.forward(self->layout_, begin, end, forward);
-      });
-    const double no_old_direction = 0.0;
-    detail::BackwardArgs backward;
-    backward.inverse = self->inverse_.data();
-    backward.r = self->forward_.data();
-    backward.beta = &no_old_direction;
-    backward.v = self->scaled_.data();
-    backward.t = self->backward_.data();
-    for (int c = 7; c >= 0; --c)
-      self->for_own_tiles(c, [&](std::size_t begin, std::size_t end) {
-        self->kernel_.backward(self->layout_, begin, end, backward);
-      });
-    self->gather_out(self->backward_.data(), result);
-  } else {
+  const double* blocks = self->ssor_ ? self->layout_.block.data() : self->inverse_.data();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < self->own_.size(); ++i) {
-      const double* M = &self->inverse_[detail::kBlockStride * std::size_t{self->own_[i]}];
-      for (int r = 0; r < kDofs; ++r) {
-        double sum = 0.0;
-        for (int c = 0; c < kDofs; ++c)
-          sum += M[detail::packed_index(r, c)] * residual[kDofs * i + c];
-        result[kDofs * i + r] = sum;
-      }
-    }
-  }
+  for (std::size_t i = 0; i < self->own_.size(); ++i)
+    block_multiply(blocks + detail::kBlockStride * std::size_t{self->own_[i]}, residual + kDofs * i,
+                   result + kDofs * i);
   PetscCall(VecRestoreArray(out, &result));
   PetscCall(VecRestoreArrayRead(in, &residual));
   PetscFunctionReturn(0);

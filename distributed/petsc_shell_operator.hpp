@@ -1,5 +1,5 @@
-// The bond operator as a PETSc MATSHELL (the threaded solver's matrix-free kernel on the rank's
-// spheres) and its rank-local SSOR as a PCSHELL: CG on PETSc without an assembled matrix.
+// The bond operator as PETSc MATSHELLs (the threaded solver's matrix-free kernels on the rank's
+// spheres) with the threaded solver's SSOR per rank: CG on PETSc without an assembled matrix.
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <petscksp.h>
@@ -14,14 +14,24 @@
 
 namespace dem {
 
-/// K of the rank's rows, applied by the operator's own kernel (one load case per product): the
-/// rank scatters the values of its ghosts (far ends of its bonds owned by other ranks) into a
-/// full-length work vector and runs the kernel over its tiles. Preconditioner: symmetric block
-/// Gauss-Seidel with the solver's relaxation (SSOR, the threaded solver's, without Eisenstat's
-/// trick) over the rank's own spheres, in sweep order, the couplings to other ranks' spheres left
-/// out: block Jacobi over the ranks, so it needs no communication. If a diagonal block is not
-/// definite (a sphere bonded only to its own images), 6x6 block Jacobi with pseudo-inverses
-/// instead, as the threaded solver falls back. The operator (and `d`) must outlive this object.
+/// K of the rank's rows, applied by the operator's kernels one load case at a time: the rank
+/// scatters the values of its ghosts (far ends of its bonds owned by other ranks) into a
+/// full-length work vector and runs the kernels over its own tiles.
+///
+/// Preconditioning, as the threaded solver: SSOR with its relaxation omega, applied with
+/// Eisenstat's trick, but over each rank's own spheres (in sweep order), the couplings to other
+/// ranks left out of the sweeps: block Jacobi over the ranks. With D the block diagonal, L the
+/// strictly lower block triangle of the rank-local part of K, Lw = D / omega + L, U = Lw^T and
+/// K_x the couplings between ranks, CG runs on
+///   Ah = Lw^-1 K U^-1 (transformed()),  Ah v = t + Lw^-1 (v - c D t + K_x t),  t = U^-1 v,
+/// c = (2 - omega) / omega, with the block preconditioner D (use_as_preconditioner), on
+/// bh = Lw^-1 b (to_transformed), and q = U^-1 xh (from_transformed): PCG on K with the SSOR
+/// preconditioner, each product one backward and one forward sweep plus, on several ranks, one
+/// ghost exchange of t and the couplings K_x t on the tiles at a sub-box face. Ah is singular
+/// where K is (translations), and bh is orthogonal to its null space, so CG needs no projection.
+/// If a diagonal block is not definite (a sphere bonded only to its own images), CG runs on K
+/// itself with 6x6 block Jacobi (pseudo-inverses), as the threaded solver falls back.
+/// The operator's layout (and `d`) must outlive this object.
 class PetscShellOperator {
  public:
   PetscShellOperator(const detail::OperatorLayout& layout, const Decomposition& d, int rank,
@@ -30,34 +40,49 @@ class PetscShellOperator {
   PetscShellOperator(const PetscShellOperator&) = delete;
   PetscShellOperator& operator=(const PetscShellOperator&) = delete;
 
-  Mat matrix() const { return matrix_; }
-  /// Makes `pc` a PCSHELL applying the preconditioner above.
-  void use_as_preconditioner(PC pc);
-  /// Whether the preconditioner is the SSOR (false: the block-Jacobi fallback).
+  Mat matrix() const { return matrix_; }  ///< K
+  /// Whether CG runs on transformed() (SSOR); false: on matrix() with block Jacobi.
   bool uses_ssor() const { return ssor_; }
-  /// in.K in of the last product (all ranks), for the energy stopping rule (EnergyStop).
+  Mat transformed() const { return transformed_; }  ///< Ah (uses_ssor() only)
+  void to_transformed(Vec b, Vec bh);               ///< bh = Lw^-1 b
+  void from_transformed(Vec xh, Vec q);             ///< q = U^-1 xh
+  /// Makes `pc` a PCSHELL: D (with SSOR) or block Jacobi.
+  void use_as_preconditioner(PC pc);
+  /// v.A v of the last product by either matrix (all ranks), for EnergyStop.
   const double* curvature() const { return &curvature_; }
 
  private:
   static PetscErrorCode multiply(Mat matrix, Vec in, Vec out);
+  static PetscErrorCode multiply_transformed(Mat matrix, Vec in, Vec out);
   static PetscErrorCode precondition(PC pc, Vec in, Vec out);
+  Mat create_shell(PetscErrorCode (*product)(Mat, Vec, Vec));
   void scatter_in(const double* local, double* full) const;
   void gather_out(const double* full, double* local) const;
+  // Ghost values of the owned entries of `full` (all ranks take part) into `ghost_full`.
+  PetscErrorCode exchange_ghosts(Vec owned, double* ghost_full);
+  PetscErrorCode record_curvature(Vec in, Vec out, Mat matrix);
   template <typename Visit>
   void for_own_tiles(int colour, Visit visit) const;
+  void forward_sweep(const detail::ForwardArgs& args) const;
+  void backward_sweep(const detail::BackwardArgs& args) const;
 
   const detail::OperatorLayout& layout_;
   const detail::SweepKernels<1>& kernel_;
+  bool distributed_ = false;                         // more than one rank
   std::vector<std::uint32_t> own_;                   // own spheres in local row order
   std::array<std::vector<std::uint32_t>, 8> tiles_;  // own non-empty tiles of each colour
+  std::vector<std::uint32_t> face_tiles_;            // own tiles with a ghost neighbour
   std::vector<std::uint32_t> ghost_;                 // in the order of ghost_values_
   bool ssor_ = true;
-  double curvature_ = 0.0;
+  double omega_ = 1.0;
   Buffer<double> inverse_;  // omega D_s^-1 per sphere (packed), or D_s^+ (block Jacobi)
-  // Full-length work vectors, 6 entries per loaded sphere; only the rank's own entries (and the
-  // ghosts' in `in_`) are written, the others stay 0, so the sweeps see no other rank's values.
-  Buffer<double> in_, out_, forward_, scaled_, backward_;
-  Mat matrix_ = nullptr;
+  // Full-length work vectors, 6 entries per loaded sphere. Only the rank's own entries are
+  // written (ghosts' entries only in ghosts_), the others stay 0, so the sweeps see nothing of
+  // other ranks.
+  Buffer<double> in_, out_, forward_, backward_, ghosts_;
+  double curvature_ = 0.0;
+  Mat matrix_ = nullptr, transformed_ = nullptr;
+  Vec owned_ = nullptr;  // a vector of K's layout, for the ghost exchange of t
   Vec ghost_values_ = nullptr;
   VecScatter to_ghosts_ = nullptr;
 };

@@ -54,7 +54,7 @@ Mat assemble(const detail::OperatorLayout& layout, const Decomposition& d, int r
   petsc_check(MatSetType(K, MATAIJ), "MatSetType");
   petsc_check(MatSetBlockSize(K, 6), "MatSetBlockSize");
   petsc_check(MatXAIJSetPreallocation(K, 6, diagonal_nz.data(), off_nz.data(), nullptr, nullptr),
-        "MatXAIJSetPreallocation");
+              "MatXAIJSetPreallocation");
   petsc_check(MatSetOption(K, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
   double block[36];
   for (std::size_t s = 0; s < layout.spheres; ++s) {
@@ -68,7 +68,7 @@ Mat assemble(const detail::OperatorLayout& layout, const Decomposition& d, int r
       detail::coupling_block(layout.half[k], block);
       const PetscInt column = d.global[layout.half[k].other];
       petsc_check(MatSetValuesBlocked(K, 1, &row, 1, &column, block, ADD_VALUES),
-            "MatSetValuesBlocked");
+                  "MatSetValuesBlocked");
     }
   }
   petsc_check(MatAssemblyBegin(K, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
@@ -95,9 +95,9 @@ MatNullSpace translations(const BondOperator& op, const Decomposition& d, int ra
       petsc_check(VecAssemblyEnd(v), "VecAssemblyEnd");
     }
   MatNullSpace space;
-  petsc_check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, PetscInt(basis.size()), basis.data(),
-                           &space),
-        "MatNullSpaceCreate");
+  petsc_check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, PetscInt(basis.size()),
+                                 basis.data(), &space),
+              "MatNullSpaceCreate");
   for (Vec& v : basis) VecDestroy(&v);
   return space;
 }
@@ -120,7 +120,7 @@ MatNullSpace dof_constants(Mat K) {
   }
   MatNullSpace space;
   petsc_check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, 6, basis.data(), &space),
-        "MatNullSpaceCreate");
+              "MatNullSpaceCreate");
   for (Vec& b : basis) VecDestroy(&b);
   VecDestroy(&v);
   return space;
@@ -136,17 +136,19 @@ void configure_amg(KSP ksp) {
     // Nodal coarsening over the 6 dofs of a sphere (the option has no C setter in 3.18).
     PetscBool set = PETSC_FALSE;
     petsc_check(PetscOptionsHasName(nullptr, nullptr, "-pc_hypre_boomeramg_nodal_coarsen", &set),
-          "PetscOptionsHasName");
-    if (!set) petsc_check(PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_nodal_coarsen", "1"),
-                    "PetscOptionsSetValue");
+                "PetscOptionsHasName");
+    if (!set)
+      petsc_check(PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_nodal_coarsen", "1"),
+                  "PetscOptionsSetValue");
   } else {
     petsc_check(PCSetType(pc, PCGAMG), "PCSetType(gamg)");
   }
 }
 
 const char* method_name(const PetscShellOperator* shell) {
-  if (shell) return shell->uses_ssor() ? "matrix-free CG + rank-local SSOR"
-                                       : "matrix-free CG + block Jacobi";
+  if (shell)
+    return shell->uses_ssor() ? "matrix-free CG + SSOR per rank (Eisenstat)"
+                              : "matrix-free CG + block Jacobi";
   return chosen == PetscMethod::hypre ? "CG + BoomerAMG" : "CG + GAMG";
 }
 
@@ -198,12 +200,15 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   start = std::chrono::steady_clock::now();
   KSP ksp;
   petsc_check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
-  petsc_check(KSPSetOperators(ksp, K, K), "KSPSetOperators");
+  // Matrix-free with SSOR, CG runs on the transformed system of Eisenstat's trick.
+  const bool transformed = shell && shell->uses_ssor();
+  Mat A = transformed ? shell->transformed() : K;
+  petsc_check(KSPSetOperators(ksp, A, A), "KSPSetOperators");
   petsc_check(KSPSetType(ksp, KSPCG), "KSPSetType");
   petsc_check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
   const double rtol = std::sqrt(options.tolerance) / 30.0;
   petsc_check(KSPSetTolerances(ksp, rtol, 0.0, PETSC_DEFAULT, options.max_iterations),
-        "KSPSetTolerances");
+              "KSPSetTolerances");
   EnergyStop energy_stop;
   if (shell) {
     PC pc;
@@ -231,18 +236,30 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   for (int r = 0; r < R; ++r) {
     petsc_check(MatCreateVecs(K, &q[r], &f[r]), "MatCreateVecs");
     petsc_check(VecDuplicate(f[r], &kq[r]), "VecDuplicate");
+    // The own rows are the rank's spheres in operator order (Decomposition): written in place.
+    double* rows = nullptr;
+    petsc_check(VecGetArray(f[r], &rows), "VecGetArray");
     for (std::size_t s = 0; s < spheres; ++s)
       if (d.owner[s] == rank)
         for (int a = 0; a < 6; ++a)
-          petsc_check(VecSetValue(f[r], 6 * d.global[s] + a, load[(s * 6 + a) * R + r], INSERT_VALUES),
-                "VecSetValue");
-    petsc_check(VecAssemblyBegin(f[r]), "VecAssemblyBegin");
-    petsc_check(VecAssemblyEnd(f[r]), "VecAssemblyEnd");
+          rows[6 * (d.global[s] - d.first[rank]) + a] = load[(s * 6 + a) * R + r];
+    petsc_check(VecRestoreArray(f[r], &rows), "VecRestoreArray");
     Vec minus_f;
     petsc_check(VecDuplicate(f[r], &minus_f), "VecDuplicate");
     petsc_check(VecAXPBY(minus_f, -1.0, 0.0, f[r]), "VecAXPBY");
     if (shell) energy_stop.reset(affine(r, r));
-    petsc_check(KSPSolve(ksp, minus_f, q[r]), "KSPSolve");
+    if (transformed) {
+      // bh = Lw^-1 b, CG on Ah xh = bh, q = U^-1 xh without the translations (Ah's null space).
+      Vec bh;
+      petsc_check(VecDuplicate(f[r], &bh), "VecDuplicate");
+      shell->to_transformed(minus_f, bh);
+      petsc_check(KSPSolve(ksp, bh, minus_f), "KSPSolve");
+      shell->from_transformed(minus_f, q[r]);
+      petsc_check(MatNullSpaceRemove(null_space, q[r]), "MatNullSpaceRemove");
+      VecDestroy(&bh);
+    } else {
+      petsc_check(KSPSolve(ksp, minus_f, q[r]), "KSPSolve");
+    }
     if (shell) {
       energy_stop.floor = std::max(energy_stop.floor, energy_stop.relaxed());
       energy_error = std::max(energy_error, energy_stop.worst);
@@ -265,8 +282,7 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
       petsc_check(VecDot(f[k], q[l], &fq(k, l)), "VecDot");
       petsc_check(VecDot(q[k], kq[l], &qkq(k, l)), "VecDot");
     }
-  const Eigen::MatrixXd C =
-      affine.topLeftCorner(R, R) + (fq + fq.transpose() + qkq) / op.volume();
+  const Eigen::MatrixXd C = affine.topLeftCorner(R, R) + (fq + fq.transpose() + qkq) / op.volume();
   if (!C.allFinite()) throw NumericalError("PETSc solve produced a non-finite stiffness");
   sol.asymmetry = (C - C.transpose()).cwiseAbs().maxCoeff() / C.cwiseAbs().maxCoeff();
   sol.C.topLeftCorner(R, R) = 0.5 * (C + C.transpose());
@@ -275,7 +291,8 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
     petsc_check(VecNorm(f[r], NORM_2, &load_norm), "VecNorm");
     petsc_check(VecAXPY(kq[r], 1.0, f[r]), "VecAXPY");
     petsc_check(VecNorm(kq[r], NORM_2, &residual_norm), "VecNorm");
-    if (load_norm > 0.0) sol.relative_residual = std::max(sol.relative_residual, residual_norm / load_norm);
+    if (load_norm > 0.0)
+      sol.relative_residual = std::max(sol.relative_residual, residual_norm / load_norm);
   }
   sol.iterations = *std::max_element(iterations.begin(), iterations.end());
   // The energy rule's estimate; with an AMG the residual rule's bound, stated in the header.
@@ -289,7 +306,8 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
     VecScatter to_all;
     Vec all;
     petsc_check(VecScatterCreateToAll(q[r], &to_all, &all), "VecScatterCreateToAll");
-    petsc_check(VecScatterBegin(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+    petsc_check(VecScatterBegin(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD),
+                "VecScatterBegin");
     petsc_check(VecScatterEnd(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
     const double* values = nullptr;
     petsc_check(VecGetArrayRead(all, &values), "VecGetArrayRead");
@@ -311,11 +329,11 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
     std::fprintf(stderr,
                  "petsc: %d ranks, %s, %zu spheres: assembly %.3f s, preconditioner set-up %.3f "
                  "s, solve %.3f s, iterations per case",
-                 ranks, method_name(shell.get()),
-                 spheres, seconds_assembly, seconds_setup, seconds_solve);
+                 ranks, method_name(shell.get()), spheres, seconds_assembly, seconds_setup,
+                 seconds_solve);
     for (int its : iterations) std::fprintf(stderr, " %d", its);
-    std::fprintf(stderr, ", peak RSS %.1f MB max per rank, %.1f MB all ranks\n",
-                 peak_max / 1024.0, peak_sum / 1024.0);
+    std::fprintf(stderr, ", peak RSS %.1f MB max per rank, %.1f MB all ranks\n", peak_max / 1024.0,
+                 peak_sum / 1024.0);
   }
   for (int r = 0; r < R; ++r) {
     VecDestroy(&f[r]);

@@ -24,16 +24,17 @@ void set_petsc_method(PetscMethod method);
 
 /// Solves the load cases of `op` on PETSC_COMM_WORLD (PetscInitialize must have run; every rank
 /// passes the same operator), the stiffness assembled as a MATAIJ of block size 6 (3.18's GAMG
-/// refuses MATMPIBAIJ) or applied matrix-free (PetscMethod::shell), one case after the other. Decomposition: the operator's spatial tiles are split into a
-/// px x py x pz grid of sub-boxes (MPI_Dims_create), each rank owns the rows of the spheres of
-/// its sub-box, and the columns of the far ends in other sub-boxes (across sub-box and periodic
-/// faces) are its ghosts; each rank inserts only its own rows, so assembly sends nothing.
-/// Stopping rule: with an AMG, unpreconditioned relative residual |K q + f| / |f| <=
-/// sqrt(tolerance) / 30 per case (see README "Running on a cluster" for why that bounds the C
-/// error by tolerance); matrix-free, the threaded solver's energy rule per case (EnergyStop).
-/// Null space: the three translations of each spanning component (set on the matrix, so the
-/// solution carries none of them); near-null space of an AMG: the constant vector of each of the
-/// six dofs. Deterministic for a given rank count, not bitwise across rank counts.
+/// refuses MATMPIBAIJ) or applied matrix-free (PetscMethod::shell), one case after the other.
+/// Decomposition: the operator's spatial tiles are split into a px x py x pz grid of sub-boxes
+/// (MPI_Dims_create), each rank owns the rows of the spheres of its sub-box, and the columns of the
+/// far ends in other sub-boxes (across sub-box and periodic faces) are its ghosts; each rank
+/// inserts only its own rows, so assembly sends nothing. Stopping rule: with an AMG,
+/// unpreconditioned relative residual |K q + f| / |f| <= sqrt(tolerance) / 30 per case (see README
+/// "Running on a cluster" for why that bounds the C error by tolerance); matrix-free, the threaded
+/// solver's energy rule per case (EnergyStop). Null space: the three translations of each spanning
+/// component (set on the matrix, so the solution carries none of them); near-null space of an AMG:
+/// the constant vector of each of the six dofs. Deterministic for a given rank count, not bitwise
+/// across rank counts.
 StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOptions& options);
 
 }  // namespace dem
