@@ -14,39 +14,49 @@ void EnergyStop::attach(KSP ksp) {
   petsc_check(KSPSetConvergenceTest(ksp, test, this, nullptr), "KSPSetConvergenceTest");
 }
 
-void EnergyStop::reset(double affine_rr) {
+void EnergyStop::reset(const std::vector<double>& affine_rr) {
   start = affine_rr;
-  estimate.decreases.clear();
+  estimate.assign(start.size(), {});
   gamma = 0.0;
   below = 0;
   worst = INFINITY;
-}
-
-double EnergyStop::relaxed() const {
-  double value = start;
-  for (double decrease : estimate.decreases) value -= decrease;
-  return value;
 }
 
 PetscErrorCode EnergyStop::test(KSP, PetscInt it, PetscReal norm, KSPConvergedReason* reason,
                                 void* context) {
   PetscFunctionBeginUser;
   EnergyStop& s = *static_cast<EnergyStop*>(context);
+  const std::size_t cases = s.start.size();
   *reason = KSP_CONVERGED_ITERATING;
   if (!std::isfinite(norm)) {
     *reason = KSP_DIVERGED_NANORINF;
     PetscFunctionReturn(0);
   }
-  if (it > 0 && *s.curvature > 0.0)
-    s.estimate.decreases.push_back(s.gamma * s.gamma / *s.curvature / s.volume);
+  if (it > 0) {
+    double total_curvature = 0.0;
+    for (double c : *s.curvature) total_curvature += c;
+    if (total_curvature > 0.0) {
+      const double alpha = s.gamma / total_curvature;
+      for (std::size_t r = 0; r < cases; ++r)
+        s.estimate[r].decreases.push_back(
+            (2.0 * alpha * (*s.descent)[r] - alpha * alpha * (*s.curvature)[r]) / s.volume);
+    }
+  }
   s.gamma = double(norm) * double(norm);
-  // A load that vanishes (a lattice whose symmetry admits no relaxation) needs no iteration.
+  // Loads that vanish (a lattice whose symmetry admits no relaxation) need no iteration.
   if (!(s.gamma > 1e-300)) {
     s.worst = 0.0;
     *reason = KSP_CONVERGED_ATOL;
     PetscFunctionReturn(0);
   }
-  s.worst = s.estimate.remaining() / std::max(s.floor, s.relaxed());
+  double scale = 0.0, remaining = 0.0;
+  for (std::size_t r = 0; r < cases; ++r) {
+    double relaxed = s.start[r];
+    for (double decrease : s.estimate[r].decreases) relaxed -= decrease;
+    scale = std::max(scale, relaxed);
+    remaining = std::max(remaining, s.estimate[r].remaining());
+  }
+  s.worst = remaining / scale;
   s.below = s.worst <= s.tolerance ? s.below + 1 : 0;
   if (s.below >= s.persistence) *reason = KSP_CONVERGED_RTOL;
   PetscFunctionReturn(0);

@@ -21,22 +21,46 @@ Matrix6d unpack(const double* packed) {
   return M;
 }
 
-// out = M in for a packed symmetric block M, one sphere (unrolled: the packed indices fold).
-void block_multiply(const double* M, const double* in, double* out) {
+// out = M in over `spheres` spheres for their packed symmetric blocks M and R cases (entry
+// (sphere i, d, r) at (6 i + d) R + r; unrolled, so the packed indices fold).
+template <int R>
+void block_multiply(const std::vector<std::uint32_t>& spheres, const double* blocks,
+                    const double* in, double* out) {
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < spheres.size(); ++i) {
+    const double* M = blocks + detail::kBlockStride * std::size_t{spheres[i]};
+    const double* x = in + 6 * R * i;
+    double* y = out + 6 * R * i;
 #pragma GCC unroll 6
-  for (int r = 0; r < kDofs; ++r) {
-    double sum = 0.0;
+    for (int d = 0; d < kDofs; ++d)
 #pragma GCC unroll 6
-    for (int c = 0; c < kDofs; ++c) sum += M[detail::packed_index(r, c)] * in[c];
-    out[r] = sum;
+      for (int r = 0; r < R; ++r) {
+        double sum = 0.0;
+#pragma GCC unroll 6
+        for (int c = 0; c < kDofs; ++c) sum += M[detail::packed_index(d, c)] * x[c * R + r];
+        y[d * R + r] = sum;
+      }
   }
 }
 
 }  // namespace
 
+PetscShellOperator::Kernels PetscShellOperator::kernels_for(int cases) {
+  if (cases == 3) {
+    const detail::SweepKernels<3>& k = detail::sweep_kernels<3>();
+    return {k.apply, k.forward, k.backward};
+  }
+  const detail::SweepKernels<6>& k = detail::sweep_kernels<6>();
+  return {k.apply, k.forward, k.backward};
+}
+
 PetscShellOperator::PetscShellOperator(const detail::OperatorLayout& layout, const Decomposition& d,
-                                       int rank, double relaxation)
-    : layout_(layout), kernel_(detail::sweep_kernels<1>()), omega_(relaxation) {
+                                       int rank, double relaxation, int cases)
+    : layout_(layout),
+      cases_(cases),
+      row_(kDofs * cases),
+      kernel_(kernels_for(cases)),
+      omega_(relaxation) {
   const std::size_t spheres = layout.spheres;
   distributed_ = d.first.size() > 2;
   for (std::size_t s = 0; s < spheres; ++s)
@@ -81,7 +105,10 @@ PetscShellOperator::PetscShellOperator(const detail::OperatorLayout& layout, con
     }
   }
   for (Buffer<double>* v : {&in_, &out_, &forward_, &backward_, &ghosts_})
-    v->assign(kDofs * spheres, 0.0);
+    v->assign(row_ * spheres, 0.0);
+  residual_.assign(row_ * own_.size(), 0.0);
+  curvature_.assign(cases_, 0.0);
+  descent_.assign(cases_, 0.0);
 
   matrix_ = create_shell(multiply);
   if (ssor_) transformed_ = create_shell(multiply_transformed);
@@ -89,10 +116,10 @@ PetscShellOperator::PetscShellOperator(const detail::OperatorLayout& layout, con
   std::vector<PetscInt> blocks(ghost_.size());
   for (std::size_t g = 0; g < ghost_.size(); ++g) blocks[g] = d.global[ghost_[g]];
   IS from;
-  petsc_check(ISCreateBlock(PETSC_COMM_SELF, kDofs, PetscInt(blocks.size()), blocks.data(),
+  petsc_check(ISCreateBlock(PETSC_COMM_SELF, row_, PetscInt(blocks.size()), blocks.data(),
                             PETSC_COPY_VALUES, &from),
               "ISCreateBlock");
-  petsc_check(VecCreateSeq(PETSC_COMM_SELF, kDofs * PetscInt(ghost_.size()), &ghost_values_),
+  petsc_check(VecCreateSeq(PETSC_COMM_SELF, row_ * PetscInt(ghost_.size()), &ghost_values_),
               "VecCreateSeq");
   petsc_check(VecScatterCreate(owned_, from, ghost_values_, nullptr, &to_ghosts_),
               "VecScatterCreate");
@@ -108,7 +135,7 @@ PetscShellOperator::~PetscShellOperator() {
 }
 
 Mat PetscShellOperator::create_shell(PetscErrorCode (*product)(Mat, Vec, Vec)) {
-  const PetscInt rows = kDofs * PetscInt(own_.size());
+  const PetscInt rows = row_ * PetscInt(own_.size());
   Mat shell;
   petsc_check(
       MatCreateShell(PETSC_COMM_WORLD, rows, rows, PETSC_DETERMINE, PETSC_DETERMINE, this, &shell),
@@ -131,13 +158,13 @@ void PetscShellOperator::use_as_preconditioner(PC pc) {
 void PetscShellOperator::scatter_in(const double* local, double* full) const {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < own_.size(); ++i)
-    std::memcpy(full + kDofs * std::size_t{own_[i]}, local + kDofs * i, kDofs * sizeof(double));
+    std::memcpy(full + row_ * std::size_t{own_[i]}, local + row_ * i, row_ * sizeof(double));
 }
 
 void PetscShellOperator::gather_out(const double* full, double* local) const {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < own_.size(); ++i)
-    std::memcpy(local + kDofs * i, full + kDofs * std::size_t{own_[i]}, kDofs * sizeof(double));
+    std::memcpy(local + row_ * i, full + row_ * std::size_t{own_[i]}, row_ * sizeof(double));
 }
 
 PetscErrorCode PetscShellOperator::exchange_ghosts(Vec owned, double* ghost_full) {
@@ -147,24 +174,32 @@ PetscErrorCode PetscShellOperator::exchange_ghosts(Vec owned, double* ghost_full
   const double* values = nullptr;
   PetscCall(VecGetArrayRead(ghost_values_, &values));
   for (std::size_t g = 0; g < ghost_.size(); ++g)
-    std::memcpy(ghost_full + kDofs * std::size_t{ghost_[g]}, values + kDofs * g,
-                kDofs * sizeof(double));
+    std::memcpy(ghost_full + row_ * std::size_t{ghost_[g]}, values + row_ * g,
+                row_ * sizeof(double));
   PetscCall(VecRestoreArrayRead(ghost_values_, &values));
   PetscFunctionReturn(0);
 }
 
-// in.out, summed in row order on each rank, then over the ranks: deterministic.
+// Per case in.out and in.residual_, summed in row order on each rank, then over the ranks:
+// deterministic.
 PetscErrorCode PetscShellOperator::record_curvature(Vec in, Vec out, Mat matrix) {
   PetscFunctionBeginUser;
   const double *a = nullptr, *b = nullptr;
   PetscCall(VecGetArrayRead(in, &a));
   PetscCall(VecGetArrayRead(out, &b));
-  double local = 0.0;
-  for (std::size_t k = 0; k < kDofs * own_.size(); ++k) local += a[k] * b[k];
+  std::vector<double> local(2 * cases_, 0.0);
+  for (std::size_t k = 0; k < kDofs * own_.size(); ++k)
+    for (int r = 0; r < cases_; ++r) {
+      local[r] += a[k * cases_ + r] * b[k * cases_ + r];
+      local[cases_ + r] += a[k * cases_ + r] * residual_[k * cases_ + r];
+    }
   PetscCall(VecRestoreArrayRead(out, &b));
   PetscCall(VecRestoreArrayRead(in, &a));
-  PetscCallMPI(MPI_Allreduce(&local, &curvature_, 1, MPI_DOUBLE, MPI_SUM,
+  std::vector<double> total(2 * cases_);
+  PetscCallMPI(MPI_Allreduce(local.data(), total.data(), 2 * cases_, MPI_DOUBLE, MPI_SUM,
                              PetscObjectComm(PetscObject(matrix))));
+  std::copy(total.begin(), total.begin() + cases_, curvature_.begin());
+  std::copy(total.begin() + cases_, total.end(), descent_.begin());
   PetscFunctionReturn(0);
 }
 
@@ -241,7 +276,7 @@ PetscErrorCode PetscShellOperator::multiply_transformed(Mat matrix, Vec in, Vec 
     for (std::size_t i = 0; i < faces.size(); ++i) {
       const std::size_t begin = layout.tile_first[faces[i]], end = layout.tile_first[faces[i] + 1];
       self->kernel_.apply(layout, begin, end, 0.0, false, self->ghosts_.data(), self->out_.data());
-      for (std::size_t k = kDofs * begin; k < kDofs * end; ++k) v[k] += self->out_[k];
+      for (std::size_t k = self->row_ * begin; k < self->row_ * end; ++k) v[k] += self->out_[k];
     }
   }
   detail::ForwardArgs forward;
@@ -292,20 +327,23 @@ void PetscShellOperator::from_transformed(Vec xh, Vec q) {
   petsc_check(VecRestoreArray(q, &result), "VecRestoreArray");
 }
 
-// With SSOR z = D r (the transformed system's block preconditioner), else z = D^+ r.
+// With SSOR z = D r (the transformed system's block preconditioner), else z = D^+ r. Keeps r
+// for the per-case descent of the next product.
 PetscErrorCode PetscShellOperator::precondition(PC pc, Vec in, Vec out) {
   PetscFunctionBeginUser;
   PetscShellOperator* self = nullptr;
   PetscCall(PCShellGetContext(pc, &self));
   const double* residual = nullptr;
   PetscCall(VecGetArrayRead(in, &residual));
+  std::copy(residual, residual + self->residual_.size(), self->residual_.begin());
   double* result = nullptr;
   PetscCall(VecGetArray(out, &result));
   const double* blocks = self->ssor_ ? self->layout_.block.data() : self->inverse_.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < self->own_.size(); ++i)
-    block_multiply(blocks + detail::kBlockStride * std::size_t{self->own_[i]}, residual + kDofs * i,
-                   result + kDofs * i);
+  if (self->cases_ == 3) {
+    block_multiply<3>(self->own_, blocks, residual, result);
+  } else {
+    block_multiply<6>(self->own_, blocks, residual, result);
+  }
   PetscCall(VecRestoreArray(out, &result));
   PetscCall(VecRestoreArrayRead(in, &residual));
   PetscFunctionReturn(0);

@@ -14,8 +14,10 @@
 
 namespace dem {
 
-/// K of the rank's rows, applied by the operator's kernels one load case at a time: the rank
-/// scatters the values of its ghosts (far ends of its bonds owned by other ranks) into a
+/// K of the rank's rows for `cases` load cases side by side (I (x) K on vectors whose entry
+/// (sphere i, dof d, case r) sits at (6 i + d) cases + r, the kernels' layout), applied by the
+/// operator's kernels for that many cases, so one sweep over the bonds serves every case: the
+/// rank scatters the values of its ghosts (far ends of its bonds owned by other ranks) into a
 /// full-length work vector and runs the kernels over its own tiles.
 ///
 /// Preconditioning, as the threaded solver: SSOR with its relaxation omega, applied with
@@ -34,8 +36,9 @@ namespace dem {
 /// The operator's layout (and `d`) must outlive this object.
 class PetscShellOperator {
  public:
+  /// `cases`: 3 or 6.
   PetscShellOperator(const detail::OperatorLayout& layout, const Decomposition& d, int rank,
-                     double relaxation);
+                     double relaxation, int cases);
   ~PetscShellOperator();
   PetscShellOperator(const PetscShellOperator&) = delete;
   PetscShellOperator& operator=(const PetscShellOperator&) = delete;
@@ -48,8 +51,11 @@ class PetscShellOperator {
   void from_transformed(Vec xh, Vec q);             ///< q = U^-1 xh
   /// Makes `pc` a PCSHELL: D (with SSOR) or block Jacobi.
   void use_as_preconditioner(PC pc);
-  /// v.A v of the last product by either matrix (all ranks), for EnergyStop.
-  const double* curvature() const { return &curvature_; }
+  int cases() const { return cases_; }
+  /// Per case, v_r.(A v)_r and v_r.res_r of the last product A v by either matrix, res the
+  /// input of the last preconditioner application (summed over the ranks), for EnergyStop.
+  const std::vector<double>& curvature() const { return curvature_; }
+  const std::vector<double>& descent() const { return descent_; }
 
  private:
   static PetscErrorCode multiply(Mat matrix, Vec in, Vec out);
@@ -67,7 +73,16 @@ class PetscShellOperator {
   void backward_sweep(const detail::BackwardArgs& args) const;
 
   const detail::OperatorLayout& layout_;
-  const detail::SweepKernels<1>& kernel_;
+  // The kernels for `cases_` cases (one signature for any case count).
+  struct Kernels {
+    decltype(detail::SweepKernels<1>::apply) apply;
+    decltype(detail::SweepKernels<1>::forward) forward;
+    decltype(detail::SweepKernels<1>::backward) backward;
+  };
+  static Kernels kernels_for(int cases);
+  int cases_ = 6;
+  int row_ = 36;  // entries per sphere, 6 cases_
+  Kernels kernel_;
   bool distributed_ = false;                         // more than one rank
   std::vector<std::uint32_t> own_;                   // own spheres in local row order
   std::array<std::vector<std::uint32_t>, 8> tiles_;  // own non-empty tiles of each colour
@@ -80,7 +95,8 @@ class PetscShellOperator {
   // written (ghosts' entries only in ghosts_), the others stay 0, so the sweeps see nothing of
   // other ranks.
   Buffer<double> in_, out_, forward_, backward_, ghosts_;
-  double curvature_ = 0.0;
+  Buffer<double> residual_;  // own entries of the last preconditioner input
+  std::vector<double> curvature_, descent_;
   Mat matrix_ = nullptr, transformed_ = nullptr;
   Vec owned_ = nullptr;  // a vector of K's layout, for the ghost exchange of t
   Vec ghost_values_ = nullptr;

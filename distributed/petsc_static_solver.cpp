@@ -87,12 +87,13 @@ MatNullSpace translations(const BondOperator& op, const Decomposition& d, int ra
       Vec& v = basis[3 * c + a];
       petsc_check(MatCreateVecs(K, &v, nullptr), "MatCreateVecs");
       petsc_check(VecSet(v, 0.0), "VecSet");
+      double* rows = nullptr;
+      petsc_check(VecGetArray(v, &rows), "VecGetArray");
       const double value = 1.0 / std::sqrt(members[c]);
       for (std::size_t s = 0; s < op.sphere_count(); ++s)
         if (d.owner[s] == rank && op.component_of(s) == c)
-          petsc_check(VecSetValue(v, 6 * d.global[s] + a, value, INSERT_VALUES), "VecSetValue");
-      petsc_check(VecAssemblyBegin(v), "VecAssemblyBegin");
-      petsc_check(VecAssemblyEnd(v), "VecAssemblyEnd");
+          rows[6 * (d.global[s] - d.first[rank]) + a] = value;
+      petsc_check(VecRestoreArray(v, &rows), "VecRestoreArray");
     }
   MatNullSpace space;
   petsc_check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, PetscInt(basis.size()),
@@ -100,6 +101,31 @@ MatNullSpace translations(const BondOperator& op, const Decomposition& d, int ra
               "MatNullSpaceCreate");
   for (Vec& v : basis) VecDestroy(&v);
   return space;
+}
+
+// Removes from q (m cases side by side) the mean translation of each spanning component, per
+// case, as the threaded solver does for its fields (sums per rank in row order, one reduction).
+void remove_translations(const BondOperator& op, const Decomposition& d, int rank, int m, Vec q) {
+  const int components = op.component_count();
+  std::vector<double> members(components, 0.0), sums(3 * components * m, 0.0), mean(sums.size());
+  for (std::size_t s = 0; s < op.sphere_count(); ++s) members[op.component_of(s)] += 1.0;
+  double* rows = nullptr;
+  petsc_check(VecGetArray(q, &rows), "VecGetArray");
+  for (std::size_t s = 0; s < op.sphere_count(); ++s)
+    if (d.owner[s] == rank)
+      for (int a = 0; a < 3; ++a)
+        for (int j = 0; j < m; ++j)
+          sums[(3 * op.component_of(s) + a) * m + j] +=
+              rows[(6 * (d.global[s] - d.first[rank]) + a) * m + j];
+  MPI_Allreduce(sums.data(), mean.data(), int(sums.size()), MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  for (std::size_t k = 0; k < mean.size(); ++k) mean[k] /= members[k / (3 * m)];
+  for (std::size_t s = 0; s < op.sphere_count(); ++s)
+    if (d.owner[s] == rank)
+      for (int a = 0; a < 3; ++a)
+        for (int j = 0; j < m; ++j)
+          rows[(6 * (d.global[s] - d.first[rank]) + a) * m + j] -=
+              mean[(3 * op.component_of(s) + a) * m + j];
+  petsc_check(VecRestoreArray(q, &rows), "VecRestoreArray");
 }
 
 // Near-null space of the AMG: the constant vector of each dof (translations, uniform rotations).
@@ -172,19 +198,27 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
 
   auto start = std::chrono::steady_clock::now();
   const Decomposition d = decompose(layout, ranks);
+  const PetscInt own = d.first[rank + 1] - d.first[rank];
+  // Vectors hold m cases side by side (matrix-free: all R, solved together; assembled: one).
   std::unique_ptr<PetscShellOperator> shell;
   Mat K = nullptr;
   MatNullSpace near_null = nullptr;
   if (chosen == PetscMethod::shell) {
-    shell = std::make_unique<PetscShellOperator>(layout, d, rank, options.relaxation);
+    shell = std::make_unique<PetscShellOperator>(layout, d, rank, options.relaxation, R);
     K = shell->matrix();
   } else {
     K = assemble(layout, d, rank);
     near_null = dof_constants(K);
     petsc_check(MatSetNearNullSpace(K, near_null), "MatSetNearNullSpace");
   }
-  MatNullSpace null_space = translations(op, d, rank, K);
-  petsc_check(MatSetNullSpace(K, null_space), "MatSetNullSpace");
+  const int m = shell ? R : 1, solves = R / m;
+  // The AMG's CG projects out the translations; the matrix-free CG needs no projection (the
+  // loads are orthogonal to them, as in the threaded solver), and they are removed after it.
+  MatNullSpace null_space = nullptr;
+  if (!shell) {
+    null_space = translations(op, d, rank, K);
+    petsc_check(MatSetNullSpace(K, null_space), "MatSetNullSpace");
+  }
   // The loads of the threaded solver (every rank forms them for its replicated operator).
   Eigen::Matrix3d strains[6];
   for (int r = 0; r < R; ++r) strains[r] = voigt_unit_strain(r);
@@ -217,7 +251,8 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
     energy_stop.tolerance = options.tolerance;
     energy_stop.volume = op.volume();
     energy_stop.persistence = detail::stop_persistence(layout);
-    energy_stop.curvature = shell->curvature();
+    energy_stop.curvature = &shell->curvature();
+    energy_stop.descent = &shell->descent();
     energy_stop.attach(ksp);
   } else {
     configure_amg(ksp);
@@ -227,95 +262,120 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   const double seconds_setup = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  std::vector<Vec> f(R), q(R), kq(R);
+  // Vector v holds cases v m .. v m + m - 1; the own rows are the rank's spheres in operator
+  // order (Decomposition), entry (row i, dof a, case j) at (6 i + a) m + j.
+  std::vector<Vec> f(solves), q(solves), kq(solves);
   StaticSolution sol;
   sol.cases = R;
   sol.converged = true;
   std::vector<int> iterations(R);
-  double energy_error = 0.0;  // the energy rule's estimate (matrix-free CG)
-  for (int r = 0; r < R; ++r) {
-    petsc_check(MatCreateVecs(K, &q[r], &f[r]), "MatCreateVecs");
-    petsc_check(VecDuplicate(f[r], &kq[r]), "VecDuplicate");
-    // The own rows are the rank's spheres in operator order (Decomposition): written in place.
+  for (int v = 0; v < solves; ++v) {
+    petsc_check(MatCreateVecs(K, &q[v], &f[v]), "MatCreateVecs");
+    petsc_check(VecDuplicate(f[v], &kq[v]), "VecDuplicate");
     double* rows = nullptr;
-    petsc_check(VecGetArray(f[r], &rows), "VecGetArray");
+    petsc_check(VecGetArray(f[v], &rows), "VecGetArray");
     for (std::size_t s = 0; s < spheres; ++s)
       if (d.owner[s] == rank)
         for (int a = 0; a < 6; ++a)
-          rows[6 * (d.global[s] - d.first[rank]) + a] = load[(s * 6 + a) * R + r];
-    petsc_check(VecRestoreArray(f[r], &rows), "VecRestoreArray");
+          for (int j = 0; j < m; ++j)
+            rows[(6 * (d.global[s] - d.first[rank]) + a) * m + j] =
+                load[(s * 6 + a) * R + v * m + j];
+    petsc_check(VecRestoreArray(f[v], &rows), "VecRestoreArray");
     Vec minus_f;
-    petsc_check(VecDuplicate(f[r], &minus_f), "VecDuplicate");
-    petsc_check(VecAXPBY(minus_f, -1.0, 0.0, f[r]), "VecAXPBY");
-    if (shell) energy_stop.reset(affine(r, r));
+    petsc_check(VecDuplicate(f[v], &minus_f), "VecDuplicate");
+    petsc_check(VecAXPBY(minus_f, -1.0, 0.0, f[v]), "VecAXPBY");
+    if (shell) {
+      std::vector<double> affine_rr(R);
+      for (int r = 0; r < R; ++r) affine_rr[r] = affine(r, r);
+      energy_stop.reset(affine_rr);
+    }
     if (transformed) {
-      // bh = Lw^-1 b, CG on Ah xh = bh, q = U^-1 xh without the translations (Ah's null space).
+      // bh = Lw^-1 b, CG on Ah xh = bh, q = U^-1 xh.
       Vec bh;
-      petsc_check(VecDuplicate(f[r], &bh), "VecDuplicate");
+      petsc_check(VecDuplicate(f[v], &bh), "VecDuplicate");
       shell->to_transformed(minus_f, bh);
       petsc_check(KSPSolve(ksp, bh, minus_f), "KSPSolve");
-      shell->from_transformed(minus_f, q[r]);
-      petsc_check(MatNullSpaceRemove(null_space, q[r]), "MatNullSpaceRemove");
+      shell->from_transformed(minus_f, q[v]);
       VecDestroy(&bh);
     } else {
-      petsc_check(KSPSolve(ksp, minus_f, q[r]), "KSPSolve");
+      petsc_check(KSPSolve(ksp, minus_f, q[v]), "KSPSolve");
     }
-    if (shell) {
-      energy_stop.floor = std::max(energy_stop.floor, energy_stop.relaxed());
-      energy_error = std::max(energy_error, energy_stop.worst);
-    }
+    if (shell) remove_translations(op, d, rank, m, q[v]);
     VecDestroy(&minus_f);
     PetscInt its = 0;
     KSPConvergedReason reason;
     petsc_check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
     petsc_check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
-    iterations[r] = int(its);
+    for (int j = 0; j < m; ++j) iterations[v * m + j] = int(its);
     sol.converged = sol.converged && reason > 0;
-    petsc_check(MatMult(K, q[r], kq[r]), "MatMult");
+    petsc_check(MatMult(K, q[v], kq[v]), "MatMult");
   }
   const double seconds_solve = seconds_since(start);
 
-  // C from the energy of the final state, as the threaded solver: A + (f.q + q.f + q.K q) / V.
-  Eigen::MatrixXd fq(R, R), qkq(R, R);
-  for (int k = 0; k < R; ++k)
-    for (int l = 0; l < R; ++l) {
-      petsc_check(VecDot(f[k], q[l], &fq(k, l)), "VecDot");
-      petsc_check(VecDot(q[k], kq[l], &qkq(k, l)), "VecDot");
+  // C from the energy of the final state, as the threaded solver: A + (f.q + q.f + q.K q) / V,
+  // from per-rank sums in row order and one reduction (deterministic); then |K q + f|^2, |f|^2.
+  std::vector<const double*> fa(solves), qa(solves), kqa(solves);
+  for (int v = 0; v < solves; ++v) {
+    petsc_check(VecGetArrayRead(f[v], &fa[v]), "VecGetArrayRead");
+    petsc_check(VecGetArrayRead(q[v], &qa[v]), "VecGetArrayRead");
+    petsc_check(VecGetArrayRead(kq[v], &kqa[v]), "VecGetArrayRead");
+  }
+  auto entry = [&](const std::vector<const double*>& x, int r, std::size_t k) {
+    return x[r / m][k * m + r % m];
+  };
+  std::vector<double> sums(2 * R * R + 2 * R, 0.0), total(sums.size());
+  for (std::size_t k = 0; k < std::size_t(6 * own); ++k)
+    for (int r = 0; r < R; ++r) {
+      for (int l = 0; l < R; ++l) {
+        sums[r * R + l] += entry(fa, r, k) * entry(qa, l, k);
+        sums[R * R + r * R + l] += entry(qa, r, k) * entry(kqa, l, k);
+      }
+      const double residual = entry(kqa, r, k) + entry(fa, r, k);
+      sums[2 * R * R + r] += residual * residual;
+      sums[2 * R * R + R + r] += entry(fa, r, k) * entry(fa, r, k);
     }
-  const Eigen::MatrixXd C = affine.topLeftCorner(R, R) + (fq + fq.transpose() + qkq) / op.volume();
+  for (int v = 0; v < solves; ++v) {
+    VecRestoreArrayRead(f[v], &fa[v]);
+    VecRestoreArrayRead(q[v], &qa[v]);
+    VecRestoreArrayRead(kq[v], &kqa[v]);
+  }
+  MPI_Allreduce(sums.data(), total.data(), int(sums.size()), MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  const Eigen::Map<const Eigen::MatrixXd> fq(total.data(), R, R), qkq(total.data() + R * R, R, R);
+  // fq(l, r) = f_r.q_l, qkq(l, r) = q_r.K q_l (column-major maps of the row-major sums).
+  const Eigen::MatrixXd C =
+      affine.topLeftCorner(R, R) + (fq + fq.transpose() + qkq.transpose()) / op.volume();
   if (!C.allFinite()) throw NumericalError("PETSc solve produced a non-finite stiffness");
   sol.asymmetry = (C - C.transpose()).cwiseAbs().maxCoeff() / C.cwiseAbs().maxCoeff();
   sol.C.topLeftCorner(R, R) = 0.5 * (C + C.transpose());
   for (int r = 0; r < R; ++r) {
-    double load_norm = 0.0, residual_norm = 0.0;
-    petsc_check(VecNorm(f[r], NORM_2, &load_norm), "VecNorm");
-    petsc_check(VecAXPY(kq[r], 1.0, f[r]), "VecAXPY");
-    petsc_check(VecNorm(kq[r], NORM_2, &residual_norm), "VecNorm");
-    if (load_norm > 0.0)
-      sol.relative_residual = std::max(sol.relative_residual, residual_norm / load_norm);
+    const double load_norm2 = total[2 * R * R + R + r];
+    if (load_norm2 > 0.0)
+      sol.relative_residual =
+          std::max(sol.relative_residual, std::sqrt(total[2 * R * R + r] / load_norm2));
   }
   sol.iterations = *std::max_element(iterations.begin(), iterations.end());
   // The energy rule's estimate; with an AMG the residual rule's bound, stated in the header.
-  sol.estimated_error = shell ? energy_error : sol.relative_residual;
+  sol.estimated_error = shell ? energy_stop.worst : sol.relative_residual;
 
-  // Fields on every rank, in operator order (the translations were projected out by the null
-  // space, so each component's mean translation is already zero).
+  // Fields on every rank, in operator order (the translations were projected out, so each
+  // component's mean translation is already zero).
   sol.w.assign(R, std::vector<Eigen::Vector3d>(spheres));
   sol.theta.assign(R, std::vector<Eigen::Vector3d>(spheres));
-  for (int r = 0; r < R; ++r) {
+  for (int v = 0; v < solves; ++v) {
     VecScatter to_all;
     Vec all;
-    petsc_check(VecScatterCreateToAll(q[r], &to_all, &all), "VecScatterCreateToAll");
-    petsc_check(VecScatterBegin(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD),
+    petsc_check(VecScatterCreateToAll(q[v], &to_all, &all), "VecScatterCreateToAll");
+    petsc_check(VecScatterBegin(to_all, q[v], all, INSERT_VALUES, SCATTER_FORWARD),
                 "VecScatterBegin");
-    petsc_check(VecScatterEnd(to_all, q[r], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+    petsc_check(VecScatterEnd(to_all, q[v], all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
     const double* values = nullptr;
     petsc_check(VecGetArrayRead(all, &values), "VecGetArrayRead");
-    for (std::size_t s = 0; s < spheres; ++s)
-      for (int a = 0; a < 3; ++a) {
-        sol.w[r][s][a] = values[6 * d.global[s] + a];
-        sol.theta[r][s][a] = values[6 * d.global[s] + 3 + a];
-      }
+    for (int j = 0; j < m; ++j)
+      for (std::size_t s = 0; s < spheres; ++s)
+        for (int a = 0; a < 3; ++a) {
+          sol.w[v * m + j][s][a] = values[(6 * d.global[s] + a) * m + j];
+          sol.theta[v * m + j][s][a] = values[(6 * d.global[s] + 3 + a) * m + j];
+        }
     VecRestoreArrayRead(all, &values);
     VecScatterDestroy(&to_all);
     VecDestroy(&all);
@@ -335,13 +395,13 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
     std::fprintf(stderr, ", peak RSS %.1f MB max per rank, %.1f MB all ranks\n", peak_max / 1024.0,
                  peak_sum / 1024.0);
   }
-  for (int r = 0; r < R; ++r) {
-    VecDestroy(&f[r]);
-    VecDestroy(&q[r]);
-    VecDestroy(&kq[r]);
+  for (int v = 0; v < solves; ++v) {
+    VecDestroy(&f[v]);
+    VecDestroy(&q[v]);
+    VecDestroy(&kq[v]);
   }
   KSPDestroy(&ksp);
-  MatNullSpaceDestroy(&null_space);
+  if (null_space) MatNullSpaceDestroy(&null_space);
   if (near_null) MatNullSpaceDestroy(&near_null);
   if (!shell) MatDestroy(&K);
   return sol;

@@ -24,7 +24,8 @@ void set_petsc_method(PetscMethod method);
 
 /// Solves the load cases of `op` on PETSC_COMM_WORLD (PetscInitialize must have run; every rank
 /// passes the same operator), the stiffness assembled as a MATAIJ of block size 6 (3.18's GAMG
-/// refuses MATMPIBAIJ) or applied matrix-free (PetscMethod::shell), one case after the other.
+/// refuses MATMPIBAIJ) and solved case after case, or applied matrix-free (PetscMethod::shell) to
+/// all cases side by side in one CG.
 /// Decomposition: the operator's spatial tiles are split into a px x py x pz grid of sub-boxes
 /// (MPI_Dims_create), each rank owns the rows of the spheres of its sub-box, and the columns of the
 /// far ends in other sub-boxes (across sub-box and periodic faces) are its ghosts; each rank
@@ -32,9 +33,9 @@ void set_petsc_method(PetscMethod method);
 /// unpreconditioned relative residual |K q + f| / |f| <= sqrt(tolerance) / 30 per case (see README
 /// "Running on a cluster" for why that bounds the C error by tolerance); matrix-free, the threaded
 /// solver's energy rule per case (EnergyStop). Null space: the three translations of each spanning
-/// component (set on the matrix, so the solution carries none of them); near-null space of an AMG:
-/// the constant vector of each of the six dofs. Deterministic for a given rank count, not bitwise
-/// across rank counts.
+/// component (set on the assembled K; matrix-free, CG runs without a projection, as the threaded
+/// one, and they are removed from the solution); near-null space of an AMG: the constant vector of
+/// each of the six dofs. Deterministic for a given rank count, not bitwise across rank counts.
 StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOptions& options);
 
 }  // namespace dem
