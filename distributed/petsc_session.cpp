@@ -16,8 +16,9 @@ namespace dem {
 namespace {
 
 // PETSc's memory from the solver's huge-page allocator: PETSc's vectors and matrices are first
-// touched like the solver's arrays, and on 4 KiB pages that costs ~3 ms per MiB here (the
-// matrix-free set-up of 200k spheres spent ~2 s in the page faults of KSP's work vectors).
+// touched like the solver's arrays, and on 4 KiB pages that costs ~3 ms per MiB here (KSPSetUp
+// of the matrix-free CG, which allocates CG's work vectors, took 2.4 s at 200k spheres with
+// PETSc's own malloc and 0.8 s with this one).
 PetscErrorCode huge_malloc(std::size_t bytes, PetscBool clear, int, const char[], const char[],
                            void** result) {
   try {
