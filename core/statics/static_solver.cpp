@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/statics/block_inverse.hpp"
+#include "core/statics/energy_stop_rule.hpp"
 #include "core/statics/lockstep_pcg.hpp"
 #include "core/statics/solver_buffer.hpp"
 #include "core/statics/solver_kernels.hpp"
@@ -27,48 +28,6 @@ Matrix6d unpack(const double* packed) {
   return M;
 }
 
-// Inverse of a symmetric positive definite 6x6 block (packed, detail::packed_index) by Cholesky
-// factorisation, scaled by `scale`, written packed. Returns false if a pivot is not positive
-// relative to its diagonal entry (the rotational and translational entries differ by the squared
-// radius, so no common threshold).
-bool invert_definite_block(const double* packed, double scale, double* out) {
-  double L[6][6] = {}, W[6][6] = {}, inv_diag[6];
-#pragma GCC unroll 6
-  for (int j = 0; j < 6; ++j) {
-    const double diagonal = packed[detail::packed_index(j, j)];
-    double d = diagonal;
-    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-    if (!(d > 1e-12 * diagonal)) return false;
-    L[j][j] = std::sqrt(d);
-    inv_diag[j] = 1.0 / L[j][j];
-#pragma GCC unroll 6
-    for (int i = j + 1; i < 6; ++i) {
-      double v = packed[detail::packed_index(i, j)];
-      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
-      L[i][j] = v * inv_diag[j];
-    }
-  }
-  // W = L^-1 (lower triangular), then M^-1 = W^T W.
-#pragma GCC unroll 6
-  for (int i = 0; i < 6; ++i) {
-    W[i][i] = inv_diag[i];
-#pragma GCC unroll 6
-    for (int j = 0; j < i; ++j) {
-      double v = 0.0;
-      for (int k = j; k < i; ++k) v += L[i][k] * W[k][j];
-      W[i][j] = -v * inv_diag[i];
-    }
-  }
-  for (int k = 21; k < detail::kBlockStride; ++k) out[k] = 0.0;
-  for (int i = 0; i < 6; ++i)
-    for (int j = i; j < 6; ++j) {
-      double v = 0.0;
-      for (int k = j; k < 6; ++k) v += W[k][i] * W[k][j];
-      out[detail::packed_index(i, j)] = scale * v;
-    }
-  return true;
-}
-
 // Per-tile partial sums added in tile order: the same rounding for any thread count.
 template <int R>
 std::array<double, R> sum_partials(const Buffer<double>& partial, std::size_t tiles) {
@@ -76,40 +35,6 @@ std::array<double, R> sum_partials(const Buffer<double>& partial, std::size_t ti
   for (std::size_t t = 0; t < tiles; ++t)
     for (int r = 0; r < R; ++r) total[r] += partial[t * R + r];
   return total;
-}
-
-// Per-case remaining-error estimate from the history of energy decreases of CG: the last decrease
-// times rho/(1 - rho), a geometric tail with ratio rho. The ratio of successive decreases grows
-// during the first iterations (from ~0.05 to ~0.5-0.8 on random packings), so rho is the larger
-// of the last two ratios plus their recent rise: without that rise the estimate stopped 1-2
-// iterations early at loose tolerances (true error 2-4x the tolerance at 1e-4), while at 1e-5 and
-// below it stops at the same iteration (measured on 5k-68k packings, K* = 1-12, gap 0.2-0.4).
-struct ErrorEstimate {
-  std::vector<double> decreases;
-  double remaining() const {
-    const std::size_t n = decreases.size();
-    if (n < 3) return INFINITY;
-    auto ratio = [&](std::size_t k) {
-      return decreases[k - 1] > 0.0 ? decreases[k] / decreases[k - 1] : 0.99;
-    };
-    const double last = ratio(n - 1), before = ratio(n - 2);
-    const double rho = std::min(std::max(last, before) + std::max(0.0, last - before), 0.99);
-    return decreases.back() * rho / (1.0 - rho);
-  }
-};
-
-// Iterations the error estimate must stay below the tolerance before CG stops, from the stiffness
-// contrast c = max / median over spheres of the trace of the translational diagonal block. Stiff
-// clusters in a soft network (inclusions 1e2-1e6 times stiffer) make CG converge in bursts: the
-// energy decreases fall geometrically for several iterations, then rise by orders of magnitude
-// when CG resolves the near-rigid motions of a cluster. Inside such a trough the geometric tail
-// reads converged while the true error is 1e2-1e3 times the tolerance (measured on 1500-sphere FCC
-// RVEs at 30 %: troughs stay below the tolerance for up to ~2 log10(c) iterations). Requiring the
-// estimate to hold that long waits out the trough; below c = 10 (one-phase packings, the paper's
-// glass/alumina) a single iteration suffices, as before.
-int persistence_for_contrast(double contrast) {
-  if (!(contrast > 10.0)) return 1;
-  return 2 + static_cast<int>(std::ceil(2.0 * std::log10(std::min(contrast, 1e12))));
 }
 
 // Convergence bookkeeping shared by the preconditioned CG variants (the Control of
@@ -120,7 +45,7 @@ struct Monitor {
   double tolerance = 0.0;         // of the error estimate, relative to the largest C_rr [-]
   double volume = 0.0;            // cell volume [m^3]
   std::array<double, R> start{};  // diagonal of C at the initial guess [Pa]
-  std::array<ErrorEstimate, R> estimate;
+  std::array<detail::ErrorEstimate, R> estimate;
   std::array<bool, R> done{};
   double worst = INFINITY;
   int persistence = 1;  // iterations the estimate must stay below the tolerance
@@ -499,19 +424,7 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
   monitor.tolerance = options.tolerance;
   monitor.volume = volume;
   for (int r = 0; r < R; ++r) monitor.start[r] = affine(r, r);
-  {
-    std::vector<double> trace(spheres);
-    for (std::size_t b = 0; b < spheres; ++b) {
-      const Matrix6d block = unpack(&layout.block[detail::kBlockStride * b]);
-      trace[b] = block(0, 0) + block(1, 1) + block(2, 2);
-    }
-    if (!trace.empty()) {
-      const double largest = *std::max_element(trace.begin(), trace.end());
-      std::nth_element(trace.begin(), trace.begin() + trace.size() / 2, trace.end());
-      const double median = trace[trace.size() / 2];
-      monitor.persistence = persistence_for_contrast(median > 0.0 ? largest / median : INFINITY);
-    }
-  }
+  monitor.persistence = detail::stop_persistence(layout);
   if (guess) {
     // C_rr at the guess: affine + (2 f.q + q.K q) / V.
     op.apply<R>(q.data(), s.data());
@@ -528,7 +441,7 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
     int singular = 0;
 #pragma omp parallel for schedule(static) reduction(+ : singular)
     for (std::size_t b = 0; b < spheres; ++b)
-      if (!invert_definite_block(&layout.block[detail::kBlockStride * b], options.relaxation,
+      if (!detail::invert_definite_block(&layout.block[detail::kBlockStride * b], options.relaxation,
                                  &inverse[detail::kBlockStride * b]))
         ++singular;
     if (singular > 0) {
