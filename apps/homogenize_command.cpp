@@ -79,7 +79,7 @@ std::vector<RveRules> every_rule(const RveSetup& setup) {
 }
 
 // --all-rules: the RVE under every rule (PBC only), one console line and JSON entry each.
-nlohmann::json compare_rules(const RveSetup& setup) {
+nlohmann::json compare_rules(const RveSetup& setup, KeptRveNetwork& kept) {
   const bool pores = setup.spec.kind == InclusionKind::pore;
   std::cout
       << "\nInterface rules (cubic means [GPa] at the geometric fraction; E, nu lab tests):\n";
@@ -90,7 +90,8 @@ nlohmann::json compare_rules(const RveSetup& setup) {
     options.rules = rule;
     const std::string name = pores ? to_string(rule.pore) : to_string(rule.interface);
     const RveResult rr =
-        analyse_rve(setup.packing, setup.base_bonds, setup.spec, setup.phases, options);
+        analyse_rve(setup.packing, setup.base_bonds, setup.spec, setup.phases, options, nullptr,
+                    &kept);
     const Eigen::Vector3d c = cubic_means(rr.periodic.solution.C) / 1e9;
     char line[256];
     std::snprintf(line, sizeof line,
@@ -125,15 +126,16 @@ void homogenize(const HomogenizeOptions& o) {
             << " bonds; phase moduli: " << setup.phase_source << "\n";
 
   RveNetwork network;
-  const RveResult r =
-      analyse_rve_realisations(setup.packing, setup.base_bonds, setup.spec, setup.phases,
-                               setup.options, o.realisations, o.vtk.empty() ? nullptr : &network);
+  KeptRveNetwork kept;  // solid inclusions keep every bond: realisations and rules restiffen it
+  const RveResult r = analyse_rve_realisations(setup.packing, setup.base_bonds, setup.spec,
+                                               setup.phases, setup.options, o.realisations,
+                                               o.vtk.empty() ? nullptr : &network, &kept);
   print_rve(r, setup.phases, std::cout);
   print_reference_comparison(r, scene.reference ? &*scene.reference : nullptr, std::cout);
 
   nlohmann::json doc = rve_result_json(r, setup.phases);
   doc["scene"] = o.scene;
-  if (o.all_rules) doc["rules"] = compare_rules(setup);
+  if (o.all_rules) doc["rules"] = compare_rules(setup, kept);
   if (!o.vtk.empty() && writes_output()) {
     std::vector<int> classes;
     for (BondClass c : network.bond_class) classes.push_back(static_cast<int>(c));

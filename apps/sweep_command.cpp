@@ -204,14 +204,15 @@ struct SeriesOutput {
 
 // The RVEs of one series over its fractions, with their console lines, CSV rows and JSON.
 std::vector<RveResult> run_fractions(const SweepSeries& s, const RveSetup& setup,
-                                     std::size_t realisations, SeriesOutput& out,
-                                     nlohmann::json& items) {
+                                     std::size_t realisations, KeptRveNetwork& kept,
+                                     SeriesOutput& out, nlohmann::json& items) {
   std::vector<RveResult> results;
   for (double f : s.fractions) {
     InclusionSpec spec = setup.spec;
     spec.fraction = f;
-    const RveResult r = analyse_rve_realisations(setup.packing, setup.base_bonds, spec,
-                                                 setup.phases, setup.options, realisations);
+    const RveResult r =
+        analyse_rve_realisations(setup.packing, setup.base_bonds, spec, setup.phases,
+                                 setup.options, realisations, nullptr, &kept);
     out.seconds_rves += r.seconds;
     ++out.rves;
     const std::string line = progress_line(s, r);
@@ -266,14 +267,15 @@ void check_series(const SweepFile& file, const SweepOptions& o) {
 }
 
 SeriesOutput run_series(const SweepOptions& o, const SweepSeries& s, bool fbc,
-                        const SweepReferences& refs, std::map<std::string, RveSetup>& setups) {
+                        const SweepReferences& refs, std::map<std::string, RveSetup>& setups,
+                        KeptRveNetwork& kept) {
   const Scene scene = series_scene(s);
   RveSetup& setup = setup_for(scene, setups);
   setup.options.rules = with_rule_options(o.rules, setup.options.rules);
   setup.options.free_boundary = fbc;
   SeriesOutput out;
   nlohmann::json items = nlohmann::json::array();
-  const std::vector<RveResult> results = run_fractions(s, setup, o.realisations, out, items);
+  const std::vector<RveResult> results = run_fractions(s, setup, o.realisations, kept, out, items);
   nlohmann::json table;
   out.summary = summary_header(s, results, setup) + deviation_rows(results, fbc, table);
   if (fbc) out.summary += calibrated_fbc_rows(results, setup.phases, table);
@@ -331,16 +333,19 @@ std::vector<SeriesOutput> farmed_series(const SweepOptions& o, const SweepFile& 
                                         const SweepReferences& refs) {
   // One packing and one base network per distinct packing description: reused by every RVE.
   std::map<std::string, RveSetup> setups;
+  // The network of the last RVE: solid-inclusion RVEs on one packing only restiffen it.
+  KeptRveNetwork kept;
   std::vector<SeriesOutput> outputs;
   if (farm::size() == 1) {
-    for (const SweepSeries& s : file.series) outputs.push_back(run_series(o, s, fbc, refs, setups));
+    for (const SweepSeries& s : file.series)
+      outputs.push_back(run_series(o, s, fbc, refs, setups, kept));
     return outputs;
   }
   const std::vector<std::string> texts =
       farm::map(file.series.size(), [&](const std::vector<std::size_t>& share) {
         std::vector<std::string> mine;
         for (std::size_t i : share)
-          mine.push_back(series_text(run_series(o, file.series[i], fbc, refs, setups)));
+          mine.push_back(series_text(run_series(o, file.series[i], fbc, refs, setups, kept)));
         return mine;
       });
   for (std::size_t i = 0; i < texts.size(); ++i) {

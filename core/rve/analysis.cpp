@@ -34,7 +34,7 @@ IsotropicModuli measured_phase_moduli(const Packing& packing, const std::vector<
 
 RveResult analyse_rve(const Packing& packing, const std::vector<Bond>& base_bonds,
                       const InclusionSpec& spec, const RvePhases& phases, const RveOptions& options,
-                      RveNetwork* network) {
+                      RveNetwork* network, KeptRveNetwork* kept) {
   const auto start = std::chrono::steady_clock::now();
   RveResult r;
   r.spec = spec;
@@ -64,7 +64,8 @@ RveResult analyse_rve(const Packing& packing, const std::vector<Bond>& base_bond
   sample.phase_names = {phases.matrix_name};
   if (!pores) sample.phase_names.push_back(phases.inclusion_name);
   if (pores) sample.phase.assign(packing.x.size(), 0);
-  r.periodic = homogenize(sample, rve.bonds, options.solver);
+  r.periodic = kept ? kept->homogenize(sample, rve.bonds, options.solver)
+                    : homogenize(sample, rve.bonds, options.solver);
   if (options.free_boundary) {
     r.free_boundary = free_boundary_tests(packing, rve.bonds, options.free_boundary_options);
   }
@@ -95,14 +96,14 @@ InclusionSpec realisation(const InclusionSpec& spec, std::size_t k) {
 RveResult analyse_rve_realisations(const Packing& packing, const std::vector<Bond>& base_bonds,
                                    const InclusionSpec& spec, const RvePhases& phases,
                                    const RveOptions& options, std::size_t count,
-                                   RveNetwork* network) {
+                                   RveNetwork* network, KeptRveNetwork* kept) {
   if (count < 1 || count > 1000) {
     throw InputError("realisations must be in [1, 1000], got " + std::to_string(count));
   }
   std::vector<RveResult> all;
   for (std::size_t k = 0; k < count; ++k) {
     all.push_back(analyse_rve(packing, base_bonds, realisation(spec, k), phases, options,
-                              k == 0 ? network : nullptr));
+                              k == 0 ? network : nullptr, kept));
   }
   RveResult mean = all.front();
   mean.spec = spec;

@@ -10,6 +10,7 @@
 #include "core/elasticity/hashin_shtrikman.hpp"
 #include "core/rve/builder.hpp"
 #include "core/rve/fractions.hpp"
+#include "core/rve/kept_network.hpp"
 #include "core/rve/free_boundary.hpp"
 #include "core/statics/homogenization.hpp"
 
@@ -71,10 +72,12 @@ struct RveResult {
 
 /// Builds the RVE on `packing` from its one-phase `base_bonds` (one network serves a sweep),
 /// solves it and compares. `network`, if given, receives the RVE network (for VTK output).
+/// `kept`, if given, solves on the kept network of the previous RVE when its bonds fit (see
+/// KeptRveNetwork; results are bitwise the same).
 /// @throws InputError / NumericalError from the builder and the solvers.
 RveResult analyse_rve(const Packing& packing, const std::vector<Bond>& base_bonds,
                       const InclusionSpec& spec, const RvePhases& phases, const RveOptions& options,
-                      RveNetwork* network = nullptr);
+                      RveNetwork* network = nullptr, KeptRveNetwork* kept = nullptr);
 
 /// The k-th realisation of an RVE in the same packing (k = 0: the spec itself). Lattice layouts
 /// shift the lattice to frac(offset + k alpha), alpha = (1/g, 1/g^2, 1/g^3) with g^4 = g + 1 (the
@@ -93,7 +96,7 @@ InclusionSpec realisation(const InclusionSpec& spec, std::size_t k);
 RveResult analyse_rve_realisations(const Packing& packing, const std::vector<Bond>& base_bonds,
                                    const InclusionSpec& spec, const RvePhases& phases,
                                    const RveOptions& options, std::size_t count,
-                                   RveNetwork* network = nullptr);
+                                   RveNetwork* network = nullptr, KeptRveNetwork* kept = nullptr);
 
 /// Fills r.reference_is_upper and r.comparisons (HS bounds and Eq. 5-6 deviations at each
 /// fraction definition) from r.fractions, r.periodic and r.free_boundary.

@@ -44,7 +44,9 @@ namespace {
 std::vector<int> sphere_phases(const Packing& packing, const Inclusions& inclusions,
                                bool by_volume) {
   std::vector<int> phase(packing.x.size(), 0);
-  for (std::size_t p = 0; p < phase.size(); ++p) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(phase.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t p = 0; p < n; ++p) {
     if (by_volume) {
       const double inside =
           sphere_fraction_inside(packing.cell, inclusions, packing.x[p], packing.radius[p]);
@@ -199,9 +201,13 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
   for (const Bond& b : base_bonds) had_bond[b.i] = had_bond[b.j] = 1;
 
   const BondMaterial& matrix = materials[0];
-  std::vector<Bond> bonds;
-  bonds.reserve(base_bonds.size());
-  for (const Bond& base : base_bonds) {
+  // Every bond on its own (in parallel), then the kept ones in base order.
+  std::vector<Bond> installed(base_bonds.size());
+  std::vector<char> is_kept(base_bonds.size(), 1);
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(base_bonds.size());
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::ptrdiff_t k = 0; k < count; ++k) {
+    const Bond& base = base_bonds[k];
     const double ri = packing.radius[base.i], rj = packing.radius[base.j];
     const Eigen::Vector3d& xi = packing.x[base.i];
     const Eigen::Vector3d l = packing.cell.branch(xi, packing.x[base.j], base.image);
@@ -210,7 +216,10 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
     if (pores) {
       const KeptFraction kept =
           kept_fraction(rules.pore, packing, inclusions, matrix, xi, l, ri, rj, pi, pj);
-      if (kept.area < 1e-9) continue;
+      if (kept.area < 1e-9) {
+        is_kept[k] = 0;
+        continue;
+      }
       b = kept_bond(kept, ri, rj, matrix);
     } else if (pi == pj && rules.interface != InterfaceRule::split) {
       b = flat_joint_bond(ri, materials[pi], rj, materials[pi]);
@@ -220,8 +229,12 @@ RveNetwork build_rve_network(const Packing& packing, const std::vector<Bond>& ba
     b.i = base.i;
     b.j = base.j;
     b.image = base.image;
-    bonds.push_back(b);
+    installed[k] = b;
   }
+  std::vector<Bond> bonds;
+  bonds.reserve(base_bonds.size());
+  for (std::size_t k = 0; k < installed.size(); ++k)
+    if (is_kept[k]) bonds.push_back(installed[k]);
 
   if (pores) remove_fragments(packing, had_bond, bonds, rve);
   rve.removed_bonds = base_bonds.size() - bonds.size();

@@ -278,10 +278,20 @@ std::vector<double> fibre_fractions_inside(const Cell& cell, const Inclusions& i
   const Eigen::Vector3d e1 = t.cross(helper).normalized();
   const Eigen::Vector3d e2 = t.cross(e1);
   const Eigen::Vector3d mid = a + 0.5 * l;
-  const double reach = inclusions.radius + std::hypot(0.5 * length, r_b);
+  // Every fibre end lies within `ends` of the bond's mid-point.
+  const double ends = std::hypot(0.5 * length, r_b);
+  const double reach = inclusions.radius + ends;
+  // An image this close holds every fibre whole: chord_fraction() gives exactly 1 for each (both
+  // roots lie beyond [0, 1] by far more than their rounding), so it is not evaluated.
+  const double holds_all = (1.0 - 1e-6) * inclusions.radius - ends;
   for (const Eigen::Vector3d& c : inclusions.centre) {
     for_each_image(cell, c, mid, [&](const Eigen::Vector3d& image) {
-      if ((image - mid).squaredNorm() >= reach * reach) return;
+      const double distance2 = (image - mid).squaredNorm();
+      if (distance2 >= reach * reach) return;
+      if (holds_all > 0.0 && distance2 < holds_all * holds_all) {
+        for (double& v : s) v += 1.0;
+        return;
+      }
       for (std::size_t k = 0; k < q.size(); ++k) {
         const Eigen::Vector3d start = a + r_b * (q[k].u * e1 + q[k].v * e2);
         s[k] += chord_fraction(start, l, image, inclusions.radius);

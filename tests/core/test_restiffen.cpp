@@ -11,6 +11,7 @@
 #include "core/network/bond_stiffness.hpp"
 #include "core/packing/generator.hpp"
 #include "core/rve/builder.hpp"
+#include "core/rve/kept_network.hpp"
 #include "core/statics/homogenization.hpp"
 #include "core/statics/static_network.hpp"
 
@@ -190,4 +191,48 @@ TEST_CASE("Set-up and restiffening give the same solution for one and two thread
 #else
   SUCCEED("built without OpenMP: one thread only");
 #endif
+}
+
+TEST_CASE("A kept RVE network restiffens for solid RVEs, rebuilds for pores, bitwise fresh",
+          "[core][static][restiffen][rve]") {
+  const dem::Packing& p = small_packing();
+  const std::vector<dem::Bond> base =
+      dem::build_bonds(p, std::vector<int>(p.x.size(), 0), {kGlass}, dem::BondingOptions{});
+  const dem::BondMaterial alumina{4e11, 12.0, 1.0};
+  dem::StaticSolverOptions solver;
+  solver.tolerance = 1e-6;
+  dem::KeptRveNetwork kept;
+  // Solid fractions and rules keep every bond (restiffened); a pore fraction removes some
+  // (rebuilt); the solid RVE after it restiffens the pore's network no more (rebuilt again).
+  struct Case {
+    dem::InclusionKind kind;
+    double fraction;
+    dem::InterfaceRule rule;
+  };
+  const Case cases[] = {{dem::InclusionKind::solid, 0.1, dem::InterfaceRule::majority},
+                        {dem::InclusionKind::solid, 0.4, dem::InterfaceRule::series},
+                        {dem::InclusionKind::pore, 0.2, dem::InterfaceRule::majority},
+                        {dem::InclusionKind::solid, 0.2, dem::InterfaceRule::split}};
+  double previous_C11 = 0.0;
+  for (const Case& c : cases) {
+    INFO("kind " << dem::to_string(c.kind) << ", fraction " << c.fraction);
+    dem::InclusionSpec spec;
+    spec.kind = c.kind;
+    spec.fraction = c.fraction;
+    dem::RveRules rules;
+    rules.interface = c.rule;
+    const bool pores = c.kind == dem::InclusionKind::pore;
+    const std::vector<dem::BondMaterial> materials =
+        pores ? std::vector<dem::BondMaterial>{kGlass}
+              : std::vector<dem::BondMaterial>{kGlass, alumina};
+    const dem::RveNetwork rve = dem::build_rve_network(
+        p, base, dem::place_inclusions(p.cell, spec), spec, materials, rules);
+    dem::Sample sample = one_phase(kGlass);
+    sample.phase = rve.phase;
+    const dem::Homogenization h = kept.homogenize(sample, rve.bonds, solver);
+    check_bitwise(h, dem::homogenize(sample, rve.bonds, solver));
+    CHECK(h.solution.C(0, 0) != previous_C11);  // each case is another network's stiffness
+    previous_C11 = h.solution.C(0, 0);
+  }
+  CHECK(kept.builds() == 3);
 }

@@ -1,5 +1,6 @@
 // RVE builder: inclusion sites, radius from fraction, segment geometry, interface and pore rules.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -349,4 +350,32 @@ TEST_CASE("Pore rules: centre removes most, segment and fibre keep partial bonds
   CHECK(removed[3] <= removed[2]);
   CHECK_THROWS_AS(dem::build_rve_network(p, base, inc, dem::InclusionSpec{}, {glass}, {}),
                   dem::InputError);
+}
+
+TEST_CASE("Fibres wholly inside a pore are inside by exactly 1, up to the pore's surface",
+          "[core][rve]") {
+  // One pore of radius R at the centre of a unit cube; a bond of length L and cross-section
+  // radius r_b along x, its mid-point at distance d from the pore centre. Every fibre end lies
+  // within hypot(L/2, r_b) of the mid-point, so for d + hypot(L/2, r_b) < R every fibre is whole
+  // inside: 1 exactly, whether or not the short cut for deep bonds applies (it does well inside,
+  // not near the surface).
+  const dem::Cell cell = dem::Cell::cube(1.0);
+  dem::Inclusions inc;
+  inc.centre = {Eigen::Vector3d(0.5, 0.5, 0.5)};
+  inc.radius = 0.3;
+  const double L = 0.04, r_b = 0.015, ends = std::hypot(0.5 * L, r_b);
+  const Eigen::Vector3d l(L, 0.0, 0.0);
+  for (double d : {0.0, 0.1, 0.2, inc.radius - ends - 1e-7, inc.radius - ends - 1e-12}) {
+    INFO("d = " << d);
+    const Eigen::Vector3d mid = inc.centre[0] + Eigen::Vector3d(0.0, d, 0.0);
+    const std::vector<double> s = dem::fibre_fractions_inside(cell, inc, mid - 0.5 * l, l, r_b);
+    bool all_whole = true;
+    for (double v : s) all_whole = all_whole && v == 1.0;
+    CHECK(all_whole);
+  }
+  // Across the surface the fibres nearer the centre are more inside.
+  const Eigen::Vector3d mid = inc.centre[0] + Eigen::Vector3d(0.0, inc.radius, 0.0);
+  const std::vector<double> s = dem::fibre_fractions_inside(cell, inc, mid - 0.5 * l, l, r_b);
+  CHECK(*std::min_element(s.begin(), s.end()) == 0.0);
+  CHECK(*std::max_element(s.begin(), s.end()) > 0.5);
 }
