@@ -2,11 +2,14 @@
 // SPDX-License-Identifier: MIT
 #include "calibrate/evaluator.hpp"
 
+#include <chrono>
 #include <sstream>
 
 #include "calibrate/fnv_hash.hpp"
 #include "core/error.hpp"
 #include "core/packing/generator.hpp"
+#include "core/packing/neighbour_search.hpp"
+#include "core/timing.hpp"
 
 namespace dem::calibrate {
 
@@ -76,6 +79,7 @@ Evaluation Evaluator::compute(const EvaluationPoint& point) {
   // The bond list depends only on the packing and the gap (and the rule, which one phase does not
   // use): kept while they stay, a new point only restiffens it. A restiffened network solves
   // bitwise as a fresh one, so results do not depend on which evaluations came before.
+  double seconds_search = 0.0;  // neighbour search, outside the network's own timings [s]
   const bool is_same_network = network_ && sample_->bonding.gap_ratio == point.gap_ratio &&
                                sample_->bonding.interface_rule == point.interface_rule;
   if (is_same_network) {
@@ -85,7 +89,15 @@ Evaluation Evaluator::compute(const EvaluationPoint& point) {
     sample_->materials = {point.material};
     sample_->bonding.gap_ratio = point.gap_ratio;
     sample_->bonding.interface_rule = point.interface_rule;
-    network_ = std::make_unique<StaticNetwork>(*sample_);
+    const auto start = std::chrono::steady_clock::now();
+    const double search = bond_search_gap(sample_->packing, sample_->bonding);
+    if (search > pairs_search_gap_) {
+      pairs_ = find_neighbour_pairs(sample_->packing.cell, sample_->packing.x,
+                                    sample_->packing.radius, search);
+      pairs_search_gap_ = search;
+    }
+    seconds_search = seconds_since(start);
+    network_ = std::make_unique<StaticNetwork>(*sample_, pairs_);
   }
   StaticSolverOptions solver;
   solver.tolerance = options_.solver_tolerance;
@@ -112,7 +124,7 @@ Evaluation Evaluator::compute(const EvaluationPoint& point) {
   e.iterations = h.solution.iterations;
   e.is_converged = h.solution.converged;
   e.estimated_error = h.solution.estimated_error;
-  e.seconds = h.seconds_bonding + h.seconds_setup + h.seconds_solve;
+  e.seconds = seconds_search + h.seconds_bonding + h.seconds_setup + h.seconds_solve;
   stats_.seconds_computing += e.seconds;
   return e;
 }

@@ -48,7 +48,8 @@ struct EvaluatorStats {
 
 /// Runs DEM evaluations (the static solve of dem::homogenize on a one-phase sample) of one
 /// packing, each at most once. The bond network of the last gap is kept (StaticNetwork): an
-/// evaluation at the same gap only restiffens it and solves, bitwise as a fresh build would.
+/// evaluation at the same gap only restiffens it and solves, bitwise as a fresh build would; one
+/// at another gap reuses the neighbour pairs of the widest gap searched so far.
 /// Results are looked up in, and stored to, the run cache under a key of everything that changes
 /// them (packing identity, every EvaluationPoint field, solver tolerance and iteration
 /// limit, load cases, DEM_VERSION, core_fingerprint() and kEvaluationFormat). The packing is
@@ -86,6 +87,10 @@ class Evaluator {
   PackingSource packing_;
   std::unique_ptr<Sample> sample_;          // built on the first computation
   std::unique_ptr<StaticNetwork> network_;  // bonds and operator of sample_'s gap and rule
+  // Neighbour pairs of the widest search so far: a smaller gap filters them (bitwise the same
+  // bonds), so a design over gaps searches the packing about once.
+  std::vector<NeighbourPair> pairs_;
+  double pairs_search_gap_ = -1.0;  // [m]; < 0: none yet
   EvaluatorOptions options_;
   std::unique_ptr<RunCache> cache_;
   EvaluatorStats stats_;

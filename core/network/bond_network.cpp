@@ -38,9 +38,7 @@ double mean_radius(const Packing& packing) {
          static_cast<double>(packing.radius.size());
 }
 
-std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
-                              const std::vector<BondMaterial>& materials,
-                              const BondingOptions& options) {
+double bond_search_gap(const Packing& packing, const BondingOptions& options) {
   if (!(options.gap_ratio >= 0.0) || !std::isfinite(options.gap_ratio)) {
     std::ostringstream msg;
     msg << options.gap_ratio_name << " must be a finite ratio >= 0 (of the mean radius), got "
@@ -48,18 +46,32 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
     throw InputError(msg.str());
   }
   validate(options.law, "law");
+  const double max_gap = options.gap_ratio * mean_radius(packing);
+  if (packing.radius.empty()) return max_gap;
+  const auto [r_small, r_large] = std::minmax_element(packing.radius.begin(), packing.radius.end());
+  return search_gap(options.law, *r_small, *r_large, max_gap);
+}
+
+std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
+                              const std::vector<BondMaterial>& materials,
+                              const BondingOptions& options) {
+  const double search = bond_search_gap(packing, options);
+  return build_bonds(packing, phase, materials, options,
+                     find_neighbour_pairs(packing.cell, packing.x, packing.radius, search));
+}
+
+std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
+                              const std::vector<BondMaterial>& materials,
+                              const BondingOptions& options,
+                              const std::vector<NeighbourPair>& wider_pairs) {
+  const double search = bond_search_gap(packing, options);
   const bool is_flat_joint = options.law.name == ContactLawName::flat_joint;
   const double max_gap = options.gap_ratio * mean_radius(packing);
-  const auto [r_small, r_large] = std::minmax_element(packing.radius.begin(), packing.radius.end());
-  const double search = packing.radius.empty()
-                            ? max_gap
-                            : search_gap(options.law, *r_small, *r_large, max_gap);
-  const std::vector<NeighbourPair> pairs =
-      find_neighbour_pairs(packing.cell, packing.x, packing.radius, search);
   // One bond per pair the law installs, in pair order, then the stiffness law on each.
   std::vector<Bond> bonds;
-  bonds.reserve(pairs.size());
-  for (const NeighbourPair& pair : pairs) {
+  bonds.reserve(wider_pairs.size());
+  for (const NeighbourPair& pair : wider_pairs) {
+    if (!(pair.surface_gap <= search)) continue;  // the test find_neighbour_pairs applies
     Bond b;
     b.i = pair.i;
     b.j = pair.j;

@@ -8,6 +8,7 @@
 
 #include "core/network/bond_material.hpp"
 #include "core/network/contact_law.hpp"
+#include "core/packing/neighbour_search.hpp"
 #include "core/packing/packing.hpp"
 
 namespace dem {
@@ -61,6 +62,21 @@ Bond bond_from_moduli(double normal_per_area, double shear_per_area, double inte
 std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
                               const std::vector<BondMaterial>& materials,
                               const BondingOptions& options);
+
+/// The surface gap build_bonds searches neighbour pairs within [m]: gap_ratio * mean radius for
+/// flat_joint, the law's own search range otherwise (search_gap, contact_law.hpp).
+/// @throws InputError for a negative or non-finite gap ratio or an invalid law.
+double bond_search_gap(const Packing& packing, const BondingOptions& options);
+
+/// build_bonds on neighbour pairs found once for a wider gap (find_neighbour_pairs at a search
+/// gap >= bond_search_gap(packing, options)): pairs beyond the search gap are skipped. A pair's
+/// gap does not depend on the search range, so the bonds are bitwise those of build_bonds; one
+/// search then serves every smaller gap (a surrogate's design points).
+/// @throws the errors of build_bonds.
+std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
+                              const std::vector<BondMaterial>& materials,
+                              const BondingOptions& options,
+                              const std::vector<NeighbourPair>& wider_pairs);
 
 /// Mean radius of the packing's spheres [m].
 double mean_radius(const Packing& packing);

@@ -50,6 +50,9 @@ struct Binned {
 // Bins per block of the parallel loop. Blocks are independent, and the pairs are put in their
 // final order by key afterwards, so the result does not depend on the thread count.
 constexpr int kBinsPerBlock = 256;
+// Pairs per sphere reserved up front: a random packing of fraction 0.62 has ~5 within a gap of
+// 0.4 mean radii and ~7 within 0.8 (half its coordination).
+constexpr std::size_t kPairsPerSphere = 8;
 
 // The grid, the wrapped spheres in bin order, and the image shifts h*n of every image in reach.
 class Grid {
@@ -108,6 +111,10 @@ class Grid {
   }
 
   int total_bins() const { return total_bins_; }
+  // Spheres in bins [from, to).
+  std::size_t members(int from, int to) const {
+    return static_cast<std::size_t>(bin_start_[to] - bin_start_[from]);
+  }
 
   // Appends the pairs of bin `bin` with its own members and with the bins of the half shell.
   void pairs_of_bin(int bin, std::vector<NeighbourPair>& out) const {
@@ -203,6 +210,8 @@ std::vector<NeighbourPair> find_neighbour_pairs(const Cell& cell,
 #pragma omp parallel for schedule(dynamic, 1) if (blocks > 1)
   for (int blk = 0; blk < blocks; ++blk) {
     const int end = std::min(grid.total_bins(), (blk + 1) * kBinsPerBlock);
+    // Room for the pairs of a dense packing at a wide gap, so the list grows without copies.
+    found[blk].reserve(kPairsPerSphere * grid.members(blk * kBinsPerBlock, end));
     for (int bin = blk * kBinsPerBlock; bin < end; ++bin) grid.pairs_of_bin(bin, found[blk]);
   }
 

@@ -43,14 +43,27 @@ StaticNetwork::StaticNetwork(const Sample& sample)
       phase_names_(sample.phase_names),
       bonding_(sample.bonding),
       materials_(sample.materials) {
+  install_bonds(sample.packing, nullptr);
+}
+
+StaticNetwork::StaticNetwork(const Sample& sample, const std::vector<NeighbourPair>& wider_pairs)
+    : radius_(sample.packing.radius),
+      phase_(sample.phase),
+      phase_names_(sample.phase_names),
+      bonding_(sample.bonding),
+      materials_(sample.materials) {
+  install_bonds(sample.packing, &wider_pairs);
+}
+
+void StaticNetwork::install_bonds(const Packing& packing,
+                                  const std::vector<NeighbourPair>* wider_pairs) {
   validate_materials(materials_);
   const auto start = std::chrono::steady_clock::now();
-  bonds_ = build_bonds(sample.packing, phase_, materials_, bonding_);
-  if (bonding_.law.name != ContactLawName::flat_joint) {
-    length_ = bond_lengths(sample.packing, bonds_);
-  }
+  bonds_ = wider_pairs ? build_bonds(packing, phase_, materials_, bonding_, *wider_pairs)
+                       : build_bonds(packing, phase_, materials_, bonding_);
+  if (bonding_.law.name != ContactLawName::flat_joint) length_ = bond_lengths(packing, bonds_);
   const double seconds_bonds = seconds_since(start);
-  build_operator(sample.packing);
+  build_operator(packing);
   seconds_bonding_ += seconds_bonds;
 }
 

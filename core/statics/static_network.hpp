@@ -28,6 +28,9 @@ class StaticNetwork {
   /// @throws InputError for bad materials or a gap that bonds nothing; NumericalError for a
   /// network that does not span the cell.
   explicit StaticNetwork(const Sample& sample);
+  /// The same on neighbour pairs found once for a wider gap (build_bonds with wider_pairs):
+  /// bitwise the network of StaticNetwork(sample).
+  StaticNetwork(const Sample& sample, const std::vector<NeighbourPair>& wider_pairs);
   /// The same for a bond network the caller installed (an RVE whose interface rule needs the
   /// inclusion geometry); sample.bonding is then used only by restiffen(materials).
   StaticNetwork(const Sample& sample, std::vector<Bond> bonds);
@@ -54,6 +57,8 @@ class StaticNetwork {
   const std::vector<BondMaterial>& materials() const { return materials_; }
 
  private:
+  // Bonds of the sample (from wider_pairs if given), then the operator.
+  void install_bonds(const Packing& packing, const std::vector<NeighbourPair>* wider_pairs);
   void build_operator(const Packing& packing);  // topology and operator of bonds_
   void validate_materials(const std::vector<BondMaterial>& materials) const;
 

@@ -31,9 +31,11 @@ bool same_bits(const dem::Matrix6d& a, const dem::Matrix6d& b) {
 TEST_CASE("Evaluations on a kept network are bitwise fresh builds, whatever the order",
           "[calibrate][evaluator][restiffen][determinism]") {
   // Three materials at one gap, one at another gap in between (the network is rebuilt there and
-  // then again for the first gap).
+  // then again for the first gap), and a wider gap last (forward: a new neighbour search;
+  // backward: the first search, whose pairs the smaller gaps then filter).
   const std::vector<EvaluationPoint> points = {point(1e11, 5.7, 0.4), point(3e11, 2.0, 0.4),
-                                               point(8e10, 9.0, 0.3), point(1e11, 12.0, 0.4)};
+                                               point(8e10, 9.0, 0.3), point(1e11, 12.0, 0.4),
+                                               point(1e11, 5.7, 0.6)};
   Evaluator forward(PackingSource::memory(dem::calibrate::testing::test_packing()),
                     EvaluatorOptions{});
   Evaluator backward(PackingSource::memory(dem::calibrate::testing::test_packing()),
