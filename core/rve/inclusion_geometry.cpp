@@ -17,7 +17,8 @@
 namespace dem {
 namespace {
 
-using detail::for_each_image;
+using detail::for_each_image_within;
+using detail::image_spacing;
 
 // Length fraction of the segment a + t l, t in [0, 1], inside the sphere (c, R).
 double chord_fraction(const Eigen::Vector3d& a, const Eigen::Vector3d& l, const Eigen::Vector3d& c,
@@ -199,11 +200,13 @@ double geometric_fraction(const Cell& cell, const Inclusions& inclusions) {
 
 bool inside_inclusion(const Cell& cell, const Inclusions& inclusions, const Eigen::Vector3d& x) {
   const double r2 = inclusions.radius * inclusions.radius;
+  const double spacing = image_spacing(cell);
   for (const Eigen::Vector3d& c : inclusions.centre) {
     bool inside = false;
-    for_each_image(cell, c, x, [&](const Eigen::Vector3d& image) {
-      if ((image - x).squaredNorm() < r2) inside = true;
-    });
+    for_each_image_within(cell, spacing, c, x, inclusions.radius,
+                          [&](const Eigen::Vector3d& image) {
+                            if ((image - x).squaredNorm() < r2) inside = true;
+                          });
     if (inside) return true;
   }
   return false;
@@ -213,9 +216,10 @@ double segment_fraction_inside(const Cell& cell, const Inclusions& inclusions,
                                const Eigen::Vector3d& a, const Eigen::Vector3d& l) {
   const Eigen::Vector3d mid = a + 0.5 * l;
   const double reach = inclusions.radius + 0.5 * l.norm();
+  const double spacing = image_spacing(cell);
   double inside = 0.0;
   for (const Eigen::Vector3d& c : inclusions.centre) {
-    for_each_image(cell, c, mid, [&](const Eigen::Vector3d& image) {
+    for_each_image_within(cell, spacing, c, mid, reach, [&](const Eigen::Vector3d& image) {
       if ((image - mid).squaredNorm() < reach * reach) {
         inside += chord_fraction(a, l, image, inclusions.radius);
       }
@@ -228,9 +232,10 @@ double sphere_fraction_inside(const Cell& cell, const Inclusions& inclusions,
                               const Eigen::Vector3d& x, double r) {
   const double R = inclusions.radius;
   const double own = 4.0 / 3.0 * kPi * r * r * r;
+  const double spacing = image_spacing(cell);
   double volume = 0.0;
   for (const Eigen::Vector3d& c : inclusions.centre) {
-    for_each_image(cell, c, x, [&](const Eigen::Vector3d& image) {
+    for_each_image_within(cell, spacing, c, x, R + r, [&](const Eigen::Vector3d& image) {
       const double d = (image - x).norm();
       if (d >= R + r) return;
       if (d <= std::abs(R - r)) {
@@ -284,8 +289,9 @@ std::vector<double> fibre_fractions_inside(const Cell& cell, const Inclusions& i
   // An image this close holds every fibre whole: chord_fraction() gives exactly 1 for each (both
   // roots lie beyond [0, 1] by far more than their rounding), so it is not evaluated.
   const double holds_all = (1.0 - 1e-6) * inclusions.radius - ends;
+  const double spacing = image_spacing(cell);
   for (const Eigen::Vector3d& c : inclusions.centre) {
-    for_each_image(cell, c, mid, [&](const Eigen::Vector3d& image) {
+    for_each_image_within(cell, spacing, c, mid, reach, [&](const Eigen::Vector3d& image) {
       const double distance2 = (image - mid).squaredNorm();
       if (distance2 >= reach * reach) return;
       if (holds_all > 0.0 && distance2 < holds_all * holds_all) {

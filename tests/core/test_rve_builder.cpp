@@ -2,12 +2,14 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "core/error.hpp"
 #include "core/network/bond_network.hpp"
 #include "core/network/topology.hpp"
 #include "core/packing/generator.hpp"
 #include "core/rve/builder.hpp"
+#include "core/rve/periodic_images.hpp"
 #include "core/types.hpp"
 #include "lattices.hpp"
 
@@ -378,4 +380,43 @@ TEST_CASE("Fibres wholly inside a pore are inside by exactly 1, up to the pore's
   const std::vector<double> s = dem::fibre_fractions_inside(cell, inc, mid - 0.5 * l, l, r_b);
   CHECK(*std::min_element(s.begin(), s.end()) == 0.0);
   CHECK(*std::max_element(s.begin(), s.end()) > 0.5);
+}
+
+TEST_CASE("Images within reach: the short cut visits every image the 27-image loop keeps",
+          "[core][rve]") {
+  // Sheared and stretched cells, random centres and points (also outside the cell), reaches from
+  // tiny to beyond the cell: the images at distance < reach are the same, bit for bit, in order.
+  std::mt19937_64 random(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t short_cuts = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+    h(0, 1) = 0.4 * u(random);
+    h(1, 2) = 0.4 * u(random);
+    h(2, 2) = 1.0 + 0.5 * u(random);
+    const dem::Cell cell(h);
+    const Eigen::Vector3d c = h * Eigen::Vector3d(u(random), u(random), u(random)).cwiseAbs();
+    const Eigen::Vector3d x = h * (1.5 * Eigen::Vector3d(u(random), u(random), u(random)));
+    const double reach = std::pow(10.0, 1.5 * u(random) - 0.8);
+    std::vector<Eigen::Vector3d> all, within;
+    const Eigen::Vector3d s = cell.fractional(x - c);
+    const Eigen::Vector3d base = c + cell.h() * s.array().round().matrix();
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        for (int k = -1; k <= 1; ++k) {
+          const Eigen::Vector3d image = base + cell.h() * Eigen::Vector3d(i, j, k);
+          if ((image - x).squaredNorm() < reach * reach) all.push_back(image);
+        }
+    std::size_t visits = 0;
+    dem::detail::for_each_image_within(cell, dem::detail::image_spacing(cell), c, x, reach,
+                                       [&](const Eigen::Vector3d& image) {
+                                         ++visits;
+                                         if ((image - x).squaredNorm() < reach * reach)
+                                           within.push_back(image);
+                                       });
+    short_cuts += visits == 1 ? 1 : 0;
+    REQUIRE(within.size() == all.size());
+    for (std::size_t k = 0; k < all.size(); ++k) CHECK(within[k] == all[k]);
+  }
+  CHECK(short_cuts > 300);  // the short cut is taken, not only the full loop
 }

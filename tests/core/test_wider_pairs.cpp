@@ -41,8 +41,8 @@ TEST_CASE("Bonds filtered from a wider search are bitwise those of a search at e
     dem::BondingOptions widest;
     widest.law = law;
     widest.gap_ratio = 0.8;
-    const std::vector<dem::NeighbourPair> pairs = dem::find_neighbour_pairs(
-        p.cell, p.x, p.radius, dem::bond_search_gap(p, widest));
+    const std::vector<dem::NeighbourPair> pairs =
+        dem::find_neighbour_pairs(p.cell, p.x, p.radius, dem::bond_search_gap(p, widest));
     std::size_t previous = 0;
     for (double gap : {0.05, 0.2, 0.4, 0.63, 0.8}) {
       INFO("law " << static_cast<int>(law.name) << ", gap ratio " << gap);
