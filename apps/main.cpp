@@ -18,15 +18,13 @@ namespace {
 // from).
 // - OpenMP threads that spin at barriers make a run many times slower when the cores are shared
 //   with other work: a short spin before sleeping.
-// - malloc takes blocks below 32 MiB from its heap, in transparent huge pages, and keeps what is
-//   freed instead of handing it back: on virtual machines a page fault costs microseconds, and
-//   first touching the packing, neighbour pairs and bonds was most of a 20k run's bonding stage;
-//   freed blocks (the packing file's parse tree, an evaluation's solver arrays) are reused by the
-//   next without new faults. Costs ~25 MB of peak memory at 20k; larger blocks (the solver's
-//   arrays of big cells) are mapped and returned as before.
+// - malloc takes blocks below 32 MiB from its heap, in transparent huge pages, instead of fresh
+//   4 KiB-paged mappings: on virtual machines a page fault costs microseconds, and first touching
+//   the packing, neighbour pairs and bonds was most of a 20k run's bonding stage; freed blocks
+//   (the packing file's parse tree) are reused without new faults. Costs ~20 MB of peak memory
+//   at 20k; larger blocks (the solver's arrays of big cells) are mapped and returned as before.
 constexpr const char* kMallocTunables =
-    "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:"
-    "glibc.malloc.trim_threshold=4294967296";
+    "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432";
 
 void restart_with_runtime_settings(char** argv) {
   if (std::getenv("DEMPC_THREADS_SET")) {
