@@ -295,36 +295,38 @@ PetscErrorCode PetscShellOperator::multiply_transformed(Mat matrix, Vec in, Vec 
   PetscFunctionReturn(0);
 }
 
-void PetscShellOperator::to_transformed(Vec b, Vec bh) {
+// in -> the full layout, one sweep, its result (`swept`) -> out.
+template <typename Sweep>
+void PetscShellOperator::sweep_between(Vec in, Vec out, const double* swept, Sweep sweep) {
   const double* local = nullptr;
-  petsc_check(VecGetArrayRead(b, &local), "VecGetArrayRead");
+  petsc_check(VecGetArrayRead(in, &local), "VecGetArrayRead");
   scatter_in(local, in_.data());
-  petsc_check(VecRestoreArrayRead(b, &local), "VecRestoreArrayRead");
-  detail::ForwardArgs forward;
-  forward.inverse = inverse_.data();
-  forward.v = in_.data();
-  forward.y = forward_.data();
-  forward_sweep(forward);
+  petsc_check(VecRestoreArrayRead(in, &local), "VecRestoreArrayRead");
+  sweep();
   double* result = nullptr;
-  petsc_check(VecGetArray(bh, &result), "VecGetArray");
-  gather_out(forward_.data(), result);
-  petsc_check(VecRestoreArray(bh, &result), "VecRestoreArray");
+  petsc_check(VecGetArray(out, &result), "VecGetArray");
+  gather_out(swept, result);
+  petsc_check(VecRestoreArray(out, &result), "VecRestoreArray");
+}
+
+void PetscShellOperator::to_transformed(Vec b, Vec bh) {
+  sweep_between(b, bh, forward_.data(), [this] {
+    detail::ForwardArgs forward;
+    forward.inverse = inverse_.data();
+    forward.v = in_.data();
+    forward.y = forward_.data();
+    forward_sweep(forward);
+  });
 }
 
 void PetscShellOperator::from_transformed(Vec xh, Vec q) {
-  const double* local = nullptr;
-  petsc_check(VecGetArrayRead(xh, &local), "VecGetArrayRead");
-  scatter_in(local, in_.data());
-  petsc_check(VecRestoreArrayRead(xh, &local), "VecRestoreArrayRead");
-  detail::BackwardArgs backward;
-  backward.inverse = inverse_.data();
-  backward.v = in_.data();
-  backward.t = backward_.data();
-  backward_sweep(backward);
-  double* result = nullptr;
-  petsc_check(VecGetArray(q, &result), "VecGetArray");
-  gather_out(backward_.data(), result);
-  petsc_check(VecRestoreArray(q, &result), "VecRestoreArray");
+  sweep_between(xh, q, backward_.data(), [this] {
+    detail::BackwardArgs backward;
+    backward.inverse = inverse_.data();
+    backward.v = in_.data();
+    backward.t = backward_.data();
+    backward_sweep(backward);
+  });
 }
 
 // With SSOR z = D r (the transformed system's block preconditioner), else z = D^+ r. Keeps r

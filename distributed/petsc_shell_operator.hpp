@@ -71,6 +71,8 @@ class PetscShellOperator {
   void for_own_tiles(int colour, Visit visit) const;
   void forward_sweep(const detail::ForwardArgs& args) const;
   void backward_sweep(const detail::BackwardArgs& args) const;
+  template <typename Sweep>
+  void sweep_between(Vec in, Vec out, const double* swept, Sweep sweep);
 
   const detail::OperatorLayout& layout_;
   // The kernels for `cases_` cases (one signature for any case count).

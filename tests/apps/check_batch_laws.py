@@ -6,24 +6,12 @@
 import json
 import os
 import shutil
-import subprocess
 import sys
+
+from cli_check import expect, run
 
 SMALL = ["--particles", "1500", "--no-cache"]
 SURROGATE = ["--samples", "48", "--max-degree", "6"]
-
-
-def run(command, expect_ok=True):
-    done = subprocess.run(command, capture_output=True, text=True)
-    if (done.returncode == 0) != expect_ok:
-        raise SystemExit("unexpected exit %d: %s\n%s" % (done.returncode, " ".join(command),
-                                                         done.stderr))
-    return done.stderr
-
-
-def expect(condition, what):
-    if not condition:
-        raise SystemExit("FAILED: " + what)
 
 
 def refused(command, text):

@@ -10,21 +10,14 @@ import shutil
 import subprocess
 import sys
 
+from cli_check import expect, run
+
 
 def export(dempc, table, phase, target, out, packing=None, expect_ok=True):
     command = [dempc, "export", table, phase, "--to", target, "--out", out]
     if packing:
         command += ["--packing", packing]
-    done = subprocess.run(command, capture_output=True, text=True)
-    if (done.returncode == 0) != expect_ok:
-        raise SystemExit("unexpected exit %d: %s\n%s" % (done.returncode, " ".join(command),
-                                                         done.stderr))
-    return done.stderr
-
-
-def expect(condition, what):
-    if not condition:
-        raise SystemExit("FAILED: " + what)
+    return run(command, expect_ok)
 
 
 def packing_of(dempc, work):
