@@ -13,15 +13,36 @@
 
 namespace {
 
-// OpenMP threads that spin at barriers make a run many times slower when the cores are shared
-// with other work. libgomp reads its settings before main(), so when the user chose none the
-// program restarts itself once with a short spin before sleeping.
-void prefer_polite_threads(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT") ||
-      std::getenv("DEMPC_THREADS_SET")) {
+// Settings libgomp and glibc read before main(): when the user chose none, the program restarts
+// itself once with them. Results do not change (only how threads wait and where memory comes
+// from).
+// - OpenMP threads that spin at barriers make a run many times slower when the cores are shared
+//   with other work: a short spin before sleeping.
+// - malloc advises its heap and its mapped blocks as transparent huge pages: on virtual machines
+//   a 4 KiB page fault costs microseconds, and first touching the packing, neighbour pairs and
+//   bonds was most of a 20k run's bonding stage. Only the advice: blocks are mapped and returned
+//   as before, so peak memory stays as it was. (Keeping freed memory as well, via mmap_threshold
+//   and trim_threshold, grew a calibration's heap to ~250 MB of huge pages whose faulting and
+//   compaction cost more than it saved.)
+constexpr const char* kMallocTunables = "glibc.malloc.hugetlb=1";
+
+void restart_with_runtime_settings(char** argv) {
+  if (std::getenv("DEMPC_THREADS_SET")) {
+    // The restarted process: glibc has read its tunables; children get the user's environment.
+    if (std::getenv("DEMPC_TUNABLES_SET")) {
+      unsetenv("GLIBC_TUNABLES");
+      unsetenv("DEMPC_TUNABLES_SET");
+    }
     return;
   }
-  setenv("GOMP_SPINCOUNT", "2000", 1);
+  const bool is_threads_chosen = std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT");
+  const bool is_memory_chosen = std::getenv("GLIBC_TUNABLES") != nullptr;
+  if (is_threads_chosen && is_memory_chosen) return;
+  if (!is_threads_chosen) setenv("GOMP_SPINCOUNT", "2000", 1);
+  if (!is_memory_chosen) {
+    setenv("GLIBC_TUNABLES", kMallocTunables, 1);
+    setenv("DEMPC_TUNABLES_SET", "1", 1);
+  }
   setenv("DEMPC_THREADS_SET", "1", 1);
   execv("/proc/self/exe", argv);  // returns only on failure: then carry on as we are
 }
@@ -39,7 +60,7 @@ int fail(const std::exception& e, int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  prefer_polite_threads(argv);
+  restart_with_runtime_settings(argv);
   const dem::farm::Session session(argc, argv);  // mpirun -n K: the job's ranks
   CLI::App app{"dempc: DEM periodic-cell homogenization and calibration of bonded-particle models"};
   app.require_subcommand(1);
