@@ -18,13 +18,15 @@ namespace {
 // from).
 // - OpenMP threads that spin at barriers make a run many times slower when the cores are shared
 //   with other work: a short spin before sleeping.
-// - malloc advises its heap and its mapped blocks as transparent huge pages: on virtual machines
-//   a 4 KiB page fault costs microseconds, and first touching the packing, neighbour pairs and
-//   bonds was most of a 20k run's bonding stage. Only the advice: blocks are mapped and returned
-//   as before, so peak memory stays as it was. (Keeping freed memory as well, via mmap_threshold
-//   and trim_threshold, grew a calibration's heap to ~250 MB of huge pages whose faulting and
-//   compaction cost more than it saved.)
-constexpr const char* kMallocTunables = "glibc.malloc.hugetlb=1";
+// - malloc takes blocks below 32 MiB from its heap, in transparent huge pages, and keeps what is
+//   freed instead of handing it back: on virtual machines a 4 KiB page fault costs microseconds,
+//   and first touching the packing, neighbour pairs and bonds was most of a 20k run's bonding
+//   stage; freed blocks (the packing file's parse tree, an evaluation's arrays) are reused
+//   without new faults. The solver's large arrays are mapped outside the heap
+//   (core/statics/solver_buffer.hpp), so the kept heap stays small.
+constexpr const char* kMallocTunables =
+    "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:"
+    "glibc.malloc.trim_threshold=4294967296";
 
 void restart_with_runtime_settings(char** argv) {
   if (std::getenv("DEMPC_THREADS_SET")) {

@@ -31,7 +31,7 @@ class HugePageAllocator {
   HugePageAllocator(const HugePageAllocator<U>&) noexcept {}  // NOLINT: allocator rebind
 
   T* allocate(std::size_t n);
-  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  void deallocate(T* p, std::size_t n) noexcept;
 
   template <typename U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {
@@ -52,8 +52,27 @@ class HugePageAllocator {
   }
 };
 
-/// Advises [p, p + bytes) as transparent huge pages where the range covers whole huge pages.
-void advise_huge_pages(void* p, std::size_t bytes) noexcept;
+/// Maps `bytes` (a multiple of kHugePageBytes) of zeroed memory aligned to a huge page, advised
+/// as transparent huge pages; nullptr when the system refuses.
+void* map_huge_pages(std::size_t bytes) noexcept;
+/// Returns a block from map_huge_pages().
+void unmap_huge_pages(void* p, std::size_t bytes) noexcept;
+
+/// Rounded up to whole huge pages so the tail does not fall back to small pages.
+inline std::size_t huge_page_rounded(std::size_t bytes) noexcept {
+  constexpr std::size_t page = HugePageAllocator<char>::kHugePageBytes;
+  return (bytes + page - 1) / page * page;
+}
+
+template <typename T>
+void HugePageAllocator<T>::deallocate(T* p, std::size_t n) noexcept {
+  const std::size_t bytes = n * sizeof(T);
+  if (bytes >= kHugePageThreshold) {
+    unmap_huge_pages(p, huge_page_rounded(bytes));
+  } else {
+    std::free(p);
+  }
+}
 
 template <typename T>
 T* HugePageAllocator<T>::allocate(std::size_t n) {
@@ -61,10 +80,9 @@ T* HugePageAllocator<T>::allocate(std::size_t n) {
   const std::size_t bytes = n * sizeof(T);
   void* p = nullptr;
   if (bytes >= kHugePageThreshold) {
-    // Rounded up to whole huge pages so the tail does not fall back to small pages.
-    const std::size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
-    if (posix_memalign(&p, kHugePageBytes, rounded) != 0) p = nullptr;
-    if (p) advise_huge_pages(p, rounded);
+    // Mapped by us, not malloc: the block goes back to the system when freed whatever malloc's
+    // tunables, so a long calibration's heap does not fill with solver arrays.
+    p = map_huge_pages(huge_page_rounded(bytes));
   } else {
     const std::size_t align = alignof(T) > 64 ? alignof(T) : 64;
     if (posix_memalign(&p, align, bytes == 0 ? align : bytes) != 0) p = nullptr;
