@@ -4,9 +4,9 @@
 
 #include <petscsys.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
-#include <new>
 #include <string>
 
 #include "core/error.hpp"
@@ -15,34 +15,76 @@
 namespace dem {
 namespace {
 
-// PETSc's memory from the solver's huge-page allocator: PETSc's vectors and matrices are first
-// touched like the solver's arrays, and on 4 KiB pages that costs ~3 ms per MiB here (KSPSetUp
-// of the matrix-free CG, which allocates CG's work vectors, took 2.4 s at 200k spheres with
-// PETSc's own malloc and 0.8 s with this one).
+// PETSc's memory in huge pages like the solver's arrays: PETSc's vectors and matrices are first
+// touched like them, and on 4 KiB pages that costs ~3 ms per MiB here (KSPSetUp of the
+// matrix-free CG, which allocates CG's work vectors, took 2.4 s at 200k spheres with PETSc's own
+// malloc and 0.8 s in huge pages). PETSc frees by pointer alone, so each block starts with a
+// header saying how it was obtained: large blocks are mapped (map_huge_pages, outside malloc's
+// heap, as the solver's allocator does), small ones come from malloc.
+struct BlockHeader {
+  std::size_t bytes;   // as requested
+  std::size_t mapped;  // bytes mapped, 0 when from malloc
+};
+constexpr std::size_t kHeaderBytes = 64;  // keeps the data at PETSc's largest alignment
+static_assert(sizeof(BlockHeader) <= kHeaderBytes, "header fits its slot");
+
+void* allocate_block(std::size_t bytes) {
+  const std::size_t total = bytes + kHeaderBytes;
+  BlockHeader header{bytes, 0};
+  void* base = nullptr;
+  if (total >= HugePageAllocator<char>::kHugePageThreshold) {
+    header.mapped = huge_page_rounded(total);
+    base = map_huge_pages(header.mapped);
+  } else if (posix_memalign(&base, kHeaderBytes, total) != 0) {
+    base = nullptr;
+  }
+  if (!base) return nullptr;
+  std::memcpy(base, &header, sizeof header);
+  return static_cast<char*>(base) + kHeaderBytes;
+}
+
+BlockHeader header_of(void* p) {
+  BlockHeader header;
+  std::memcpy(&header, static_cast<char*>(p) - kHeaderBytes, sizeof header);
+  return header;
+}
+
+void free_block(void* p) {
+  if (!p) return;
+  const BlockHeader header = header_of(p);
+  void* base = static_cast<char*>(p) - kHeaderBytes;
+  if (header.mapped > 0) {
+    unmap_huge_pages(base, header.mapped);
+  } else {
+    std::free(base);
+  }
+}
+
 PetscErrorCode huge_malloc(std::size_t bytes, PetscBool clear, int, const char[], const char[],
                            void** result) {
-  try {
-    *result = HugePageAllocator<char>().allocate(bytes);
-  } catch (const std::bad_alloc&) {
-    return PETSC_ERR_MEM;
-  }
+  *result = allocate_block(bytes);
+  if (!*result) return PETSC_ERR_MEM;
   if (clear) std::memset(*result, 0, bytes);
   return 0;
 }
 
 PetscErrorCode huge_free(void* p, int, const char[], const char[]) {
-  std::free(p);
+  free_block(p);
   return 0;
 }
 
 PetscErrorCode huge_realloc(std::size_t bytes, int, const char[], const char[], void** result) {
   if (bytes == 0) {
-    std::free(*result);
+    free_block(*result);
     *result = nullptr;
     return 0;
   }
-  void* p = std::realloc(*result, bytes);
+  void* p = allocate_block(bytes);
   if (!p) return PETSC_ERR_MEM;
+  if (*result) {
+    std::memcpy(p, *result, std::min(bytes, header_of(*result).bytes));
+    free_block(*result);
+  }
   *result = p;
   return 0;
 }
