@@ -23,6 +23,7 @@
 #include "core/statics/homogenization.hpp"
 #include "core/statics/static_network.hpp"
 #include "core/timing.hpp"
+#include "farm/rank_farm.hpp"
 
 namespace dem::app {
 namespace {
@@ -224,6 +225,7 @@ void bench_error(BenchOptions options, CLI::App* cmd) {
   const std::string csv = cmd->count("--csv") ? options.csv : "error_bench.csv";
   const std::string plot = options.plot.empty() ? "error_bench.svg" : options.plot;
   const nlohmann::json doc = run_error_bench(eo);
+  if (!farm::is_writer()) return;  // mpirun: rank 0 writes and reports for the job
   emit_json(doc, out);
   write_error_bench_csv(doc, csv);
   const std::string svg = write_error_bench_plot(doc, plot);

@@ -33,6 +33,7 @@
 #include "core/rve/analysis.hpp"
 #include "core/statics/static_network.hpp"
 #include "core/timing.hpp"
+#include "farm/rank_farm.hpp"
 
 #ifdef __GLIBC__
 #include <malloc.h>
@@ -365,7 +366,7 @@ BenchGrid bench_grid(const ErrorBenchOptions& options) {
 struct Bench {
   const BenchGrid& grid;
   const RveCase& rve;
-  PeakMemory memory;
+  PeakMemory& memory;
   Measurements m;
 };
 
@@ -465,11 +466,25 @@ double measure_rve_static(const Sample& glass, std::size_t n, int seed, Bench& b
   return total;
 }
 
+// One packing (N, seed) that some path of the grid measures: the bench's unit of work.
+struct PackingItem {
+  std::size_t particles;
+  int seed;
+};
+
+// The packings in the order of a serial run: seed by seed, N ascending.
+std::vector<PackingItem> packing_items(const BenchGrid& grid) {
+  std::vector<PackingItem> items;
+  for (int seed = 1; seed <= grid.seeds; ++seed)
+    for (std::size_t n : grid.all_sizes)
+      if (grid.is_static(n, seed) || grid.is_explicit(n, seed)) items.push_back({n, seed});
+  return items;
+}
+
 // Every path the grid asks of the packing (n, seed), with a progress line after the static ones.
 void measure_packing(std::size_t n, int seed, Clock::time_point bench_start, Bench& b) {
   const bool is_static = b.grid.is_static(n, seed);
   const bool is_explicit = b.grid.is_explicit(n, seed);
-  if (!is_static && !is_explicit) return;
   PackingSpec spec;
   spec.particles = n;
   spec.seed = static_cast<std::uint64_t>(seed);
@@ -490,6 +505,84 @@ void measure_packing(std::size_t n, int seed, Clock::time_point bench_start, Ben
     measure_explicit(glass, "glass", "", n, seed, b.m, b.memory);
     measure_explicit(series_rve_cell(glass, b.rve), "ga_50", "series", n, seed, b.m, b.memory);
   }
+}
+
+// The exact text of one packing's measurements, for the rank farm (JSON numbers round-trip).
+std::string measurements_text(const Measurements& m) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& [key, list] : m.runs) {
+    nlohmann::json seeds = nlohmann::json::array();
+    for (const Run& r : list) {
+      seeds.push_back({{"q", r.q},
+                       {"quantities", r.quantities},
+                       {"seconds", r.seconds},
+                       {"iterations", r.iterations},
+                       {"peak_rss", r.peak_rss},
+                       {"seed", r.seed}});
+    }
+    runs.push_back({{"cell", key.cell},
+                    {"path", key.path},
+                    {"rule", key.rule},
+                    {"particles", key.particles},
+                    {"tolerance", key.tolerance},
+                    {"runs", seeds}});
+  }
+  nlohmann::json packing = nlohmann::json::array();
+  for (const auto& [n, seconds] : m.packing_seconds)
+    packing.push_back({{"particles", n}, {"seconds", seconds}});
+  return nlohmann::json{{"runs", runs},
+                        {"packing_seconds", packing},
+                        {"explicit_not_reached", m.explicit_not_reached}}
+      .dump();
+}
+
+// Appends the measurements of measurements_text() to `m`. Taken in item order, every list comes
+// out in the order a serial run appends to it.
+void add_measurements(const std::string& text, Measurements& m) {
+  const nlohmann::json j = nlohmann::json::parse(text);
+  for (const nlohmann::json& setting : j.at("runs")) {
+    std::vector<Run>& list =
+        m.runs[{setting.at("cell").get<std::string>(), setting.at("path").get<std::string>(),
+                setting.at("rule").get<std::string>(), setting.at("particles").get<std::size_t>(),
+                setting.at("tolerance").get<double>()}];
+    for (const nlohmann::json& s : setting.at("runs")) {
+      Run r;
+      r.q = s.at("q").get<std::array<double, kQuantities>>();
+      r.quantities = s.at("quantities").get<int>();
+      r.seconds = s.at("seconds").get<double>();
+      r.iterations = s.at("iterations").get<long>();
+      r.peak_rss = s.at("peak_rss").get<double>();
+      r.seed = s.at("seed").get<int>();
+      list.push_back(r);
+    }
+  }
+  for (const nlohmann::json& p : j.at("packing_seconds")) {
+    std::vector<double>& list = m.packing_seconds[p.at("particles").get<std::size_t>()];
+    for (const nlohmann::json& t : p.at("seconds")) list.push_back(t.get<double>());
+  }
+  for (const nlohmann::json& line : j.at("explicit_not_reached"))
+    m.explicit_not_reached.push_back(line.get<std::string>());
+}
+
+// Every packing of the grid measured. Under mpirun the ranks share the packings (farm::map,
+// round-robin) and every rank gets all the measurements in item order: the rows are those of a
+// serial run but for the times and peak memory, each measured on the rank that ran the packing.
+Measurements measure_all(const BenchGrid& grid, const RveCase& rve, PeakMemory& memory,
+                         Clock::time_point bench_start) {
+  const std::vector<PackingItem> items = packing_items(grid);
+  const std::vector<std::string> parts =
+      farm::map(items.size(), [&](const std::vector<std::size_t>& share) {
+        std::vector<std::string> texts;
+        for (std::size_t i : share) {
+          Bench b{grid, rve, memory, {}};
+          measure_packing(items[i].particles, items[i].seed, bench_start, b);
+          texts.push_back(measurements_text(b.m));
+        }
+        return texts;
+      });
+  Measurements m;
+  for (const std::string& part : parts) add_measurements(part, m);
+  return m;
 }
 
 // Glass: the mean over seeds at the largest N and tightest tolerance.
@@ -704,7 +797,11 @@ std::string machine_description(const std::string& load_start) {
                 std::thread::hardware_concurrency(),
                 first_line_of("/proc/cpuinfo", "model name").c_str(), max_threads(),
                 load_start.c_str(), load_average().c_str());
-  return machine;
+  if (farm::size() == 1) return machine;
+  // The ranks ran their packings side by side: on one machine they shared its cores.
+  return std::string(machine) + "; " + std::to_string(farm::size()) +
+         " MPI ranks (each with these threads) ran the packings side by side: a time or peak "
+         "memory is that of the rank that ran its packing (the load above is rank 0's)";
 }
 
 nlohmann::json references_json(const Reference& glass, const Reference& rve) {
@@ -782,13 +879,12 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
   const auto bench_start = Clock::now();
   const std::string load_start = load_average();
   const RveCase rve = load_rve_case(options.scene);
-  Bench b{grid, rve, {}, {}};
-  for (int seed = 1; seed <= grid.seeds; ++seed)
-    for (std::size_t n : grid.all_sizes) measure_packing(n, seed, bench_start, b);
+  PeakMemory memory;
+  const Measurements m = measure_all(grid, rve, memory, bench_start);
 
-  const std::map<std::string, Reference> refs = {{"glass", glass_reference(b.m, grid)},
+  const std::map<std::string, Reference> refs = {{"glass", glass_reference(m, grid)},
                                                  {"ga_50", rve_reference(rve)}};
-  const nlohmann::json rows = setting_rows(b.m, refs, grid);
+  const nlohmann::json rows = setting_rows(m, refs, grid);
   const ErrorBenchTable table = error_bench_table(
       {{"format", "dempc-error-bench"}, {"version", 1}, {"settings", rows}}, "this run");
   return {{"format", "dempc-error-bench"},
@@ -799,7 +895,8 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
           {"machine",
            {{"description", machine_description(load_start)},
             {"cores", std::thread::hardware_concurrency()},
-            {"threads", max_threads()}}},
+            {"threads", max_threads()},
+            {"ranks", farm::size()}}},
           {"wall_seconds", seconds_since(bench_start)},
           {"options",
            {{"sizes", grid.sizes},
@@ -810,13 +907,13 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
             {"explicit_seeds", options.explicit_seeds},
             {"scene", options.scene}}},
           {"cells", cell_descriptions(rve, options.scene)},
-          {"definitions", definitions(b.memory.is_per_setting())},
+          {"definitions", definitions(memory.is_per_setting())},
           {"references", references_json(refs.at("glass"), refs.at("ga_50"))},
           {"settings", rows},
           {"scaling", time_scaling(table)},
-          {"packing_scaling", packing_scaling(b.m)},
+          {"packing_scaling", packing_scaling(m)},
           {"key_points", key_points(table, grid.rules)},
-          {"explicit_not_reached", b.m.explicit_not_reached}};
+          {"explicit_not_reached", m.explicit_not_reached}};
 }
 
 void write_error_bench_csv(const nlohmann::json& doc, const std::string& path) {

@@ -1,15 +1,15 @@
 # The MPI task farm (DEM_WITH_MPI only, label mpi): `mpirun -n 2 dempc ...` writes bitwise the
-# outputs of the serial run, rank 0 alone writes the run cache, and a rank that dies fails the job
+# outputs of the serial run (bench --error: but for its times and peak memory), rank 0 alone writes the run cache, and a rank that dies fails the job
 # with nothing written.
 add_test(NAME mpi_farm_matches_serial
          COMMAND ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc> -DMPIEXEC=${DEM_MPIEXEC}
-                 -DDATA=${PROJECT_SOURCE_DIR}/tests/apps/data
+                 -DDATA=${PROJECT_SOURCE_DIR}/tests/apps/data -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DCOMPARE=${PROJECT_SOURCE_DIR}/tests/tools/compare_outputs.py
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/farm
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_farm.cmake)
 add_test(NAME mpi_farm_rank_failure
          COMMAND ${CMAKE_COMMAND} -DDEMPC=$<TARGET_FILE:dempc> -DMPIEXEC=${DEM_MPIEXEC}
-                 -DDATA=${PROJECT_SOURCE_DIR}/tests/apps/data
+                 -DDATA=${PROJECT_SOURCE_DIR}/tests/apps/data -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/farm_failure
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_farm_failure.cmake)
 # Two ranks of one thread each: the 2-core CI machine is not oversubscribed by the test itself.

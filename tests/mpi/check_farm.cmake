@@ -1,9 +1,11 @@
 # Serial and `mpirun -n 2` runs of surrogate build, batch and sweep on small inputs write the same
-# files, bit for bit except wall times (compare_outputs.py; summary.txt byte for byte). A 2-rank
-# build with a run cache leaves every evaluation in it: rank 0 stored the other rank's results.
-# Arguments: -DDEMPC -DMPIEXEC -DDATA -DCOMPARE -DOUT.
+# files, bit for bit except wall times (compare_outputs.py; summary.txt byte for byte), and so do
+# those of bench --error but for what it measures of the machine (times, peak memory:
+# compare_error_bench.py). A 2-rank build with a run cache leaves every evaluation in it: rank 0
+# stored the other rank's results.
+# Arguments: -DDEMPC -DMPIEXEC -DDATA -DSOURCE -DCOMPARE -DOUT.
 file(REMOVE_RECURSE ${OUT})
-file(MAKE_DIRECTORY ${OUT}/serial ${OUT}/ranks)
+file(MAKE_DIRECTORY ${OUT}/serial ${OUT}/ranks ${OUT}/bench_serial ${OUT}/bench_ranks)
 include(${CMAKE_CURRENT_LIST_DIR}/../apps/helpers.cmake)
 set(mpi ${MPIEXEC} -n 2 --oversubscribe)
 set(small --particles 1500 --samples 48 --max-degree 6)
@@ -22,10 +24,25 @@ foreach(mode serial ranks)
   run(2 ${launch} ${DEMPC} batch ${DATA}/batch_phases.json ${small} --no-cache
       --surrogate ${o}/surrogate.json --table ${o}/table.json --out ${o}/batch.json)
   run(0 ${launch} ${DEMPC} sweep ${DATA}/small_sweep.json --no-plots --out-dir ${o}/sweep)
+  # Three packings (N 500 seeds 1 and 2, N 1000 seed 1; the explicit path at 500 seed 1): rank 1
+  # measures the second, so the rows merge the ranks' seeds.
+  set(b ${OUT}/bench_${mode})
+  run(0 ${launch} ${DEMPC} bench --error --sizes 500,1000 --seeds 2 --largest-seeds 1
+      --tolerances 1e-3,1e-6 --explicit-sizes 500 --explicit-seeds 1
+      --scene ${SOURCE}/data/scenes/ga_50.json --out ${b}/eb.json --csv ${b}/eb.csv
+      --plot ${b}/eb.svg)
 endforeach()
 find_program(PYTHON NAMES python3 REQUIRED)
 run(0 ${PYTHON} ${COMPARE} ${OUT}/serial ${OUT}/ranks)
 require_text("${last_output}" "5 files compared, 0 differ")
+file(READ ${OUT}/bench_ranks/eb.json bench)
+string(JSON ranks GET "${bench}" machine ranks)
+if(NOT ranks EQUAL 2)
+  message(FATAL_ERROR "bench --error under mpirun -n 2 ran on ${ranks} rank(s)")
+endif()
+run(0 ${PYTHON} ${CMAKE_CURRENT_LIST_DIR}/compare_error_bench.py ${OUT}/bench_serial/eb.json
+    ${OUT}/bench_serial/eb.csv ${OUT}/bench_ranks/eb.json ${OUT}/bench_ranks/eb.csv)
+require_text("${last_output}" "26 settings compared, 0 differences")
 file(READ ${OUT}/serial/sweep/summary.txt a)
 file(READ ${OUT}/ranks/sweep/summary.txt b)
 if(NOT a STREQUAL b)
