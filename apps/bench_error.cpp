@@ -887,16 +887,16 @@ nlohmann::json run_error_bench(const ErrorBenchOptions& options) {
   const nlohmann::json rows = setting_rows(m, refs, grid);
   const ErrorBenchTable table = error_bench_table(
       {{"format", "dempc-error-bench"}, {"version", 1}, {"settings", rows}}, "this run");
+  nlohmann::json machine = {{"description", machine_description(load_start)},
+                            {"cores", std::thread::hardware_concurrency()},
+                            {"threads", max_threads()}};
+  if (farm::size() > 1) machine["ranks"] = farm::size();  // mpirun: the packings were shared
   return {{"format", "dempc-error-bench"},
           {"version", 1},
           {"units", "SI: moduli Pa, times s, memory bytes; errors relative [-]"},
           {"command", options.command},
           {"date", utc_now()},
-          {"machine",
-           {{"description", machine_description(load_start)},
-            {"cores", std::thread::hardware_concurrency()},
-            {"threads", max_threads()},
-            {"ranks", farm::size()}}},
+          {"machine", machine},
           {"wall_seconds", seconds_since(bench_start)},
           {"options",
            {{"sizes", grid.sizes},

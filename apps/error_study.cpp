@@ -88,7 +88,7 @@ ErrorBenchTable error_bench_table(const nlohmann::json& doc, const std::string& 
   if (top.has("machine")) {
     JsonFields machine(top.member("machine"), top.path("machine"));
     table.machine = machine.text_or("description", "");
-    skip_recorded(machine, {"cores", "threads"});
+    skip_recorded(machine, {"cores", "threads", "ranks"});
     machine.finish();
   }
   const nlohmann::json& rows = top.member("settings");

@@ -43,6 +43,7 @@ endif()
 run(0 ${PYTHON} ${CMAKE_CURRENT_LIST_DIR}/compare_error_bench.py ${OUT}/bench_serial/eb.json
     ${OUT}/bench_serial/eb.csv ${OUT}/bench_ranks/eb.json ${OUT}/bench_ranks/eb.csv)
 require_text("${last_output}" "26 settings compared, 0 differences")
+run(0 ${DEMPC} bench --target-error 5% --error-bench ${OUT}/bench_ranks/eb.json)  # reads back
 file(READ ${OUT}/serial/sweep/summary.txt a)
 file(READ ${OUT}/ranks/sweep/summary.txt b)
 if(NOT a STREQUAL b)
