@@ -20,7 +20,9 @@ SceneRun run_scene(const Scene& scene, Packing packing, const std::string& scene
     run.dynamics = explicit_homogenize(scene_sample(scene, std::move(packing)), scene.explicit_solver);
     run.report = explicit_report(*run.dynamics, scene.explicit_solver, path.why);
   } else {
-    run.statics = homogenize(scene_sample(scene, std::move(packing)), scene.solver);
+    StaticSolverOptions solver = scene.solver;
+    solver.keep_fields = false;  // the report needs C only
+    run.statics = homogenize(scene_sample(scene, std::move(packing)), solver);
     run.report = homogenization_report(*run.statics);
     if (scene.solver_type != SolverType::static_equilibrium) run.report["solver"]["why"] = path.why;
   }

@@ -14,7 +14,7 @@
 namespace dem::app {
 
 /// One run of a scene by the solver its path chooses: the "dempc-result" report and the result
-/// it was made from (exactly one of the two is set).
+/// it was made from (exactly one of the two is set; the static one without fields).
 struct SceneRun {
   nlohmann::json report;
   std::optional<Homogenization> statics;

@@ -103,6 +103,7 @@ Evaluation Evaluator::compute(const EvaluationPoint& point) {
   solver.tolerance = options_.solver_tolerance;
   solver.max_iterations = options_.max_iterations;
   solver.cases = point.cases;
+  solver.keep_fields = false;  // an evaluation keeps C and scalars only
   const Homogenization h = network_->homogenize(solver);
   if (!h.solution.converged) {
     std::ostringstream msg;

@@ -31,18 +31,21 @@ constexpr int kMaxTilesPerAxis = 256;
 //   [[Du, -a k_s N], [a k_s N, a^2 k_s (I - n n^T) + Dt]],
 // Du = k_s I + (k_n - k_s) n n^T, Dt = k_b I + (k_t - k_b) n n^T, N the cross-product matrix of n
 // (from B^T D B with B = [[-I, a N], [0, -I]], using Du N = k_s N and N^T N = I - n n^T).
-void add_own_block(const detail::HalfBond& h, double* M) {
+// Added to the packed upper triangle P only: the block is exactly symmetric term by term (N is
+// antisymmetric, nn = n_r n_c = n_c n_r), so the lower triangle would repeat these sums bitwise.
+void add_own_block(const detail::HalfBond& h, double* P) {
   const double* n = h.n;
   const double a = h.lever_own, ks = h.shear;
   const double N[3][3] = {{0.0, -n[2], n[1]}, {n[2], 0.0, -n[0]}, {-n[1], n[0], 0.0}};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
+  for (int r = 0; r < 3; ++r) {
+    for (int c = r; c < 3; ++c) {
       const double nn = n[r] * n[c], id = (r == c) ? 1.0 : 0.0;
-      M[6 * r + c] += ks * id + h.normal_excess * nn;
-      M[6 * r + 3 + c] -= a * ks * N[r][c];
-      M[6 * (3 + r) + c] += a * ks * N[r][c];
-      M[6 * (3 + r) + 3 + c] += a * a * ks * (id - nn) + h.bending * id + h.twisting_excess * nn;
+      P[detail::packed_index(r, c)] += ks * id + h.normal_excess * nn;
+      P[detail::packed_index(3 + r, 3 + c)] +=
+          a * a * ks * (id - nn) + h.bending * id + h.twisting_excess * nn;
     }
+    for (int c = 0; c < 3; ++c) P[detail::packed_index(r, 3 + c)] -= a * ks * N[r][c];
+  }
 }
 
 // Loaded spheres in original order: the provisional numbering, before tiling.
@@ -221,16 +224,12 @@ void sort_half_bonds(detail::OperatorLayout& layout, std::size_t s) {
   layout.upper[s] = k;
 }
 
-// The packed diagonal block of sphere s from its half-bonds, symmetrised.
+// The packed diagonal block of sphere s from its half-bonds.
 void assemble_block(detail::OperatorLayout& layout, std::size_t s) {
-  double M[36] = {};
+  double P[detail::kBlockStride] = {};
   for (std::uint32_t q = layout.first[s]; q < layout.first[s + 1]; ++q)
-    add_own_block(layout.half[q], M);
-  double* packed = &layout.block[detail::kBlockStride * s];
-  std::fill(packed, packed + detail::kBlockStride, 0.0);
-  for (int r = 0; r < 6; ++r)
-    for (int c = r; c < 6; ++c)
-      packed[detail::packed_index(r, c)] = 0.5 * (M[6 * r + c] + M[6 * c + r]);
+    add_own_block(layout.half[q], P);
+  std::copy(P, P + detail::kBlockStride, &layout.block[detail::kBlockStride * s]);
 }
 
 }  // namespace

@@ -14,9 +14,11 @@ namespace dem {
 /// Allocator for large solver arrays. Blocks of at least kHugePageThreshold are 2 MiB aligned and
 /// advised as transparent huge pages (Linux): first-touching a fresh 4 KiB-paged array costs ~3 ms
 /// per MiB in page faults on virtual machines like the one the targets were measured on (more
-/// than the whole solve), while huge pages cost ~0.1 ms per MiB. `construct()` without arguments
-/// default-initialises, so `Buffer<double>(n)` leaves the values indeterminate: fill before
-/// reading.
+/// than the whole solve), while huge pages cost ~0.1 ms per MiB. Freed large blocks are kept
+/// (up to a bound) and handed out again, so repeated solves (a calibration's evaluations) reuse
+/// memory already touched. `construct()` without arguments default-initialises, so
+/// `Buffer<double>(n)` leaves the values indeterminate (a reused block holds old values): fill
+/// before reading.
 template <typename T>
 class HugePageAllocator {
  public:
@@ -52,10 +54,12 @@ class HugePageAllocator {
   }
 };
 
-/// Maps `bytes` (a multiple of kHugePageBytes) of zeroed memory aligned to a huge page, advised
-/// as transparent huge pages; nullptr when the system refuses.
+/// `bytes` (a multiple of kHugePageBytes) aligned to a huge page: a block freed earlier through
+/// unmap_huge_pages() (its old contents left in place), else fresh zeroed memory mapped and
+/// advised as transparent huge pages; nullptr when the system refuses. Thread-safe.
 void* map_huge_pages(std::size_t bytes) noexcept;
-/// Returns a block from map_huge_pages().
+/// Frees a block from map_huge_pages() (given its size): kept for reuse while the kept blocks
+/// total at most 512 MiB, the oldest going back to the system first. Thread-safe.
 void unmap_huge_pages(void* p, std::size_t bytes) noexcept;
 
 /// Rounded up to whole huge pages so the tail does not fall back to small pages.
@@ -80,8 +84,8 @@ T* HugePageAllocator<T>::allocate(std::size_t n) {
   const std::size_t bytes = n * sizeof(T);
   void* p = nullptr;
   if (bytes >= kHugePageThreshold) {
-    // Mapped by us, not malloc: the block goes back to the system when freed whatever malloc's
-    // tunables, so a long calibration's heap does not fill with solver arrays.
+    // Mapped by us, not malloc: freed blocks are kept for reuse only up to a bound, whatever
+    // malloc's tunables, so a long calibration's heap does not fill with solver arrays.
     p = map_huge_pages(huge_page_rounded(bytes));
   } else {
     const std::size_t align = alignof(T) > 64 ? alignof(T) : 64;

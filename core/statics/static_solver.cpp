@@ -497,6 +497,7 @@ StaticSolution solve_cases(const BondOperator& op, const StaticSolverOptions& op
     }
   }
 
+  if (!options.keep_fields) return sol;
   // Fields, with each spanning component's mean translation removed.
   const int components = op.component_count();
   std::vector<std::array<double, 3 * R>> mean(components);

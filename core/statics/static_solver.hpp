@@ -47,6 +47,9 @@ struct StaticSolverOptions {
   /// loaded spheres (e.g. the same packing at a neighbouring K*), same number of cases. Not owned;
   /// must outlive the call. Null: start from zero fluctuation.
   const StaticSolution* initial_guess = nullptr;
+  /// false: the caller needs no fields (an evaluation needs only C), and the threaded solver
+  /// leaves StaticSolution::w and theta empty. Not part of a run's identity: C is the same.
+  bool keep_fields = true;
   /// Null: the threaded SSOR-CG of this file. Not part of a run's identity: a backend must give
   /// C to the same tolerance.
   StaticSolverBackend backend = nullptr;
@@ -64,7 +67,8 @@ struct StaticSolution {
   double relative_residual = 0.0;  ///< max over cases of |K q + f| / |f| at exit [-]
   double asymmetry = 0.0;          ///< max |C - C^T| / max |C| before symmetrisation [-]
   /// Fluctuation w [m] and rotation theta [rad] of each loaded sphere per load case, with the
-  /// mean translation of every spanning component removed.
+  /// mean translation of every spanning component removed. Empty from the
+  /// threaded solver without StaticSolverOptions::keep_fields.
   std::vector<std::vector<Eigen::Vector3d>> w, theta;
 };
 
