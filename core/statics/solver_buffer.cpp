@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <mutex>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -41,6 +42,16 @@ void* trimmed(void* p, std::size_t mapped, std::size_t bytes) noexcept {
   if (mapped > bytes) munmap(static_cast<char*>(p) + bytes, mapped - bytes);
   return p;
 }
+
+// A block of `bytes` that starts with the `mapped` bytes of block p, moved (the kernel moves
+// the page tables, nothing is copied or zeroed again) to the front of a fresh aligned mapping:
+// only the rest is touched fresh. nullptr if the system refuses (p is then unmapped).
+void* grown(void* p, std::size_t mapped, std::size_t bytes) noexcept {
+  void* q = map_fresh(bytes);
+  if (q && mremap(p, mapped, mapped, MREMAP_MAYMOVE | MREMAP_FIXED, q) != MAP_FAILED) return q;
+  munmap(p, mapped);
+  return q;
+}
 #else
 void* map_fresh(std::size_t bytes) noexcept {
   void* p = nullptr;
@@ -50,6 +61,11 @@ void* map_fresh(std::size_t bytes) noexcept {
 void unmap(void* p, std::size_t) noexcept { std::free(p); }
 
 void* trimmed(void* p, std::size_t, std::size_t) noexcept { return p; }  // freed whole later
+
+void* grown(void* p, std::size_t, std::size_t bytes) noexcept {
+  std::free(p);
+  return map_fresh(bytes);
+}
 #endif
 
 // Freed blocks kept for the next allocation: an evaluation of a calibration or a surrogate
@@ -61,22 +77,28 @@ class KeptBlocks {
  public:
   static constexpr std::size_t kKeptBytes = std::size_t{512} << 20;
 
-  // A kept block of exactly `bytes`, else the smallest larger one trimmed to `bytes`; nullptr
-  // if none is large enough.
+  // A kept block of exactly `bytes`, else the smallest larger one trimmed to `bytes`, else the
+  // largest smaller one grown to `bytes`; nullptr if none is kept.
   void* take(std::size_t bytes) noexcept {
-    std::lock_guard<std::mutex> guard(lock_);
-    std::size_t best = blocks_.size();
-    for (std::size_t k = blocks_.size(); k-- > 0;) {
-      const std::size_t size = blocks_[k].second;
-      if (size < bytes) continue;
-      if (best == blocks_.size() || size < blocks_[best].second) best = k;
-      if (size == bytes) break;  // the most recently kept of this size
+    std::size_t mapped = 0;
+    void* p = nullptr;
+    {
+      std::lock_guard<std::mutex> guard(lock_);
+      if (blocks_.empty()) return nullptr;
+      std::size_t best = blocks_.size();
+      for (std::size_t k = blocks_.size(); k-- > 0;) {
+        const std::size_t size = blocks_[k].second;
+        if (size == bytes) {  // the most recently kept of this size
+          best = k;
+          break;
+        }
+        if (best == blocks_.size() || better_fit(size, blocks_[best].second, bytes)) best = k;
+      }
+      std::tie(p, mapped) = blocks_[best];
+      blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(best));
+      total_ -= mapped;
     }
-    if (best == blocks_.size()) return nullptr;
-    const auto [p, size] = blocks_[best];
-    blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(best));
-    total_ -= size;
-    return trimmed(p, size, bytes);
+    return mapped >= bytes ? trimmed(p, mapped, bytes) : grown(p, mapped, bytes);
   }
 
   // Keeps a freed block, or returns it to the system when it alone exceeds the bound.
@@ -102,6 +124,14 @@ class KeptBlocks {
   }
 
  private:
+  // Is a kept block of `size` bytes a better start for `bytes` than one of `other` bytes? Any
+  // large enough beats any too small; then the smaller of the large enough (least trimmed), or
+  // the larger of the too small (least grown).
+  static bool better_fit(std::size_t size, std::size_t other, std::size_t bytes) {
+    if ((size >= bytes) != (other >= bytes)) return size >= bytes;
+    return size >= bytes ? size < other : size > other;
+  }
+
   std::mutex lock_;
   std::vector<std::pair<void*, std::size_t>> blocks_;  // oldest first
   std::size_t total_ = 0;                              // bytes kept
