@@ -37,13 +37,16 @@ void add_own_block(const detail::HalfBond& h, double* P) {
   const double* n = h.n;
   const double a = h.lever_own, ks = h.shear;
   const double N[3][3] = {{0.0, -n[2], n[1]}, {n[2], 0.0, -n[0]}, {-n[1], n[0], 0.0}};
+#pragma GCC unroll 3
   for (int r = 0; r < 3; ++r) {
+#pragma GCC unroll 3
     for (int c = r; c < 3; ++c) {
       const double nn = n[r] * n[c], id = (r == c) ? 1.0 : 0.0;
       P[detail::packed_index(r, c)] += ks * id + h.normal_excess * nn;
       P[detail::packed_index(3 + r, 3 + c)] +=
           a * a * ks * (id - nn) + h.bending * id + h.twisting_excess * nn;
     }
+#pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) P[detail::packed_index(r, 3 + c)] -= a * ks * N[r][c];
   }
 }
@@ -119,7 +122,9 @@ bool bonds_join_adjacent_tiles(const TilePlan& plan, const std::vector<Bond>& bo
     for (int a = 0; a < 3; ++a) {
       const int n = plan.tiles[a];
       if (n < 3) continue;
-      const int diff = ((plan.coord[j][a] - plan.coord[i][a]) % n + n) % n;
+      // Tile coordinates lie in [0, n), so one wrap makes the difference periodic.
+      int diff = plan.coord[j][a] - plan.coord[i][a];
+      if (diff < 0) diff += n;
       if (!(diff == 0 || diff == 1 || diff == n - 1)) {
         ++distant;
         break;

@@ -123,6 +123,18 @@ class KeptBlocks {
     }
   }
 
+  void release() noexcept {
+    std::lock_guard<std::mutex> guard(lock_);
+    for (const auto& [p, size] : blocks_) unmap(p, size);
+    blocks_.clear();
+    total_ = 0;
+  }
+
+  std::size_t total() const noexcept {
+    std::lock_guard<std::mutex> guard(lock_);
+    return total_;
+  }
+
  private:
   // Is a kept block of `size` bytes a better start for `bytes` than one of `other` bytes? Any
   // large enough beats any too small; then the smaller of the large enough (least trimmed), or
@@ -132,7 +144,7 @@ class KeptBlocks {
     return size >= bytes ? size < other : size > other;
   }
 
-  std::mutex lock_;
+  mutable std::mutex lock_;
   std::vector<std::pair<void*, std::size_t>> blocks_;  // oldest first
   std::size_t total_ = 0;                              // bytes kept
 };
@@ -151,5 +163,9 @@ void* map_huge_pages(std::size_t bytes) noexcept {
 }
 
 void unmap_huge_pages(void* p, std::size_t bytes) noexcept { kept_blocks().keep(p, bytes); }
+
+std::size_t kept_huge_page_bytes() noexcept { return kept_blocks().total(); }
+
+void release_kept_huge_pages() noexcept { kept_blocks().release(); }
 
 }  // namespace dem

@@ -61,6 +61,10 @@ void* map_huge_pages(std::size_t bytes) noexcept;
 /// Frees a block from map_huge_pages() (given its size): kept for reuse while the kept blocks
 /// total at most 512 MiB, the oldest going back to the system first. Thread-safe.
 void unmap_huge_pages(void* p, std::size_t bytes) noexcept;
+/// Bytes of the freed blocks kept for reuse now (at most 512 MiB).
+std::size_t kept_huge_page_bytes() noexcept;
+/// Returns every kept block to the system (e.g. before work that needs the memory elsewhere).
+void release_kept_huge_pages() noexcept;
 
 /// Rounded up to whole huge pages so the tail does not fall back to small pages.
 inline std::size_t huge_page_rounded(std::size_t bytes) noexcept {
