@@ -69,7 +69,8 @@ TEST_CASE("threads allocating and freeing large blocks never share one", "[solve
   for (int t = 0; t < 4; ++t) {
     threads.emplace_back([t, &failures] {
       for (int round = 0; round < 50; ++round) {
-        const std::size_t n = (std::size_t{1} << 17) * static_cast<std::size_t>(1 + (t + round) % 3);
+        const auto size_class = static_cast<std::size_t>(1 + (t + round) % 3);
+        const std::size_t n = (std::size_t{1} << 17) * size_class;
         dem::Buffer<std::uint64_t> v(n);
         const std::uint64_t mark = 1000u * static_cast<std::uint64_t>(t) + round;
         for (std::size_t k = 0; k < n; k += 512) v[k] = mark;
