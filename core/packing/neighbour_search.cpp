@@ -12,8 +12,6 @@
 namespace dem {
 namespace {
 
-int floor_div(int a, int b) { return (a >= 0) ? a / b : -((-a + b - 1) / b); }
-
 // Bins along one cell direction. With at least 3 bins a neighbour lies in the adjacent bins; in a
 // cell narrower than that the direction has a single bin and the search walks over images.
 struct Axis {
@@ -41,11 +39,17 @@ bool image_is_positive(const Eigen::Vector3i& n) {
   return false;
 }
 
-// A sphere in bin order: wrapped centre and radius [m], and its index in the input.
+// A sphere in bin order: wrapped centre and radius [m], its index in the input, and the image
+// shift it was wrapped by (wrapped = x - h*shift) when that fits in a byte per axis.
 struct Binned {
   double x, y, z, r;
   std::uint32_t index;
+  std::array<std::int8_t, 3> shift;
 };
+
+// Fresh memory is expensive (a page fault per 4 KiB on first touch), so the grid keeps only the
+// binned spheres, the bin starts and, for centres far outside the cell, the image shifts.
+bool fits_in_byte(const Eigen::Vector3i& n) { return n.cwiseAbs().maxCoeff() <= 127; }
 
 // Bins per block of the parallel loop. Blocks are independent, and the pairs are put in their
 // final order by key afterwards, so the result does not depend on the thread count.
@@ -66,30 +70,43 @@ class Grid {
     for (int d = 0; d < 3; ++d) axis_[d] = make_axis(cell.width(d), range);
     total_bins_ = axis_[0].bins * axis_[1].bins * axis_[2].bins;
 
-    shift_.resize(count);
-    std::vector<int> bin_of(count);
-    std::vector<Eigen::Vector3d> wrapped(count);
-#pragma omp parallel for schedule(static) if (count > 8192)
-    for (std::size_t p = 0; p < count; ++p) {
-      shift_[p] = cell.image_of(x[p]);
-      wrapped[p] = x[p] - cell.h() * shift_[p].cast<double>();
-      const Eigen::Vector3d s = cell.fractional(wrapped[p]);
+    // The bin of each sphere, then (in place) its place in bin order: a stable counting sort, so
+    // the members of a bin are in input order.
+    std::vector<int> place(count);
+    bool is_far = false;  // some shift does not fit in a byte
+    const std::ptrdiff_t spheres = static_cast<std::ptrdiff_t>(count);
+#pragma omp parallel for schedule(static) reduction(|| : is_far) if (count > 8192)
+    for (std::ptrdiff_t p = 0; p < spheres; ++p) {
+      const Eigen::Vector3i shift = cell.image_of(x[p]);
+      is_far = is_far || !fits_in_byte(shift);
+      const Eigen::Vector3d s = cell.fractional(wrapped(cell, x[p], shift));
       std::array<int, 3> at;
       for (int d = 0; d < 3; ++d) {
         at[d] = std::clamp(static_cast<int>(s[d] * axis_[d].bins), 0, axis_[d].bins - 1);
       }
-      bin_of[p] = flat(at[0], at[1], at[2]);
+      place[p] = flat(at[0], at[1], at[2]);
     }
-    // Stable counting sort: the members of a bin are in input order.
     bin_start_.assign(total_bins_ + 1, 0);
-    for (std::size_t p = 0; p < count; ++p) ++bin_start_[bin_of[p] + 1];
+    for (std::size_t p = 0; p < count; ++p) ++bin_start_[place[p] + 1];
     for (int b = 0; b < total_bins_; ++b) bin_start_[b + 1] += bin_start_[b];
+    {
+      std::vector<int> fill(bin_start_.begin(), bin_start_.end() - 1);
+      for (std::size_t p = 0; p < count; ++p) place[p] = fill[place[p]]++;
+    }
+    if (is_far) far_shift_.resize(count);
     binned_.resize(count);
-    std::vector<int> fill(bin_start_.begin(), bin_start_.end() - 1);
     double extent = 0.0;  // largest wrapped coordinate [m]
-    for (std::size_t p = 0; p < count; ++p) {
-      const Eigen::Vector3d& w = wrapped[p];
-      binned_[fill[bin_of[p]]++] = {w[0], w[1], w[2], radius[p], static_cast<std::uint32_t>(p)};
+#pragma omp parallel for schedule(static) reduction(max : extent) if (count > 8192)
+    for (std::ptrdiff_t p = 0; p < spheres; ++p) {
+      const Eigen::Vector3i shift = cell.image_of(x[p]);
+      const Eigen::Vector3d w = wrapped(cell, x[p], shift);
+      Binned& b = binned_[place[p]];
+      b = {w[0], w[1], w[2], radius[p], static_cast<std::uint32_t>(p), {0, 0, 0}};
+      if (is_far) {
+        far_shift_[p] = shift;
+      } else {
+        for (int d = 0; d < 3; ++d) b.shift[d] = static_cast<std::int8_t>(shift[d]);
+      }
       extent = std::max(extent, w.cwiseAbs().maxCoeff());
     }
 
@@ -131,7 +148,7 @@ class Grid {
           Eigen::Vector3i image;
           for (int d = 0; d < 3; ++d) {
             const int raw = at[d] + offset[d], bins = axis_[d].bins;
-            image[d] = bins == 1 ? raw : floor_div(raw, bins);
+            image[d] = bins == 1 ? raw : (raw < 0 ? -1 : (raw >= bins ? 1 : 0));
             b[d] = raw - image[d] * bins;
           }
           const int other = flat(b[0], b[1], b[2]);
@@ -152,12 +169,20 @@ class Grid {
         }
   }
 
-  // Image of sphere j relative to its wrapped position, as NeighbourPair::image wants it.
-  Eigen::Vector3i output_image(std::uint32_t i, std::uint32_t j, const Eigen::Vector3i& n) const {
-    return n - shift_[j] + shift_[i];
+  // Image of sphere j relative to its position as given, as NeighbourPair::image wants it.
+  Eigen::Vector3i output_image(const Binned& i, const Binned& j, const Eigen::Vector3i& n) const {
+    return n - shift(j) + shift(i);
   }
 
  private:
+  static Eigen::Vector3d wrapped(const Cell& cell, const Eigen::Vector3d& x,
+                                 const Eigen::Vector3i& shift) {
+    return x - cell.h() * shift.cast<double>();
+  }
+  Eigen::Vector3i shift(const Binned& b) const {
+    return far_shift_.empty() ? Eigen::Vector3i(b.shift[0], b.shift[1], b.shift[2])
+                              : far_shift_[b.index];
+  }
   int flat(int a, int b, int c) const { return (a * axis_[1].bins + b) * axis_[2].bins + c; }
   int image_code(const Eigen::Vector3i& n) const {
     return ((n[0] + axis_[0].reach) * side_[1] + (n[1] + axis_[1].reach)) * side_[2] +
@@ -176,7 +201,7 @@ class Grid {
     const Eigen::Vector3d l((bj.x + o[0]) - bi.x, (bj.y + o[1]) - bi.y, (bj.z + o[2]) - bi.z);
     const double gap = l.norm() - bi.r - bj.r;
     if (gap <= max_gap_) {
-      out.push_back({bi.index, bj.index, output_image(bi.index, bj.index, image), gap});
+      out.push_back({bi.index, bj.index, output_image(bi, bj, image), gap});
     }
   }
 
@@ -184,7 +209,7 @@ class Grid {
   std::array<Axis, 3> axis_;
   std::array<int, 3> side_{};
   int total_bins_ = 1;
-  std::vector<Eigen::Vector3i> shift_;  // wrapped = x - h*shift
+  std::vector<Eigen::Vector3i> far_shift_;  // wrapped = x - h*shift, if a shift exceeds a byte
   std::vector<int> bin_start_;
   std::vector<Binned> binned_;
   std::vector<Eigen::Vector3d> image_shift_;
@@ -215,16 +240,16 @@ std::vector<NeighbourPair> find_neighbour_pairs(const Cell& cell,
     for (int bin = blk * kBinsPerBlock; bin < end; ++bin) grid.pairs_of_bin(bin, found[blk]);
   }
 
-  // Order by (i, j, image): a counting sort by i, then a small sort within each i.
+  // Order by (i, j, image): a counting sort by i, then a small sort within each i. The sort
+  // advances start[i] to the end of i's pairs, so i's pairs then begin at start[i - 1].
   std::vector<std::size_t> start(count + 1, 0);
   for (const auto& f : found)
     for (const NeighbourPair& p : f) ++start[p.i + 1];
   for (std::size_t i = 0; i < count; ++i) start[i + 1] += start[i];
   std::vector<NeighbourPair> pairs(start[count]);
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (const auto& f : found)
-      for (const NeighbourPair& p : f) pairs[fill[p.i]++] = p;
+  for (auto& f : found) {
+    for (const NeighbourPair& p : f) pairs[start[p.i]++] = p;
+    std::vector<NeighbourPair>().swap(f);
   }
   const auto order = [](const NeighbourPair& a, const NeighbourPair& b) {
     return std::tie(a.j, a.image[0], a.image[1], a.image[2]) <
@@ -233,7 +258,7 @@ std::vector<NeighbourPair> find_neighbour_pairs(const Cell& cell,
   const std::ptrdiff_t spheres = static_cast<std::ptrdiff_t>(count);
 #pragma omp parallel for schedule(static) if (count > 8192)
   for (std::ptrdiff_t i = 0; i < spheres; ++i) {
-    std::sort(pairs.begin() + start[i], pairs.begin() + start[i + 1], order);
+    std::sort(pairs.begin() + (i > 0 ? start[i - 1] : 0), pairs.begin() + start[i], order);
   }
   return pairs;
 }
