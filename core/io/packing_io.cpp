@@ -16,6 +16,7 @@
 #include "core/io/foreign_packing.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/io/packing_binary.hpp"
+#include "core/io/packing_json.hpp"
 #include "core/io/text_file.hpp"
 #include "core/packing/packing_checks.hpp"
 
@@ -220,6 +221,17 @@ class Reader {
 
 }  // namespace
 
+Packing read_packing_json_tree(std::string_view text, const std::string& source) {
+  const Reader reader(source);
+  json root;
+  try {
+    root = json::parse(text.begin(), text.end());
+  } catch (const json::exception& e) {
+    reader.fail(std::string("not valid JSON: ") + e.what());
+  }
+  return reader.read(root);
+}
+
 void save_packing(const Packing& packing, const std::string& path, PackingFormat format) {
   if (packing.x.size() != packing.radius.size()) {
     throw std::invalid_argument("save_packing: " + std::to_string(packing.x.size()) +
@@ -252,15 +264,10 @@ Packing parse_packing(std::string_view bytes, const std::string& source) {
   Packing packing;
   if (is_binary_packing(bytes)) {
     packing = parse_binary_packing(bytes, source);
+  } else if (std::optional<Packing> direct = read_packing_json_direct(bytes)) {
+    packing = std::move(*direct);  // a valid document, read without a parse tree
   } else {
-    const Reader reader(source);
-    json root;
-    try {
-      root = json::parse(bytes.begin(), bytes.end());
-    } catch (const json::exception& e) {
-      reader.fail(std::string("not valid JSON: ") + e.what());
-    }
-    packing = reader.read(root);
+    packing = read_packing_json_tree(bytes, source);
   }
   check_loaded_packing(packing, source);
   return packing;
