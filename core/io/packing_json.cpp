@@ -31,20 +31,25 @@ class DirectReader {
     packing.x.reserve(most);
     packing.radius.reserve(most);
     Eigen::Matrix3d h;
-    const bool is_read = object<6>({"format", "version", "units", "spec", "cell", "spheres"},
-                                   [&](std::size_t key) {
-                                     switch (key) {
-                                       case 0: return is_string("dempc-packing");
-                                       case 1: {
-                                         std::uint64_t version = 0;
-                                         return unsigned_integer(version) && version == 1;
-                                       }
-                                       case 2: return is_string("SI");
-                                       case 3: return spec(packing.spec);
-                                       case 4: return cell(h);
-                                       default: return spheres(packing);
-                                     }
-                                   });
+    const bool is_read =
+        object<6>({"format", "version", "units", "spec", "cell", "spheres"}, [&](std::size_t key) {
+          switch (key) {
+            case 0:
+              return is_string("dempc-packing");
+            case 1: {
+              std::uint64_t version = 0;
+              return unsigned_integer(version) && version == 1;
+            }
+            case 2:
+              return is_string("SI");
+            case 3:
+              return spec(packing.spec);
+            case 4:
+              return cell(h);
+            default:
+              return spheres(packing);
+          }
+        });
     skip_space();
     if (!is_read || at_ != end_ || packing.x.size() != packing.radius.size()) return std::nullopt;
     for (const double r : packing.radius) {
@@ -171,11 +176,16 @@ class DirectReader {
     return object<5>({"particles", "mean_radius", "radius_ratio", "packing_fraction", "seed"},
                      [&](std::size_t key) {
                        switch (key) {
-                         case 0: return unsigned_integer(spec.particles);
-                         case 1: return number(spec.mean_radius);
-                         case 2: return number(spec.radius_ratio);
-                         case 3: return number(spec.packing_fraction);
-                         default: return unsigned_integer(spec.seed);
+                         case 0:
+                           return unsigned_integer(spec.particles);
+                         case 1:
+                           return number(spec.mean_radius);
+                         case 2:
+                           return number(spec.radius_ratio);
+                         case 3:
+                           return number(spec.packing_fraction);
+                         default:
+                           return unsigned_integer(spec.seed);
                        }
                      });
   }

@@ -8,6 +8,9 @@
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace dem {
 namespace {
@@ -134,39 +137,38 @@ class Grid {
   }
 
   // Appends the pairs of bin `bin` with its own members and with the bins of the half shell.
+  // Along axis 2 the bins of a row that lie side by side in memory at one image are one run.
   void pairs_of_bin(int bin, std::vector<NeighbourPair>& out) const {
-    const int bz = bin % axis_[2].bins, by = (bin / axis_[2].bins) % axis_[1].bins,
-              bx = bin / (axis_[2].bins * axis_[1].bins);
-    const std::array<int, 3> at{bx, by, bz};
     const int from = bin_start_[bin], to = bin_start_[bin + 1];
     if (from == to) return;
-    for (int ox = 0; ox <= axis_[0].reach; ++ox)
-      for (int oy = ox > 0 ? -axis_[1].reach : 0; oy <= axis_[1].reach; ++oy)
-        for (int oz = (ox > 0 || oy > 0) ? -axis_[2].reach : 0; oz <= axis_[2].reach; ++oz) {
-          const std::array<int, 3> offset{ox, oy, oz};
-          std::array<int, 3> b;
-          Eigen::Vector3i image;
-          for (int d = 0; d < 3; ++d) {
-            const int raw = at[d] + offset[d], bins = axis_[d].bins;
-            image[d] = bins == 1 ? raw : (raw < 0 ? -1 : (raw >= bins ? 1 : 0));
-            b[d] = raw - image[d] * bins;
+    const std::array<int, 3> at{bin / (axis_[2].bins * axis_[1].bins),
+                                (bin / axis_[2].bins) % axis_[1].bins, bin % axis_[2].bins};
+    Eigen::Vector3i image;
+    std::array<int, 3> b;
+    for (int ox = 0; ox <= axis_[0].reach; ++ox) {
+      step(0, at[0], ox, b[0], image[0]);
+      for (int oy = ox > 0 ? -axis_[1].reach : 0; oy <= axis_[1].reach; ++oy) {
+        step(1, at[1], oy, b[1], image[1]);
+        const int row = flat(b[0], b[1], 0);
+        // The run starting at the own bin pairs each member only with those after it.
+        bool is_own_run = ox == 0 && oy == 0;
+        int oz = is_own_run ? 0 : -axis_[2].reach;
+        while (oz <= axis_[2].reach) {
+          int first_bin;
+          step(2, at[2], oz, first_bin, image[2]);
+          int last_bin = first_bin;
+          for (++oz; oz <= axis_[2].reach; ++oz) {
+            int next, next_image;
+            step(2, at[2], oz, next, next_image);
+            if (next != last_bin + 1 || next_image != image[2]) break;
+            last_bin = next;
           }
-          const int other = flat(b[0], b[1], b[2]);
-          const bool is_own_bin = ox == 0 && oy == 0 && oz == 0;
-          const Eigen::Vector3d& o = image_shift_[image_code(image)];
-          for (int m = from; m < to; ++m) {
-            const Binned& a = binned_[m];
-            const int first = is_own_bin ? m + 1 : bin_start_[other];
-            for (int k = first; k < bin_start_[other + 1]; ++k) {
-              const Binned& c = binned_[k];
-              const double lx = (c.x + o[0]) - a.x, ly = (c.y + o[1]) - a.y,
-                           lz = (c.z + o[2]) - a.z;
-              const double cut = a.r + c.r + max_gap_ + margin_;
-              if (!(lx * lx + ly * ly + lz * lz <= cut * cut) || cut < 0.0) continue;
-              add_pair(a, c, image, out);
-            }
-          }
+          scan_run(from, to, bin_start_[row + first_bin], bin_start_[row + last_bin + 1],
+                   is_own_run, image, out);
+          is_own_run = false;
         }
+      }
+    }
   }
 
   // Image of sphere j relative to its position as given, as NeighbourPair::image wants it.
@@ -187,6 +189,54 @@ class Grid {
   int image_code(const Eigen::Vector3i& n) const {
     return ((n[0] + axis_[0].reach) * side_[1] + (n[1] + axis_[1].reach)) * side_[2] +
            (n[2] + axis_[2].reach);
+  }
+
+  // Bin coordinate and image of offset o from bin coordinate `at` along axis d: one bin walks
+  // over images, and >= 3 bins reach one bin beyond either end.
+  void step(int d, int at, int offset, int& bin, int& image) const {
+    const int raw = at + offset, bins = axis_[d].bins;
+    image = bins == 1 ? raw : (raw < 0 ? -1 : (raw >= bins ? 1 : 0));
+    bin = raw - image * bins;
+  }
+
+  // The members [from, to) of a bin against the spheres [run_from, run_to) at image n; in the
+  // run starting at the bin itself, each member against those after it.
+  void scan_run(int from, int to, int run_from, int run_to, bool is_own_run,
+                const Eigen::Vector3i& n, std::vector<NeighbourPair>& out) const {
+    const Eigen::Vector3d& o = image_shift_[image_code(n)];
+    for (int m = from; m < to; ++m) {
+      const Binned& a = binned_[m];
+      int k = is_own_run ? m + 1 : run_from;
+#ifdef __SSE2__
+      // Two spheres at a time; the lanes do the scalar loop's operations, so they decide alike.
+      const __m128d ax = _mm_set1_pd(a.x), ay = _mm_set1_pd(a.y), az = _mm_set1_pd(a.z);
+      const __m128d ox = _mm_set1_pd(o[0]), oy = _mm_set1_pd(o[1]), oz = _mm_set1_pd(o[2]);
+      const __m128d ar = _mm_set1_pd(a.r), gap = _mm_set1_pd(max_gap_);
+      const __m128d margin = _mm_set1_pd(margin_), zero = _mm_setzero_pd();
+      for (; k + 2 <= run_to; k += 2) {
+        const Binned &c0 = binned_[k], &c1 = binned_[k + 1];
+        const __m128d lx = _mm_sub_pd(_mm_add_pd(_mm_set_pd(c1.x, c0.x), ox), ax);
+        const __m128d ly = _mm_sub_pd(_mm_add_pd(_mm_set_pd(c1.y, c0.y), oy), ay);
+        const __m128d lz = _mm_sub_pd(_mm_add_pd(_mm_set_pd(c1.z, c0.z), oz), az);
+        // cut = a.r + c.r + max_gap + margin, summed left to right as below
+        const __m128d cut =
+            _mm_add_pd(_mm_add_pd(_mm_add_pd(ar, _mm_set_pd(c1.r, c0.r)), gap), margin);
+        const __m128d l2 =
+            _mm_add_pd(_mm_add_pd(_mm_mul_pd(lx, lx), _mm_mul_pd(ly, ly)), _mm_mul_pd(lz, lz));
+        const int near = _mm_movemask_pd(
+            _mm_and_pd(_mm_cmple_pd(l2, _mm_mul_pd(cut, cut)), _mm_cmpge_pd(cut, zero)));
+        if (near & 1) add_pair(a, c0, n, out);
+        if (near & 2) add_pair(a, c1, n, out);
+      }
+#endif
+      for (; k < run_to; ++k) {
+        const Binned& c = binned_[k];
+        const double lx = (c.x + o[0]) - a.x, ly = (c.y + o[1]) - a.y, lz = (c.z + o[2]) - a.z;
+        const double cut = a.r + c.r + max_gap_ + margin_;
+        if (!(lx * lx + ly * ly + lz * lz <= cut * cut) || cut < 0.0) continue;
+        add_pair(a, c, n, out);
+      }
+    }
   }
 
   // Sphere c at image n of sphere a passed the pre-test: the pair, oriented from the lower index

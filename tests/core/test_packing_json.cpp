@@ -29,10 +29,11 @@ bool same_bits(const dem::Packing& a, const dem::Packing& b) {
 }
 
 // A document with the given members of spec, cell and spheres (JSON text of their values).
-std::string document(const std::string& x = "[[0.1, 0.2, 0.3], [0.6, 0.7, 0.8]]",
-                     const std::string& radius = "[0.1, 0.12]",
-                     const std::string& edges = "[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]",
-                     const std::string& version = "1") {
+std::string document(
+    const std::string& x = "[[0.1, 0.2, 0.3], [0.6, 0.7, 0.8]]",
+    const std::string& radius = "[0.1, 0.12]",
+    const std::string& edges = "[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]",
+    const std::string& version = "1") {
   return "{\"format\": \"dempc-packing\", \"version\": " + version +
          ", \"units\": \"SI\", \"spec\": {\"particles\": 2, \"mean_radius\": 0.11, "
          "\"radius_ratio\": 1.2, \"packing_fraction\": 0.01, \"seed\": 7}, \"cell\": {\"edges\": " +
@@ -68,9 +69,10 @@ TEST_CASE("The direct JSON packing reader gives bitwise the parse tree's packing
   }
 }
 
-TEST_CASE("The direct JSON packing reader declines every defect and unusual form; the strict "
-          "reader names the defect",
-          "[core][packing][io]") {
+TEST_CASE(
+    "The direct JSON packing reader declines every defect and unusual form; the strict "
+    "reader names the defect",
+    "[core][packing][io]") {
   // Each is declined; where the strict reader refuses, its message names the part.
   const std::vector<std::tuple<const char*, std::string, const char*>> cases = {
       {"not JSON", "{\"format\": ", "not valid JSON"},
@@ -90,8 +92,9 @@ TEST_CASE("The direct JSON packing reader declines every defect and unusual form
        "spheres.radius has 1"},
       {"version 1.0", document().replace(document().find("\"version\": 1"), 12, "\"version\": 1.0"),
        "version must be 1"},
-      {"version 2", document("[[0.1, 0.2, 0.3], [0.6, 0.7, 0.8]]", "[0.1, 0.12]",
-                             "[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]", "2"),
+      {"version 2",
+       document("[[0.1, 0.2, 0.3], [0.6, 0.7, 0.8]]", "[0.1, 0.12]",
+                "[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]", "2"),
        "version must be 1"},
       {"a left-handed cell",
        document("[[0.1, 0.2, 0.3], [0.6, 0.7, 0.8]]", "[0.1, 0.12]",
