@@ -204,20 +204,22 @@ TEST_CASE("The neighbour search finds exactly the pairs of a brute-force search,
   // third of the search range wide), kept when |l| - r_i - r_j <= g with l computed as
   // cell.branch() does from the wrapped centres; image positive when j == i. Sorted by
   // (i, j, image), it must equal the search's list, gaps bitwise, for one and two threads.
+  // Trials 6 and 7 put some centres hundreds of cell widths out (image shifts beyond a byte).
   std::mt19937_64 rng(3);
   auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
-  for (int trial = 0; trial < 6; ++trial) {
+  for (int trial = 0; trial < 8; ++trial) {
     Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
     if (trial % 2 == 1) h(0, 1) = 0.3, h(1, 2) = -0.2, h(0, 2) = 0.25;  // sheared
-    const std::size_t n = trial < 4 ? 300 : 7;                          // 7: narrow cell
+    const std::size_t n = trial < 4 || trial >= 6 ? 300 : 7;            // 7: narrow cell
     std::vector<Eigen::Vector3d> x(n);
     std::vector<double> r(n);
     for (std::size_t p = 0; p < n; ++p) {
       x[p] = h * Eigen::Vector3d(u(), u(), u()) + Eigen::Vector3d(u() - 0.5, 0.0, 2.0 * u());
-      r[p] = (trial < 4 ? 0.03 : 0.2) * (0.6 + 0.8 * u());
+      if (trial >= 6 && p % 3 == 0) x[p] += h * Eigen::Vector3d(300.0, -200.0, 0.0);
+      r[p] = (trial < 4 || trial >= 6 ? 0.03 : 0.2) * (0.6 + 0.8 * u());
     }
     const dem::Cell cell(h);
-    const double gap = trial < 4 ? 0.02 : 0.1;
+    const double gap = trial < 4 || trial >= 6 ? 0.02 : 0.1;
     std::vector<dem::NeighbourPair> expected;
     for (std::uint32_t i = 0; i < n; ++i) {
       for (std::uint32_t j = i; j < n; ++j) {
