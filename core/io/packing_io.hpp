@@ -74,7 +74,10 @@ Packing parse_packing(std::string_view bytes, const std::string& source);
 /// > 0 m, as many as x. Then the plausibility checks of check_loaded_packing()
 /// (core/packing/packing_checks.hpp): sphere count and spec against the data, centres within one
 /// cell width of the cell, radii against the cell and each other, overlaps at most 0.1 of the
-/// smaller radius. Cost for 20k spheres: a few milliseconds binary, tens of milliseconds JSON.
+/// smaller radius. A valid JSON document is read in one pass without a parse tree
+/// (read_packing_json_direct, core/io/packing_json.hpp); anything else goes to the strict
+/// parse-tree reader, which names the defect. Cost for 20k spheres: about 10 ms binary, a few ms
+/// more JSON, most of it the overlap check's neighbour search.
 /// @throws InputError naming the file, the key and the value, e.g.
 ///         "packing file p.json: spheres.radius[12] must be a finite length > 0 m, got -1".
 Packing load_packing(const std::string& path);
