@@ -253,31 +253,50 @@ void save_packing(const Packing& packing, const std::string& path, PackingFormat
   }
 }
 
-Packing parse_packing(std::string_view bytes, const std::string& source) {
+namespace {
+
+// A packing as read, and whether check_loaded_packing is still to be done: the dempc forms are
+// read with every other check, a foreign form comes fully checked.
+struct ReadPacking {
+  Packing packing;
+  bool needs_checks = true;
+};
+
+ReadPacking read_packing_bytes(std::string_view bytes, const std::string& source) {
   // A foreign file that states its own cell (Yade, LAMMPS, PFC, CSV) is read as such, so every
   // command taking a packing file takes those too; one without a cell is refused saying so.
   if (const std::optional<PackingFileFormat> foreign = foreign_packing_format(bytes)) {
     PackingReadOptions options;
     options.format = *foreign;
-    return parse_packing_file(bytes, source, options).packing;
+    return {parse_packing_file(bytes, source, options).packing, false};
   }
-  Packing packing;
-  if (is_binary_packing(bytes)) {
-    packing = parse_binary_packing(bytes, source);
-  } else if (std::optional<Packing> direct = read_packing_json_direct(bytes)) {
-    packing = std::move(*direct);  // a valid document, read without a parse tree
-  } else {
-    packing = read_packing_json_tree(bytes, source);
+  if (is_binary_packing(bytes)) return {parse_binary_packing(bytes, source), true};
+  if (std::optional<Packing> direct = read_packing_json_direct(bytes)) {
+    return {std::move(*direct), true};  // a valid document, read without a parse tree
   }
-  check_loaded_packing(packing, source);
-  return packing;
+  return {read_packing_json_tree(bytes, source), true};
+}
+
+}  // namespace
+
+Packing parse_packing(std::string_view bytes, const std::string& source) {
+  ReadPacking read = read_packing_bytes(bytes, source);
+  if (read.needs_checks) check_loaded_packing(read.packing, source);
+  return std::move(read.packing);
 }
 
 Packing load_packing(const std::string& path) {
-  // read_text_file refuses "", directories, devices and FIFOs and bounds the size (a directory
-  // here used to give a huge tellg() and basic_string::_M_create).
-  const std::string bytes = read_text_file(path, kMaxPackingFileBytes);
-  return parse_packing(bytes, path);
+  ReadPacking read;
+  {
+    // read_text_file refuses "", directories, devices and FIFOs and bounds the size (a directory
+    // here used to give a huge tellg() and basic_string::_M_create).
+    const std::string bytes = read_text_file(path, kMaxPackingFileBytes);
+    read = read_packing_bytes(bytes, path);
+  }
+  // The text is freed before the checks: their neighbour search reuses its pages, as first
+  // touches of fresh memory are costly.
+  if (read.needs_checks) check_loaded_packing(read.packing, path);
+  return std::move(read.packing);
 }
 
 }  // namespace dem
