@@ -28,13 +28,16 @@ constexpr bool kIsBigEndian = false;
 std::uint64_t to_little(std::uint64_t v) { return kIsBigEndian ? __builtin_bswap64(v) : v; }
 std::uint32_t to_little(std::uint32_t v) { return kIsBigEndian ? __builtin_bswap32(v) : v; }
 
+// Swaps the bytes of `words` 8-byte values in place.
+void swap_words(void* data, std::size_t words) {
+  auto* w = static_cast<std::uint64_t*>(data);
+  for (std::size_t k = 0; k < words; ++k) w[k] = __builtin_bswap64(w[k]);
+}
+
 // Copies `words` 8-byte values from `from` to `to`, swapping bytes on a big-endian host.
 void copy_words(void* to, const void* from, std::size_t words) {
   std::memcpy(to, from, 8 * words);
-  if (kIsBigEndian) {
-    auto* w = static_cast<std::uint64_t*>(to);
-    for (std::size_t k = 0; k < words; ++k) w[k] = __builtin_bswap64(w[k]);
-  }
+  if (kIsBigEndian) swap_words(to, words);
 }
 
 class BinaryWriter {
@@ -106,15 +109,81 @@ bool is_binary_packing(std::string_view bytes) {
          std::memcmp(bytes.data(), kPackingMagic, sizeof kPackingMagic) == 0;
 }
 
-std::uint64_t packing_checksum(std::string_view bytes) {
-  std::uint64_t h = 14695981039346656037ULL;
-  const std::size_t words = bytes.size() / 8;
+namespace {
+
+constexpr std::uint64_t kChecksumStart = 14695981039346656037ULL;
+
+// The checksum h carried on over `words` more 8-byte words as stored in the file.
+std::uint64_t checksum_words(std::uint64_t h, const void* data, std::size_t words) {
+  const char* bytes = static_cast<const char*>(data);
   for (std::size_t k = 0; k < words; ++k) {
     std::uint64_t w;
-    std::memcpy(&w, bytes.data() + 8 * k, 8);
+    std::memcpy(&w, bytes + 8 * k, 8);
     h = (h ^ to_little(w)) * 1099511628211ULL;
   }
   return h;
+}
+
+// Refuses a file of `file_bytes` bytes that cannot hold the header or the header's sphere count;
+// returns that count. The count comes from the size first: a corrupt N must not allocate.
+std::uint64_t checked_count(const BinaryReader& r, std::size_t file_bytes) {
+  const std::uint32_t version = r.u32(8);
+  if (version != kBinaryVersion) {
+    r.fail("version must be 1, got " + std::to_string(version) +
+           " (a newer dempc may have written it)");
+  }
+  if (r.u32(12) != 0) r.fail("reserved header word must be 0");
+  const std::uint64_t n = r.u64(16);
+  if (n > (file_bytes - kHeaderBytes - 8) / 32 || kHeaderBytes + 32 * n + 8 != file_bytes) {
+    r.fail("size " + std::to_string(file_bytes) + " bytes does not match the header's " +
+           std::to_string(n) + " spheres (144 + 32 N bytes); the file is truncated or corrupt");
+  }
+  return n;
+}
+
+void refuse_truncated(const BinaryReader& r, std::size_t file_bytes) {
+  if (file_bytes < kHeaderBytes + 8) {
+    r.fail("truncated: " + std::to_string(file_bytes) + " bytes, the header alone needs " +
+           std::to_string(kHeaderBytes + 8));
+  }
+}
+
+// The spec and cell from the header, then the checks of the centres and radii, already read in
+// their stored byte order (swapped here on a big-endian host).
+void finish(const BinaryReader& r, const char* header, Packing& packing) {
+  if (kIsBigEndian && !packing.x.empty()) {
+    swap_words(packing.x[0].data(), 3 * packing.x.size());
+    swap_words(packing.radius.data(), packing.radius.size());
+  }
+  packing.spec.particles = r.u64(24);
+  packing.spec.mean_radius = r.finite(32, "spec.mean_radius");
+  packing.spec.radius_ratio = r.finite(40, "spec.radius_ratio");
+  packing.spec.packing_fraction = r.finite(48, "spec.packing_fraction");
+  packing.spec.seed = r.u64(56);
+  Eigen::Matrix3d h;
+  copy_words(h.data(), header + 64, 9);
+  if (!h.allFinite()) r.fail("cell.edges must be finite numbers");
+  try {
+    packing.cell = Cell(h);
+  } catch (const InputError& e) {
+    r.fail(std::string("cell.edges: ") + e.what());
+  }
+  for (std::size_t p = 0; p < packing.x.size(); ++p) {
+    if (!packing.x[p].allFinite()) {
+      r.fail("spheres.x[" + std::to_string(p) + "] must be 3 finite numbers [m]");
+    }
+    const double radius = packing.radius[p];
+    if (!(radius > 0.0) || !std::isfinite(radius)) {
+      r.fail("spheres.radius[" + std::to_string(p) + "] must be a finite length > 0 m, got " +
+             std::to_string(radius));
+    }
+  }
+}
+
+}  // namespace
+
+std::uint64_t packing_checksum(std::string_view bytes) {
+  return checksum_words(kChecksumStart, bytes.data(), bytes.size() / 8);
 }
 
 std::string packing_to_binary(const Packing& packing) {
@@ -145,56 +214,48 @@ std::string packing_to_binary(const Packing& packing) {
 
 Packing parse_binary_packing(std::string_view bytes, const std::string& source) {
   const BinaryReader r(bytes, source);
-  if (bytes.size() < kHeaderBytes + 8) {
-    r.fail("truncated: " + std::to_string(bytes.size()) + " bytes, the header alone needs " +
-           std::to_string(kHeaderBytes + 8));
-  }
-  const std::uint32_t version = r.u32(8);
-  if (version != kBinaryVersion) {
-    r.fail("version must be 1, got " + std::to_string(version) +
-           " (a newer dempc may have written it)");
-  }
-  if (r.u32(12) != 0) r.fail("reserved header word must be 0");
-  const std::uint64_t n = r.u64(16);
-  // N from the size first: a corrupt N must not allocate.
-  if (n > (bytes.size() - kHeaderBytes - 8) / 32 || kHeaderBytes + 32 * n + 8 != bytes.size()) {
-    r.fail("size " + std::to_string(bytes.size()) + " bytes does not match the header's " +
-           std::to_string(n) + " spheres (144 + 32 N bytes); the file is truncated or corrupt");
-  }
+  refuse_truncated(r, bytes.size());
+  const std::uint64_t n = checked_count(r, bytes.size());
   const std::uint64_t stored = r.u64(bytes.size() - 8);
   if (packing_checksum(bytes.substr(0, bytes.size() - 8)) != stored) {
     r.fail("checksum mismatch; the file is corrupt");
   }
   Packing packing;
-  packing.spec.particles = r.u64(24);
-  packing.spec.mean_radius = r.finite(32, "spec.mean_radius");
-  packing.spec.radius_ratio = r.finite(40, "spec.radius_ratio");
-  packing.spec.packing_fraction = r.finite(48, "spec.packing_fraction");
-  packing.spec.seed = r.u64(56);
-  Eigen::Matrix3d h;
-  copy_words(h.data(), bytes.data() + 64, 9);
-  if (!h.allFinite()) r.fail("cell.edges must be finite numbers");
-  try {
-    packing.cell = Cell(h);
-  } catch (const InputError& e) {
-    r.fail(std::string("cell.edges: ") + e.what());
-  }
   packing.x.resize(n);
   packing.radius.resize(n);
   if (n > 0) {
-    copy_words(packing.x[0].data(), bytes.data() + kHeaderBytes, 3 * n);
-    copy_words(packing.radius.data(), bytes.data() + kHeaderBytes + 24 * n, n);
+    std::memcpy(packing.x[0].data(), bytes.data() + kHeaderBytes, 24 * n);
+    std::memcpy(packing.radius.data(), bytes.data() + kHeaderBytes + 24 * n, 8 * n);
   }
-  for (std::size_t p = 0; p < n; ++p) {
-    if (!packing.x[p].allFinite()) {
-      r.fail("spheres.x[" + std::to_string(p) + "] must be 3 finite numbers [m]");
-    }
-    const double radius = packing.radius[p];
-    if (!(radius > 0.0) || !std::isfinite(radius)) {
-      r.fail("spheres.radius[" + std::to_string(p) + "] must be a finite length > 0 m, got " +
-             std::to_string(radius));
-    }
+  finish(r, bytes.data(), packing);
+  return packing;
+}
+
+Packing read_binary_packing(InputFile& file, const std::string& source) {
+  char header[kHeaderBytes];
+  std::memcpy(header, kPackingMagic, sizeof kPackingMagic);
+  const BinaryReader r(std::string_view(header, sizeof header), source);
+  refuse_truncated(r, file.size());
+  const std::size_t rest = sizeof header - sizeof kPackingMagic;
+  if (file.read(header + sizeof kPackingMagic, rest) != rest) r.fail("changed while being read");
+  const std::uint64_t n = checked_count(r, file.size());
+  Packing packing;
+  packing.x.resize(n);
+  packing.radius.resize(n);
+  std::uint64_t stored = 0;
+  char beyond;
+  if ((n > 0 && (file.read(packing.x[0].data(), 24 * n) != 24 * n ||
+                 file.read(packing.radius.data(), 8 * n) != 8 * n)) ||
+      file.read(&stored, 8) != 8 || file.read(&beyond, 1) != 0) {
+    r.fail("changed while being read");
   }
+  std::uint64_t h = checksum_words(kChecksumStart, header, kHeaderBytes / 8);
+  if (n > 0) {
+    h = checksum_words(h, packing.x[0].data(), 3 * n);
+    h = checksum_words(h, packing.radius.data(), n);
+  }
+  if (h != to_little(stored)) r.fail("checksum mismatch; the file is corrupt");
+  finish(r, header, packing);
   return packing;
 }
 

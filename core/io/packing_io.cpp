@@ -286,11 +286,19 @@ Packing parse_packing(std::string_view bytes, const std::string& source) {
 }
 
 Packing load_packing(const std::string& path) {
+  // InputFile refuses "", directories, devices and FIFOs and bounds the size (a directory here
+  // used to give a huge tellg() and basic_string::_M_create).
+  InputFile file(path, kMaxPackingFileBytes);
+  char magic[sizeof kPackingMagic];
+  const std::size_t got = file.read(magic, sizeof magic);
   ReadPacking read;
-  {
-    // read_text_file refuses "", directories, devices and FIFOs and bounds the size (a directory
-    // here used to give a huge tellg() and basic_string::_M_create).
-    const std::string bytes = read_text_file(path, kMaxPackingFileBytes);
+  if (is_binary_packing(std::string_view(magic, got))) {
+    read.packing = read_binary_packing(file, path);  // straight into the arrays
+  } else {
+    std::string bytes;
+    bytes.reserve(file.size());
+    bytes.append(magic, got);
+    file.read_rest(bytes);
     read = read_packing_bytes(bytes, path);
   }
   // The text is freed before the checks: their neighbour search reuses its pages, as first

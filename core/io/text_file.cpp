@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/io/process_identity.hpp"
@@ -61,7 +62,8 @@ long long temporary_owner(const std::string& name) {
 
 }  // namespace
 
-std::string read_text_file(const std::string& path, std::size_t max_bytes) {
+InputFile::InputFile(const std::string& path, std::size_t max_bytes)
+    : path_(path), max_bytes_(max_bytes) {
   if (path.empty()) throw InputError("a file path is empty: give the path of a file");
   // O_NONBLOCK: opening a FIFO without a writer must not hang before fstat() can refuse it.
   Descriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
@@ -75,27 +77,49 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   if (!S_ISREG(info.st_mode)) {
     throw InputError(path + ": is " + kind_of(info.st_mode) + ", not a regular file");
   }
-  const auto size = static_cast<std::size_t>(info.st_size);
-  if (size > max_bytes) {
-    throw InputError(path + ": is " + std::to_string(size) + " bytes, more than the limit of " +
+  size_ = static_cast<std::size_t>(info.st_size);
+  if (size_ > max_bytes) {
+    throw InputError(path + ": is " + std::to_string(size_) + " bytes, more than the limit of " +
                      std::to_string(max_bytes >> 20) + " MiB for an input file");
   }
+  std::swap(fd_, file.fd);
+}
+
+InputFile::~InputFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::size_t InputFile::read(void* to, std::size_t bytes) {
+  std::size_t done = 0;
+  while (done < bytes) {
+    const ssize_t n = ::read(fd_, static_cast<char*>(to) + done, bytes - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(path_ + ": read failed (" + std::strerror(errno) + ")");
+    if (n == 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  return done;
+}
+
+void InputFile::read_rest(std::string& text) {
   // Read up to one byte past the limit, so a file that grows while we read is still bounded.
-  std::string text;
-  text.reserve(size);
   char buffer[1 << 16];
   for (;;) {
-    const ssize_t n = ::read(file.fd, buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw InputError(path + ": read failed (" + std::strerror(errno) + ")");
+    const std::size_t n = read(buffer, sizeof buffer);
     if (n == 0) break;
-    text.append(buffer, static_cast<std::size_t>(n));
-    if (text.size() > max_bytes) {
-      throw InputError(path + ": grew beyond the limit of " +
-                       std::to_string(max_bytes >> 20) +
+    text.append(buffer, n);
+    if (text.size() > max_bytes_) {
+      throw InputError(path_ + ": grew beyond the limit of " + std::to_string(max_bytes_ >> 20) +
                        " MiB for an input file while being read");
     }
   }
+}
+
+std::string read_text_file(const std::string& path, std::size_t max_bytes) {
+  InputFile file(path, max_bytes);
+  std::string text;
+  text.reserve(file.size());
+  file.read_rest(text);
   return text;
 }
 

@@ -11,6 +11,30 @@ namespace dem {
 /// accepted input within a few GB.
 constexpr std::size_t kMaxTextFileBytes = std::size_t{256} << 20;
 
+/// A regular file opened for reading with the refusals of read_text_file(), to be read in pieces
+/// (straight into the arrays the bytes belong in, without a copy of the whole file).
+class InputFile {
+ public:
+  /// @throws InputError as read_text_file() for the path, its kind and its size.
+  InputFile(const std::string& path, std::size_t max_bytes = kMaxTextFileBytes);
+  ~InputFile();
+  InputFile(const InputFile&) = delete;
+  InputFile& operator=(const InputFile&) = delete;
+  /// Size when opened [bytes].
+  std::size_t size() const { return size_; }
+  /// Reads up to `bytes` bytes into `to`; fewer only at the end of the file.
+  /// @throws InputError naming the path if the read fails.
+  std::size_t read(void* to, std::size_t bytes);
+  /// Appends the rest of the file to `text`.
+  /// @throws InputError as read_text_file(), also if the file grows beyond `max_bytes` in all.
+  void read_rest(std::string& text);
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::size_t size_ = 0, max_bytes_ = 0;
+};
+
 /// The whole content of the regular file `path` (a symlink is followed), text or binary.
 /// @throws InputError naming the path if it is empty, does not exist, is a directory, a device
 /// (/dev/zero, /dev/full), a FIFO or a socket, is larger than `max_bytes`, or cannot be read.

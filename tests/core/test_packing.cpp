@@ -425,11 +425,14 @@ TEST_CASE("JSON and binary packing files convert into each other bit for bit", "
 TEST_CASE("A corrupt binary packing file is an InputError naming the file and the defect",
           "[core][packing][errors]") {
   const std::string good = dem::packing_to_binary(shared_packing());
+  // Read from the file (straight into the arrays) and from bytes in memory: the same refusal.
   auto rejected = [](const std::string& bytes, const char* part) {
     TempFile file("bad.dpk");
     file.write(bytes);
     CHECK_THROWS_AS(dem::load_packing(file.path), dem::InputError);
     CHECK_THROWS_WITH(dem::load_packing(file.path), Contains(file.path) && Contains(part));
+    CHECK_THROWS_WITH(dem::parse_packing(bytes, "memory.dpk"),
+                      Contains("memory.dpk") && Contains(part));
   };
   std::string flipped = good;
   flipped[1000] ^= 0x10;  // one bit of a centre
