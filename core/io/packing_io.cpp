@@ -16,6 +16,7 @@
 #include "core/io/foreign_packing.hpp"
 #include "core/io/json_fields.hpp"
 #include "core/io/packing_binary.hpp"
+#include "core/io/packing_json.hpp"
 #include "core/io/text_file.hpp"
 #include "core/packing/packing_checks.hpp"
 
@@ -220,6 +221,17 @@ class Reader {
 
 }  // namespace
 
+Packing read_packing_json_tree(std::string_view text, const std::string& source) {
+  const Reader reader(source);
+  json root;
+  try {
+    root = json::parse(text.begin(), text.end());
+  } catch (const json::exception& e) {
+    reader.fail(std::string("not valid JSON: ") + e.what());
+  }
+  return reader.read(root);
+}
+
 void save_packing(const Packing& packing, const std::string& path, PackingFormat format) {
   if (packing.x.size() != packing.radius.size()) {
     throw std::invalid_argument("save_packing: " + std::to_string(packing.x.size()) +
@@ -241,36 +253,58 @@ void save_packing(const Packing& packing, const std::string& path, PackingFormat
   }
 }
 
-Packing parse_packing(std::string_view bytes, const std::string& source) {
+namespace {
+
+// A packing as read, and whether check_loaded_packing is still to be done: the dempc forms are
+// read with every other check, a foreign form comes fully checked.
+struct ReadPacking {
+  Packing packing;
+  bool needs_checks = true;
+};
+
+ReadPacking read_packing_bytes(std::string_view bytes, const std::string& source) {
   // A foreign file that states its own cell (Yade, LAMMPS, PFC, CSV) is read as such, so every
   // command taking a packing file takes those too; one without a cell is refused saying so.
   if (const std::optional<PackingFileFormat> foreign = foreign_packing_format(bytes)) {
     PackingReadOptions options;
     options.format = *foreign;
-    return parse_packing_file(bytes, source, options).packing;
+    return {parse_packing_file(bytes, source, options).packing, false};
   }
-  Packing packing;
-  if (is_binary_packing(bytes)) {
-    packing = parse_binary_packing(bytes, source);
-  } else {
-    const Reader reader(source);
-    json root;
-    try {
-      root = json::parse(bytes.begin(), bytes.end());
-    } catch (const json::exception& e) {
-      reader.fail(std::string("not valid JSON: ") + e.what());
-    }
-    packing = reader.read(root);
+  if (is_binary_packing(bytes)) return {parse_binary_packing(bytes, source), true};
+  if (std::optional<Packing> direct = read_packing_json_direct(bytes)) {
+    return {std::move(*direct), true};  // a valid document, read without a parse tree
   }
-  check_loaded_packing(packing, source);
-  return packing;
+  return {read_packing_json_tree(bytes, source), true};
+}
+
+}  // namespace
+
+Packing parse_packing(std::string_view bytes, const std::string& source) {
+  ReadPacking read = read_packing_bytes(bytes, source);
+  if (read.needs_checks) check_loaded_packing(read.packing, source);
+  return std::move(read.packing);
 }
 
 Packing load_packing(const std::string& path) {
-  // read_text_file refuses "", directories, devices and FIFOs and bounds the size (a directory
-  // here used to give a huge tellg() and basic_string::_M_create).
-  const std::string bytes = read_text_file(path, kMaxPackingFileBytes);
-  return parse_packing(bytes, path);
+  // InputFile refuses "", directories, devices and FIFOs and bounds the size (a directory here
+  // used to give a huge tellg() and basic_string::_M_create).
+  InputFile file(path, kMaxPackingFileBytes);
+  char magic[sizeof kPackingMagic];
+  const std::size_t got = file.read(magic, sizeof magic);
+  ReadPacking read;
+  if (is_binary_packing(std::string_view(magic, got))) {
+    read.packing = read_binary_packing(file, path);  // straight into the arrays
+  } else {
+    std::string bytes;
+    bytes.reserve(file.size());
+    bytes.append(magic, got);
+    file.read_rest(bytes);
+    read = read_packing_bytes(bytes, path);
+  }
+  // The text is freed before the checks: their neighbour search reuses its pages, as first
+  // touches of fresh memory are costly.
+  if (read.needs_checks) check_loaded_packing(read.packing, path);
+  return std::move(read.packing);
 }
 
 }  // namespace dem
