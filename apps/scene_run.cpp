@@ -9,8 +9,23 @@
 #include "apps/sample_builder.hpp"
 #include "core/io/contact_law_io.hpp"
 #include "core/timing.hpp"
+#ifdef DEM_WITH_MPI
+#include "distributed/distributed_homogenization.hpp"
+#include "distributed/petsc_static_solver.hpp"
+#endif
 
 namespace dem::app {
+namespace {
+
+// With a PETSc solver (MPI builds) the set-up is distributed over the ranks too.
+Homogenization homogenize_scene(Sample sample, const StaticSolverOptions& solver) {
+#ifdef DEM_WITH_MPI
+  if (solver.backend == &solve_static_petsc) return homogenize_distributed(std::move(sample), solver);
+#endif
+  return homogenize(sample, solver);
+}
+
+}  // namespace
 
 SceneRun run_scene(const Scene& scene, Packing packing, const std::string& scene_name,
                    double seconds_packing, std::chrono::steady_clock::time_point start) {
@@ -20,7 +35,7 @@ SceneRun run_scene(const Scene& scene, Packing packing, const std::string& scene
     run.dynamics = explicit_homogenize(scene_sample(scene, std::move(packing)), scene.explicit_solver);
     run.report = explicit_report(*run.dynamics, scene.explicit_solver, path.why);
   } else {
-    run.statics = homogenize(scene_sample(scene, std::move(packing)), scene.solver);
+    run.statics = homogenize_scene(scene_sample(scene, std::move(packing)), scene.solver);
     run.report = homogenization_report(*run.statics);
     if (scene.solver_type != SolverType::static_equilibrium) run.report["solver"]["why"] = path.why;
   }

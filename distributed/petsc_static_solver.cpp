@@ -76,11 +76,19 @@ Mat assemble(const detail::OperatorLayout& layout, const Decomposition& d, int r
   return K;
 }
 
+// Spheres of each spanning component over all ranks (counts: exact in any order).
+std::vector<double> component_sizes(const BondOperator& op, const Decomposition& d, int rank) {
+  std::vector<double> own(op.component_count(), 0.0), all(own.size());
+  for (std::size_t s = 0; s < op.sphere_count(); ++s)
+    if (d.owner[s] == rank) own[op.component_of(s)] += 1.0;
+  MPI_Allreduce(own.data(), all.data(), int(own.size()), MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  return all;
+}
+
 // Orthonormal translations of each spanning component: the null space of K.
 MatNullSpace translations(const BondOperator& op, const Decomposition& d, int rank, Mat K) {
   const int components = op.component_count();
-  std::vector<double> members(components, 0.0);
-  for (std::size_t s = 0; s < op.sphere_count(); ++s) members[op.component_of(s)] += 1.0;
+  const std::vector<double> members = component_sizes(op, d, rank);
   std::vector<Vec> basis(3 * components);
   for (int c = 0; c < components; ++c)
     for (int a = 0; a < 3; ++a) {
@@ -107,8 +115,8 @@ MatNullSpace translations(const BondOperator& op, const Decomposition& d, int ra
 // case, as the threaded solver does for its fields (sums per rank in row order, one reduction).
 void remove_translations(const BondOperator& op, const Decomposition& d, int rank, int m, Vec q) {
   const int components = op.component_count();
-  std::vector<double> members(components, 0.0), sums(3 * components * m, 0.0), mean(sums.size());
-  for (std::size_t s = 0; s < op.sphere_count(); ++s) members[op.component_of(s)] += 1.0;
+  const std::vector<double> members = component_sizes(op, d, rank);
+  std::vector<double> sums(3 * components * m, 0.0), mean(sums.size());
   double* rows = nullptr;
   petsc_check(VecGetArray(q, &rows), "VecGetArray");
   for (std::size_t s = 0; s < op.sphere_count(); ++s)
@@ -189,15 +197,27 @@ long peak_kilobytes() {
 void set_petsc_method(PetscMethod method) { chosen = method; }
 
 StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOptions& options) {
+  int ranks = 1;
+  MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
+  const auto start = std::chrono::steady_clock::now();
+  const Decomposition d = decompose(op.layout(), ranks);
+  const PetscOperatorPart part{op, d, op.affine_stiffness(), detail::stop_persistence(op.layout()),
+                               true, seconds_since(start)};
+  return solve_static_petsc_part(part, options);
+}
+
+StaticSolution solve_static_petsc_part(const PetscOperatorPart& part,
+                                       const StaticSolverOptions& options) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
   const int R = options.cases == LoadCases::all ? 6 : 3;
+  const BondOperator& op = part.op;
   const std::size_t spheres = op.sphere_count();
   const detail::OperatorLayout& layout = op.layout();
+  const Decomposition& d = part.decomposition;
 
   auto start = std::chrono::steady_clock::now();
-  const Decomposition d = decompose(layout, ranks);
   const PetscInt own = d.first[rank + 1] - d.first[rank];
   // Vectors hold m cases side by side (matrix-free: all R, solved together; assembled: one).
   std::unique_ptr<PetscShellOperator> shell;
@@ -228,8 +248,8 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   } else {
     op.apply_macro<3>(strains, load.data());
   }
-  const Matrix6d affine = op.affine_stiffness();
-  const double seconds_assembly = seconds_since(start);
+  const Matrix6d& affine = part.affine;
+  const double seconds_assembly = part.seconds_decomposition + seconds_since(start);
 
   start = std::chrono::steady_clock::now();
   KSP ksp;
@@ -250,7 +270,7 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
     shell->use_as_preconditioner(pc);
     energy_stop.tolerance = options.tolerance;
     energy_stop.volume = op.volume();
-    energy_stop.persistence = detail::stop_persistence(layout);
+    energy_stop.persistence = part.persistence;
     energy_stop.curvature = &shell->curvature();
     energy_stop.descent = &shell->descent();
     energy_stop.attach(ksp);
@@ -359,9 +379,11 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
 
   // Fields on every rank, in operator order (the translations were projected out, so each
   // component's mean translation is already zero).
-  sol.w.assign(R, std::vector<Eigen::Vector3d>(spheres));
-  sol.theta.assign(R, std::vector<Eigen::Vector3d>(spheres));
-  for (int v = 0; v < solves; ++v) {
+  if (part.gather_fields) {
+    sol.w.assign(R, std::vector<Eigen::Vector3d>(spheres));
+    sol.theta.assign(R, std::vector<Eigen::Vector3d>(spheres));
+  }
+  for (int v = 0; v < solves && part.gather_fields; ++v) {
     VecScatter to_all;
     Vec all;
     petsc_check(VecScatterCreateToAll(q[v], &to_all, &all), "VecScatterCreateToAll");
@@ -387,10 +409,10 @@ StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOpti
   MPI_Reduce(&peak, &peak_sum, 1, MPI_LONG, MPI_SUM, 0, PETSC_COMM_WORLD);
   if (rank == 0) {
     std::fprintf(stderr,
-                 "petsc: %d ranks, %s, %zu spheres: assembly %.3f s, preconditioner set-up %.3f "
-                 "s, solve %.3f s, iterations per case",
-                 ranks, method_name(shell.get()), spheres, seconds_assembly, seconds_setup,
-                 seconds_solve);
+                 "petsc: %d ranks, %s, %lld spheres: assembly %.3f s, preconditioner set-up "
+                 "%.3f s, solve %.3f s, iterations per case",
+                 ranks, method_name(shell.get()), static_cast<long long>(d.first.back()),
+                 seconds_assembly, seconds_setup, seconds_solve);
     for (int its : iterations) std::fprintf(stderr, " %d", its);
     std::fprintf(stderr, ", peak RSS %.1f MB max per rank, %.1f MB all ranks\n", peak_max / 1024.0,
                  peak_sum / 1024.0);

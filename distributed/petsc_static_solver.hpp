@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/statics/static_solver.hpp"
+#include "distributed/petsc_decomposition.hpp"
 
 namespace dem {
 
@@ -37,5 +38,23 @@ void set_petsc_method(PetscMethod method);
 /// one, and they are removed from the solution); near-null space of an AMG: the constant vector of
 /// each of the six dofs. Deterministic for a given rank count, not bitwise across rank counts.
 StaticSolution solve_static_petsc(const BondOperator& op, const StaticSolverOptions& options);
+
+/// A rank's part of a distributed operator: `op` holds the rank's own spheres and the ghosts its
+/// bonds reach (or, replicated, every sphere), `decomposition` the owner and global row of each
+/// of op's spheres.
+struct PetscOperatorPart {
+  const BondOperator& op;
+  const Decomposition& decomposition;
+  Matrix6d affine;  ///< affine stiffness of the whole network [Pa]
+  int persistence;  ///< the energy rule's persistence for the whole network (stop_persistence)
+  /// Whether the solution's fields (w, theta of every loaded sphere) are gathered on every rank.
+  bool gather_fields;
+  double seconds_decomposition;  ///< reported with the assembly [s]
+};
+
+/// The same solve on the ranks' parts (all ranks call it with their own part): only the rank's
+/// rows are touched.
+StaticSolution solve_static_petsc_part(const PetscOperatorPart& part,
+                                       const StaticSolverOptions& options);
 
 }  // namespace dem

@@ -60,45 +60,62 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
                      find_neighbour_pairs(packing.cell, packing.x, packing.radius, search));
 }
 
-std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
-                              const std::vector<BondMaterial>& materials,
-                              const BondingOptions& options,
-                              const std::vector<NeighbourPair>& wider_pairs) {
-  const double search = bond_search_gap(packing, options);
+BondGaps bond_gaps(const Packing& packing, const BondingOptions& options) {
+  BondGaps gaps;
+  gaps.search = bond_search_gap(packing, options);
+  gaps.max_gap = options.gap_ratio * mean_radius(packing);
+  return gaps;
+}
+
+std::vector<Bond> build_bonds_of_part(const Packing& part, const std::vector<int>& phase,
+                                      const std::vector<BondMaterial>& materials,
+                                      const BondingOptions& options, const BondGaps& gaps,
+                                      const std::vector<NeighbourPair>& pairs) {
   const bool is_flat_joint = options.law.name == ContactLawName::flat_joint;
-  const double max_gap = options.gap_ratio * mean_radius(packing);
   // One bond per pair the law installs, in pair order, then the stiffness law on each.
   std::vector<Bond> bonds;
-  bonds.reserve(wider_pairs.size());
-  for (const NeighbourPair& pair : wider_pairs) {
-    if (!(pair.surface_gap <= search)) continue;  // the test find_neighbour_pairs applies
+  bonds.reserve(pairs.size());
+  for (const NeighbourPair& pair : pairs) {
+    if (!(pair.surface_gap <= gaps.search)) continue;  // the test find_neighbour_pairs applies
     Bond b;
     b.i = pair.i;
     b.j = pair.j;
     b.image = pair.image;
     if (is_flat_joint ||
-        is_bonded(options.law, packing.radius[b.i], packing.radius[b.j],
-                  packing.cell.branch(packing.x[b.i], packing.x[b.j], b.image).norm(), max_gap)) {
+        is_bonded(options.law, part.radius[b.i], part.radius[b.j],
+                  part.cell.branch(part.x[b.i], part.x[b.j], b.image).norm(), gaps.max_gap)) {
       bonds.push_back(b);
     }
   }
   const std::vector<double> lengths =
-      is_flat_joint ? std::vector<double>{} : bond_lengths(packing, bonds);
-  restiffen_bonds(packing.radius, phase, materials, options.interface_rule, options.law, lengths,
+      is_flat_joint ? std::vector<double>{} : bond_lengths(part, bonds);
+  restiffen_bonds(part.radius, phase, materials, options.interface_rule, options.law, lengths,
                   bonds);
-  if (bonds.empty()) {
-    std::ostringstream msg;
-    if (is_flat_joint) {
-      msg << options.gap_ratio_name << " = " << options.gap_ratio
-          << " bonds nothing: no two spheres are within " << max_gap
-          << " m of each other; raise the gap ratio or densify the packing";
-    } else {
-      msg << "law " << key_text(options.law)
-          << " bonds nothing: no pair meets its installation rule (interactionDetectionFactor, "
-             "or rmin/rmax); widen it or densify the packing";
-    }
-    throw InputError(msg.str());
+  return bonds;
+}
+
+InputError no_bonds_error(const BondingOptions& options, double max_gap) {
+  std::ostringstream msg;
+  if (options.law.name == ContactLawName::flat_joint) {
+    msg << options.gap_ratio_name << " = " << options.gap_ratio
+        << " bonds nothing: no two spheres are within " << max_gap
+        << " m of each other; raise the gap ratio or densify the packing";
+  } else {
+    msg << "law " << key_text(options.law)
+        << " bonds nothing: no pair meets its installation rule (interactionDetectionFactor, "
+           "or rmin/rmax); widen it or densify the packing";
   }
+  return InputError(msg.str());
+}
+
+std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& phase,
+                              const std::vector<BondMaterial>& materials,
+                              const BondingOptions& options,
+                              const std::vector<NeighbourPair>& wider_pairs) {
+  const BondGaps gaps = bond_gaps(packing, options);
+  std::vector<Bond> bonds =
+      build_bonds_of_part(packing, phase, materials, options, gaps, wider_pairs);
+  if (bonds.empty()) throw no_bonds_error(options, gaps.max_gap);
   return bonds;
 }
 

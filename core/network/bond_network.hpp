@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/network/bond_material.hpp"
 #include "core/network/contact_law.hpp"
 #include "core/packing/neighbour_search.hpp"
@@ -77,6 +78,29 @@ std::vector<Bond> build_bonds(const Packing& packing, const std::vector<int>& ph
                               const std::vector<BondMaterial>& materials,
                               const BondingOptions& options,
                               const std::vector<NeighbourPair>& wider_pairs);
+
+/// The gaps build_bonds works with: the neighbour search range (bond_search_gap) and the
+/// installation gap gap_ratio * mean radius [m]. Both depend on the whole packing (its mean and
+/// extreme radii), so a part of it (a rank's spheres and their ghosts) takes them from the whole.
+struct BondGaps {
+  double search = 0.0;
+  double max_gap = 0.0;
+};
+
+/// @throws the errors of bond_search_gap.
+BondGaps bond_gaps(const Packing& packing, const BondingOptions& options);
+
+/// The bonds build_bonds installs among the spheres of `part` (a subset of a packing, in the same
+/// cell) from its neighbour pairs, with the gaps of the whole packing: bitwise the bonds of the
+/// whole packing between these spheres. A part without bonds is no error.
+/// @throws the errors of build_bonds other than "bonds nothing".
+std::vector<Bond> build_bonds_of_part(const Packing& part, const std::vector<int>& phase,
+                                      const std::vector<BondMaterial>& materials,
+                                      const BondingOptions& options, const BondGaps& gaps,
+                                      const std::vector<NeighbourPair>& pairs);
+
+/// The InputError build_bonds throws for a network without bonds ("... bonds nothing").
+InputError no_bonds_error(const BondingOptions& options, double max_gap);
 
 /// Mean radius of the packing's spheres [m].
 double mean_radius(const Packing& packing);

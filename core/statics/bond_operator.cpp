@@ -129,8 +129,11 @@ bool bonds_join_adjacent_tiles(const TilePlan& plan, const std::vector<Bond>& bo
 // Tile grid in fractional coordinates and the tile of each loaded sphere; a single tile when
 // rounding puts a bond across non-adjacent tiles. The loops run in parallel: the maximum and the
 // count they reduce to are exact, so the plan does not depend on the thread count.
+// A given grid (`given`, a distributed operator's) is used as it is; a bond across non-adjacent
+// tiles is then an error.
 TilePlan plan_tiles(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
-                    const std::vector<Bond>& bonds, const LoadedSpheres& loaded) {
+                    const std::vector<Bond>& bonds, const LoadedSpheres& loaded,
+                    const std::array<int, 3>* given) {
   const Eigen::Matrix3d& h_inv = cell.h_inverse();
   const std::size_t spheres = loaded.original.size();
   std::vector<Eigen::Vector3d> fractional(spheres);
@@ -138,6 +141,15 @@ TilePlan plan_tiles(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
   for (std::size_t s = 0; s < spheres; ++s) {
     const Eigen::Vector3d f = h_inv * x[loaded.original[s]];
     for (int a = 0; a < 3; ++a) fractional[s][a] = f[a] - std::floor(f[a]);
+  }
+  if (given) {
+    TilePlan plan;
+    plan.tiles = *given;
+    plan.coord = place_in_tiles(fractional, plan.tiles);
+    if (!bonds_join_adjacent_tiles(plan, bonds, loaded)) {
+      throw NumericalError("BondOperator: a bond joins non-adjacent tiles of the given grid");
+    }
+    return plan;
   }
   double extent[3] = {0.0, 0.0, 0.0};
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(bonds.size());
@@ -238,12 +250,28 @@ void assemble_block(detail::OperatorLayout& layout, std::size_t s) {
 BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                            const std::vector<double>& radius, const std::vector<Bond>& bonds,
                            const NetworkTopology& topology, ContactPoint point)
+    : BondOperator(cell, x, radius, bonds, topology, point, nullptr) {}
+
+BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+                           const std::vector<double>& radius, const std::vector<Bond>& bonds,
+                           const NetworkTopology& topology, ContactPoint point,
+                           const std::array<int, 3>& tiles)
+    : BondOperator(cell, x, radius, bonds, topology, point, &tiles) {}
+
+std::array<int, 3> BondOperator::tile_grid(const Eigen::Vector3d& extent, std::size_t spheres) {
+  return tiles_per_axis(extent, spheres);
+}
+
+BondOperator::BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+                           const std::vector<double>& radius, const std::vector<Bond>& bonds,
+                           const NetworkTopology& topology, ContactPoint point,
+                           const std::array<int, 3>* tiles)
     : input_bonds_(bonds.size()), volume_(cell.volume()) {
   check_inputs(x, radius, bonds, topology);
   component_count_ = static_cast<int>(topology.spanning_components);
   const LoadedSpheres loaded = list_loaded_spheres(topology);
   const std::vector<std::uint32_t> final_of =
-      number_spheres(plan_tiles(cell, x, bonds, loaded), layout_);
+      number_spheres(plan_tiles(cell, x, bonds, loaded, tiles), layout_);
   const std::size_t spheres = final_of.size();
   std::vector<std::uint32_t> dof_of(x.size(), UINT32_MAX);  // final number of sphere p
   sphere_of_dof_.resize(spheres);
@@ -531,13 +559,14 @@ BondOperator::InputBond BondOperator::input_bond(std::size_t b) const {
   return {layout_.half[bond_half_[b]].bond, reversed_[b] != 0};
 }
 
-Matrix6d BondOperator::affine_stiffness() const {
-  // A_kl = sum_b (e_k l) . Du (e_l l) over the Voigt unit strains e_k (engineering shear:
-  // e_23 = e_32 = 1/2). With l = L n, b_k = e_k n and g_k = n . b_k:
-  //   A_kl = sum_b L^2 (k_s b_k . b_l + (k_n - k_s) g_k g_l),
-  // g = (n0^2, n1^2, n2^2, n1 n2, n0 n2, n0 n1), and b_k . b_l from the products of n.
-  // Summed in fixed chunks of spheres so the result does not depend on the thread count.
-  auto add = [](const double* n, double length, double shear, double excess, double* acc) {
+namespace {
+
+// The affine term of one bond, added to the upper triangle (21 entries, row by row) of `acc`:
+// A_kl = sum_b (e_k l) . Du (e_l l) over the Voigt unit strains e_k (engineering shear:
+// e_23 = e_32 = 1/2). With l = L n, b_k = e_k n and g_k = n . b_k:
+//   A_kl = sum_b L^2 (k_s b_k . b_l + (k_n - k_s) g_k g_l),
+// g = (n0^2, n1^2, n2^2, n1 n2, n0 n2, n0 n1), and b_k . b_l from the products of n.
+void add_affine_term(const double* n, double length, double shear, double excess, double* acc) {
     const double n00 = n[0] * n[0], n11 = n[1] * n[1], n22 = n[2] * n[2];
     const double n01 = n[0] * n[1], n02 = n[0] * n[2], n12 = n[1] * n[2];
     const double g[6] = {n00, n11, n22, n12, n02, n01};
@@ -549,25 +578,55 @@ Matrix6d BondOperator::affine_stiffness() const {
         {0.5 * n02, 0.0, 0.5 * n02, 0.25 * n01, 0.25 * (n00 + n22), 0.25 * n12},
         {0.5 * n01, 0.5 * n01, 0.0, 0.25 * n02, 0.25 * n12, 0.25 * (n00 + n11)}};
     const double w1 = shear * length * length, w2 = excess * length * length;
-    int m = 0;
-    for (int k = 0; k < 6; ++k)
-      for (int l = k; l < 6; ++l) acc[m++] += w1 * D[k][l] + w2 * g[k] * g[l];
-  };
-  std::vector<double> sum = deterministic_sum(sphere_count(), 21, [&](std::size_t s, double* acc) {
-    for (std::uint32_t k = layout_.upper[s]; k < layout_.first[s + 1]; ++k) {
-      const detail::HalfBond& h = layout_.half[k];
-      add(h.n, h.lever_own + h.lever_other, h.shear, h.normal_excess, acc);
-    }
-  });
-  for (const BondData& d : self_bonds_) {
-    const double n[3] = {d.n.x(), d.n.y(), d.n.z()};
-    add(n, d.l.norm(), d.shear, d.normal - d.shear, sum.data());
-  }
+  int m = 0;
+  for (int k = 0; k < 6; ++k)
+    for (int l = k; l < 6; ++l) acc[m++] += w1 * D[k][l] + w2 * g[k] * g[l];
+}
+
+Matrix6d unpack_affine(const std::vector<double>& sum, double volume) {
   Matrix6d A;
   int m = 0;
   for (int k = 0; k < 6; ++k)
     for (int l = k; l < 6; ++l) A(k, l) = A(l, k) = sum[m++];
-  return A / volume_;
+  return A / volume;
+}
+
+}  // namespace
+
+// Summed in fixed chunks of spheres so the result does not depend on the thread count.
+Matrix6d BondOperator::affine_stiffness() const {
+  std::vector<double> sum = deterministic_sum(sphere_count(), 21, [&](std::size_t s, double* acc) {
+    for (std::uint32_t k = layout_.upper[s]; k < layout_.first[s + 1]; ++k) {
+      const detail::HalfBond& h = layout_.half[k];
+      add_affine_term(h.n, h.lever_own + h.lever_other, h.shear, h.normal_excess, acc);
+    }
+  });
+  for (const BondData& d : self_bonds_) {
+    const double n[3] = {d.n.x(), d.n.y(), d.n.z()};
+    add_affine_term(n, d.l.norm(), d.shear, d.normal - d.shear, sum.data());
+  }
+  return unpack_affine(sum, volume_);
+}
+
+Matrix6d BondOperator::affine_stiffness_of(const std::vector<std::uint32_t>& spheres) const {
+  // Every half-bond of a listed sphere at half weight: the term is even in n, so both halves of
+  // a bond give it alike.
+  std::vector<double> sum = deterministic_sum(spheres.size(), 21, [&](std::size_t i, double* acc) {
+    const std::uint32_t s = spheres[i];
+    for (std::uint32_t k = layout_.first[s]; k < layout_.first[s + 1]; ++k) {
+      const detail::HalfBond& h = layout_.half[k];
+      add_affine_term(h.n, h.lever_own + h.lever_other, 0.5 * h.shear, 0.5 * h.normal_excess,
+                      acc);
+    }
+  });
+  std::vector<char> listed(sphere_count(), 0);
+  for (std::uint32_t s : spheres) listed[s] = 1;
+  for (const BondData& d : self_bonds_) {
+    if (!listed[d.i]) continue;
+    const double n[3] = {d.n.x(), d.n.y(), d.n.z()};
+    add_affine_term(n, d.l.norm(), d.shear, d.normal - d.shear, sum.data());
+  }
+  return unpack_affine(sum, volume_);
 }
 
 std::vector<Matrix6d> BondOperator::diagonal_blocks() const {

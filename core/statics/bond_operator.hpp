@@ -34,6 +34,18 @@ class BondOperator {
   BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
                const std::vector<double>& radius, const std::vector<Bond>& bonds,
                const NetworkTopology& topology, ContactPoint point = ContactPoint::mid_gap);
+  /// The same on a given tile grid (`tiles` per axis, each 1 or even; tiles at least one bond
+  /// wide, e.g. tile_grid of a bound on the bond extents): a distributed operator whose ranks
+  /// own whole tiles, built on each rank from its part of the packing.
+  /// @throws NumericalError if a bond joins non-adjacent tiles of the grid.
+  BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+               const std::vector<double>& radius, const std::vector<Bond>& bonds,
+               const NetworkTopology& topology, ContactPoint point,
+               const std::array<int, 3>& tiles);
+
+  /// The tile grid the operator chooses for bonds of fractional extent at most `extent` per axis
+  /// and `spheres` loaded spheres: tiles at least `extent` wide, 1 or an even number per axis.
+  static std::array<int, 3> tile_grid(const Eigen::Vector3d& extent, std::size_t spheres);
 
   /// Gives every bond the stiffnesses (normal, shear, bending, twisting) of `bonds`: the bond
   /// list of the construction with new stiffnesses, i.e. the same length and the same spheres and
@@ -72,6 +84,12 @@ class BondOperator {
 
   /// (1/V) sum over bonds of (G_a l) . D (G_b l): the affine (no relaxation) stiffness [Pa].
   Matrix6d affine_stiffness() const;
+
+  /// The part of affine_stiffness() of the bonds of the listed loaded spheres, each bond counted
+  /// half at each listed end (a bond to the sphere's own image in full): over the parts of a
+  /// partition of the spheres (the ranks' own spheres of a distributed operator, whose bonds are
+  /// all there) the parts sum to the whole, to rounding [Pa].
+  Matrix6d affine_stiffness_of(const std::vector<std::uint32_t>& spheres) const;
 
   /// The 6x6 diagonal block of K for each loaded sphere.
   std::vector<Matrix6d> diagonal_blocks() const;
@@ -113,6 +131,11 @@ class BondOperator {
     double normal = 0.0, shear = 0.0, bending = 0.0, twisting = 0.0;  // [N/m], [N/m], [N m]
   };
   BondData bond(std::size_t b) const;  // bond b rebuilt from its half-bond
+
+  BondOperator(const Cell& cell, const std::vector<Eigen::Vector3d>& x,
+               const std::vector<double>& radius, const std::vector<Bond>& bonds,
+               const NetworkTopology& topology, ContactPoint point,
+               const std::array<int, 3>* tiles);  // the grid, or null: chosen from the bonds
 
   // Construction steps.
   static void check_inputs(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& radius,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace dem::detail {
 
@@ -23,12 +24,18 @@ int persistence_for_contrast(double contrast) {
   return 2 + static_cast<int>(std::ceil(2.0 * std::log10(std::min(contrast, 1e12))));
 }
 
+double translational_trace(const OperatorLayout& layout, std::size_t s) {
+  const double* block = &layout.block[kBlockStride * s];
+  return block[packed_index(0, 0)] + block[packed_index(1, 1)] + block[packed_index(2, 2)];
+}
+
 int stop_persistence(const OperatorLayout& layout) {
   std::vector<double> trace(layout.spheres);
-  for (std::size_t b = 0; b < layout.spheres; ++b) {
-    const double* block = &layout.block[kBlockStride * b];
-    trace[b] = block[packed_index(0, 0)] + block[packed_index(1, 1)] + block[packed_index(2, 2)];
-  }
+  for (std::size_t b = 0; b < layout.spheres; ++b) trace[b] = translational_trace(layout, b);
+  return stop_persistence(std::move(trace));
+}
+
+int stop_persistence(std::vector<double> trace) {
   if (trace.empty()) return 1;
   const double largest = *std::max_element(trace.begin(), trace.end());
   std::nth_element(trace.begin(), trace.begin() + trace.size() / 2, trace.end());

@@ -32,5 +32,10 @@ int persistence_for_contrast(double contrast);
 
 /// persistence_for_contrast of the operator's diagonal blocks (1 without spheres).
 int stop_persistence(const OperatorLayout& layout);
+/// The same from the translational traces of all spheres' blocks, in any order (a distributed
+/// operator's, gathered).
+int stop_persistence(std::vector<double> traces);
+/// Trace of the translational part of sphere s's diagonal block [N/m].
+double translational_trace(const OperatorLayout& layout, std::size_t s);
 
 }  // namespace dem::detail
