@@ -99,31 +99,37 @@ struct WholeTopology {
 
 WholeTopology gather_topology(std::size_t spheres, const std::vector<Edge>& edges, int rank,
                               int ranks) {
-  MPI_Datatype edge_type;
+  // Sent as 5 integers per edge, received straight into the (i, j, image) of Bonds.
+  MPI_Datatype edge_type, bond_type;
   MPI_Type_contiguous(5, MPI_INT32_T, &edge_type);
   MPI_Type_commit(&edge_type);
+  {
+    const Bond probe;
+    const int lengths[2] = {2, 3};
+    const MPI_Aint displacements[2] = {
+        reinterpret_cast<const char*>(&probe.i) - reinterpret_cast<const char*>(&probe),
+        reinterpret_cast<const char*>(probe.image.data()) - reinterpret_cast<const char*>(&probe)};
+    const MPI_Datatype types[2] = {MPI_UINT32_T, MPI_INT32_T};
+    MPI_Datatype fields;
+    MPI_Type_create_struct(2, lengths, displacements, types, &fields);
+    MPI_Type_create_resized(fields, 0, sizeof(Bond), &bond_type);
+    MPI_Type_commit(&bond_type);
+    MPI_Type_free(&fields);
+  }
   const int count = static_cast<int>(edges.size());
   std::vector<int> counts(ranks), offsets(ranks + 1, 0);
   MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, PETSC_COMM_WORLD);
   WholeTopology whole;
   std::uint64_t summary[7] = {};
   if (rank == 0) {
-    std::vector<Edge> all;
     std::int64_t total = 0;
     for (int r = 0; r < ranks; ++r) {
       total += counts[r];
       offsets[r + 1] = static_cast<int>(total);
     }
-    all.resize(static_cast<std::size_t>(total));
-    MPI_Gatherv(edges.data(), count, edge_type, all.data(), counts.data(), offsets.data(),
-                edge_type, 0, PETSC_COMM_WORLD);
-    std::vector<Bond> bonds(all.size());
-    for (std::size_t b = 0; b < all.size(); ++b) {
-      bonds[b].i = static_cast<std::uint32_t>(all[b].i);
-      bonds[b].j = static_cast<std::uint32_t>(all[b].j);
-      bonds[b].image = Eigen::Vector3i(all[b].image[0], all[b].image[1], all[b].image[2]);
-    }
-    std::vector<Edge>().swap(all);
+    std::vector<Bond> bonds(static_cast<std::size_t>(total));
+    MPI_Gatherv(edges.data(), count, edge_type, bonds.data(), counts.data(), offsets.data(),
+                bond_type, 0, PETSC_COMM_WORLD);
     NetworkTopology t = analyse_topology(spheres, bonds);
     std::size_t loaded = 0;
     for (const Bond& b : bonds) loaded += t.component[b.i] >= 0;
@@ -140,6 +146,7 @@ WholeTopology gather_topology(std::size_t spheres, const std::vector<Edge>& edge
     whole.component.resize(spheres);
   }
   MPI_Type_free(&edge_type);
+  MPI_Type_free(&bond_type);
   MPI_Bcast(summary, 7, MPI_UINT64_T, 0, PETSC_COMM_WORLD);
   MPI_Bcast(whole.component.data(), static_cast<int>(spheres), MPI_INT, 0, PETSC_COMM_WORLD);
   whole.loaded_bonds = summary[0];

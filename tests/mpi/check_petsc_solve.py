@@ -4,11 +4,13 @@
 For each scene: C of `dempc run` with the threaded SSOR-CG and with --solver petsc-gamg and
 petsc-shell (matrix-free, SSOR per rank) on 1 and 2 ranks (and petsc-hypre on 2) agree to 1e-8
 relative to max |C| at tolerance 1e-10; two runs on 2 ranks give bitwise the same C; the network
-counts (rattlers, floating clusters) are the threaded path's; a network that does not span the cell
-is refused alike (exit 3)."""
+counts (rattlers, floating clusters) are the threaded path's; on 2 ranks the set-up is distributed
+(each rank holds its own spheres and ghosts, fewer than the whole packing); a network that does not
+span the cell is refused alike (exit 3)."""
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -36,11 +38,20 @@ def run(args, command, ranks=None):
     return subprocess.run(full, capture_output=True, text=True, env=env, timeout=600)
 
 
-def result(args, scene_path, solver, ranks=None):
+def result(args, scene_path, solver, ranks=None, log=None):
     proc = run(args, [args.dempc, "run", scene_path, "--solver", solver], ranks)
     if proc.returncode != 0:
         sys.exit(f"dempc run --solver {solver} on {ranks} ranks failed:\n{proc.stderr}")
+    if log is not None:
+        log.append(proc.stderr)
     return json.loads(proc.stdout)
+
+
+def spheres_per_rank(stderr):
+    """Most spheres one rank held (own + ghosts) and the packing's, from the set-up report."""
+    m = re.search(r"petsc set-up: \d+ ranks, (\d+) spheres.*own (\d+)-(\d+), ghosts (\d+)-(\d+)",
+                  stderr)
+    return (int(m.group(3)) + int(m.group(5)), int(m.group(1))) if m else None
 
 
 def main():
@@ -63,7 +74,14 @@ def main():
             runs = [("petsc-gamg", 1), ("petsc-gamg", 2), ("petsc-hypre", 2),
                     ("petsc-shell", 1), ("petsc-shell", 2)]
             for solver, ranks in runs:
-                r = result(args, path, solver, ranks)
+                log = []
+                r = result(args, path, solver, ranks, log)
+                held = spheres_per_rank(log[0])
+                if held is None:
+                    failures.append(f"{name} {solver} {ranks} ranks: no distributed set-up")
+                elif ranks == 2 and not held[0] < held[1]:
+                    failures.append(f"{name} {solver} 2 ranks: a rank held {held[0]} of "
+                                    f"{held[1]} spheres")
                 C = r["stiffness"]["voigt"]
                 error = max(abs(C[i][j] - C0[i][j]) for i in range(6) for j in range(6)) / scale
                 print(f"  {solver} on {ranks} ranks: max |C - C_threaded| / max |C| = {error:.2e}")
@@ -77,6 +95,16 @@ def main():
                         failures.append(f"{name} {solver}: two runs on 2 ranks differ")
             if name == "sparse" and network["floating_clusters"] == 0:
                 failures.append("sparse scene has no floating cluster: it tests nothing extra")
+        # A cell a few bonds wide (one operator tile) is set up whole on every rank, as before.
+        path = scene(folder, "tiny", 60, 0.4)
+        C0 = result(args, path, "threaded")["stiffness"]["voigt"]
+        scale = max(abs(v) for row in C0 for v in row)
+        log = []
+        C = result(args, path, "petsc-shell", 2, log)["stiffness"]["voigt"]
+        error = max(abs(C[i][j] - C0[i][j]) for i in range(6) for j in range(6)) / scale
+        print(f"tiny (60 spheres, set up whole): petsc-shell on 2 ranks: {error:.2e}")
+        if not error <= TOLERANCE_AGREEMENT or spheres_per_rank(log[0]) is not None:
+            failures.append(f"tiny cell on 2 ranks: error {error:.2e}, or set up by parts")
         # A gap too small for a spanning network: refused the same way by both paths.
         path = scene(folder, "loose", 2000, 0.002, 0.4)
         for solver, ranks in (("threaded", None), ("petsc-gamg", 2), ("petsc-shell", 2)):
