@@ -1,5 +1,5 @@
 // Distributed set-up of the bond network: sub-box with a one-bond ghost layer, local bond
-// search, topology on rank 0 from a gathered edge list, the rank's operator part.
+// search, topology from the contracted parts, the rank's operator part.
 // SPDX-License-Identifier: MIT
 #include "distributed/distributed_network.hpp"
 
@@ -11,13 +11,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 
 #include "core/network/bond_network.hpp"
 #include "core/network/contact_law.hpp"
 #include "core/packing/neighbour_search.hpp"
 #include "core/statics/energy_stop_rule.hpp"
 #include "core/timing.hpp"
+#include "distributed/distributed_topology.hpp"
 
 namespace dem {
 namespace {
@@ -43,6 +43,7 @@ struct Part {
   std::vector<int> phase;
   std::vector<PetscInt> original;  // index in the whole packing
   std::vector<char> own;
+  std::vector<int> owner;
 };
 
 // Own spheres (of the rank's tiles) and every other sphere within `reach` (fractional, per axis,
@@ -65,7 +66,8 @@ Part take_part(const Sample& sample, const std::array<int, 3>& tiles, const Eige
     const Eigen::Vector3d f = wrapped_fractional(whole.cell, whole.x[p]);
     std::array<int, 3> c;
     for (int a = 0; a < 3; ++a) c[a] = std::min(tiles[a] - 1, static_cast<int>(f[a] * tiles[a]));
-    const bool own = boxes.owner(c, tiles) == rank;
+    const int owner = boxes.owner(c, tiles);
+    const bool own = owner == rank;
     bool near = true;
     for (int a = 0; a < 3 && near && !own; ++a) {
       if (boxes.dims[a] == 1 || (f[a] >= lo[a] && f[a] < hi[a])) continue;
@@ -80,82 +82,9 @@ Part take_part(const Sample& sample, const std::array<int, 3>& tiles, const Eige
     part.phase.push_back(sample.phase[p]);
     part.original.push_back(static_cast<PetscInt>(p));
     part.own.push_back(own ? 1 : 0);
+    part.owner.push_back(owner);
   }
   return part;
-}
-
-// A bond of the whole network as rank 0 receives it.
-struct Edge {
-  std::int32_t i, j, image[3];
-};
-
-// Topology of the whole network on rank 0 from the edges of every rank (each bond once), the
-// component of every sphere sent to all ranks (`component`), the counts in the result.
-struct WholeTopology {
-  NetworkTopology counts;
-  std::size_t loaded_bonds = 0;
-  std::vector<int> component;  // per sphere of the whole packing
-};
-
-WholeTopology gather_topology(std::size_t spheres, const std::vector<Edge>& edges, int rank,
-                              int ranks) {
-  // Sent as 5 integers per edge, received straight into the (i, j, image) of Bonds.
-  MPI_Datatype edge_type, bond_type;
-  MPI_Type_contiguous(5, MPI_INT32_T, &edge_type);
-  MPI_Type_commit(&edge_type);
-  {
-    const Bond probe;
-    const int lengths[2] = {2, 3};
-    const MPI_Aint displacements[2] = {
-        reinterpret_cast<const char*>(&probe.i) - reinterpret_cast<const char*>(&probe),
-        reinterpret_cast<const char*>(probe.image.data()) - reinterpret_cast<const char*>(&probe)};
-    const MPI_Datatype types[2] = {MPI_UINT32_T, MPI_INT32_T};
-    MPI_Datatype fields;
-    MPI_Type_create_struct(2, lengths, displacements, types, &fields);
-    MPI_Type_create_resized(fields, 0, sizeof(Bond), &bond_type);
-    MPI_Type_commit(&bond_type);
-    MPI_Type_free(&fields);
-  }
-  const int count = static_cast<int>(edges.size());
-  std::vector<int> counts(ranks), offsets(ranks + 1, 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, PETSC_COMM_WORLD);
-  WholeTopology whole;
-  std::uint64_t summary[7] = {};
-  if (rank == 0) {
-    std::int64_t total = 0;
-    for (int r = 0; r < ranks; ++r) {
-      total += counts[r];
-      offsets[r + 1] = static_cast<int>(total);
-    }
-    std::vector<Bond> bonds(static_cast<std::size_t>(total));
-    MPI_Gatherv(edges.data(), count, edge_type, bonds.data(), counts.data(), offsets.data(),
-                bond_type, 0, PETSC_COMM_WORLD);
-    NetworkTopology t = analyse_topology(spheres, bonds);
-    std::size_t loaded = 0;
-    for (const Bond& b : bonds) loaded += t.component[b.i] >= 0;
-    summary[0] = loaded;
-    summary[1] = t.spanning_components;
-    summary[2] = t.loaded_spheres;
-    summary[3] = t.rattlers;
-    summary[4] = t.floating_clusters;
-    summary[5] = t.floating_spheres;
-    whole.component = std::move(t.component);
-  } else {
-    MPI_Gatherv(edges.data(), count, edge_type, nullptr, nullptr, nullptr, edge_type, 0,
-                PETSC_COMM_WORLD);
-    whole.component.resize(spheres);
-  }
-  MPI_Type_free(&edge_type);
-  MPI_Type_free(&bond_type);
-  MPI_Bcast(summary, 7, MPI_UINT64_T, 0, PETSC_COMM_WORLD);
-  MPI_Bcast(whole.component.data(), static_cast<int>(spheres), MPI_INT, 0, PETSC_COMM_WORLD);
-  whole.loaded_bonds = summary[0];
-  whole.counts.spanning_components = summary[1];
-  whole.counts.loaded_spheres = summary[2];
-  whole.counts.rattlers = summary[3];
-  whole.counts.floating_clusters = summary[4];
-  whole.counts.floating_spheres = summary[5];
-  return whole;
 }
 
 // persistence of the whole network from the traces of every rank's own spheres.
@@ -214,36 +143,26 @@ DistributedNetwork set_up_distributed(Sample& sample, const BondGaps& gaps,
     bonds = build_bonds_of_part(part.packing, part.phase, sample.materials, sample.bonding, gaps,
                                 pairs);
   }
-  // The bonds of own spheres; each bond goes to rank 0 once, from the rank of its end i.
-  std::vector<char> reached(part.own);  // own, or the far end of an own bond
-  std::vector<Edge> edges;
+  // The bonds of own spheres (a bond counted by the rank of its end i).
   std::size_t kept = 0;
+  std::uint64_t own_bonds = 0, total = 0;
   for (const Bond& b : bonds) {
     if (!part.own[b.i] && !part.own[b.j]) continue;
-    reached[b.i] = reached[b.j] = 1;
-    if (part.own[b.i])
-      edges.push_back({static_cast<std::int32_t>(part.original[b.i]),
-                       static_cast<std::int32_t>(part.original[b.j]),
-                       {b.image[0], b.image[1], b.image[2]}});
+    own_bonds += part.own[b.i];
     bonds[kept++] = b;
   }
   bonds.resize(kept);
-  std::uint64_t own_edges = edges.size(), total = 0;
-  MPI_Allreduce(&own_edges, &total, 1, MPI_UINT64_T, MPI_SUM, PETSC_COMM_WORLD);
+  MPI_Allreduce(&own_bonds, &total, 1, MPI_UINT64_T, MPI_SUM, PETSC_COMM_WORLD);
   if (total == 0) throw no_bonds_error(sample.bonding, gaps.max_gap);
-  if (total >= INT32_MAX) throw std::invalid_argument("distributed set-up: 2^31 bonds or more");
   const double seconds_bonds = seconds_since(start);
   start = std::chrono::steady_clock::now();
-  WholeTopology whole = gather_topology(spheres, edges, rank, ranks);
-  std::vector<Edge>().swap(edges);
-  NetworkTopology local = whole.counts;
-  local.component.resize(part.original.size());
+  PartTopology topology =
+      distributed_topology({part.original, part.own, part.owner, bonds}, rank, ranks);
+  NetworkTopology local = topology.counts;
+  local.component = std::move(topology.component);
   std::vector<PetscInt> excluded;  // own spheres not loaded
-  for (std::size_t l = 0; l < part.original.size(); ++l) {
-    local.component[l] = reached[l] ? whole.component[part.original[l]] : -1;
+  for (std::size_t l = 0; l < part.original.size(); ++l)
     if (part.own[l] && local.component[l] < 0) excluded.push_back(part.original[l]);
-  }
-  std::vector<int>().swap(whole.component);
   const double seconds_topology = seconds_since(start);
   const double peak_topology = peak_megabytes();
 
@@ -263,8 +182,8 @@ DistributedNetwork set_up_distributed(Sample& sample, const BondGaps& gaps,
   MPI_Allreduce(affine.data(), net.affine.data(), 36, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
   net.persistence = whole_persistence(*net.op, net.own, rank, ranks);
   net.bonds = total;
-  net.loaded_bonds = whole.loaded_bonds;
-  net.topology = whole.counts;
+  net.loaded_bonds = topology.loaded_bonds;
+  net.topology = topology.counts;
   net.seconds_bonding = seconds_bonds + seconds_topology;
   net.seconds_setup = seconds_since(start);
 
@@ -277,7 +196,7 @@ DistributedNetwork set_up_distributed(Sample& sample, const BondGaps& gaps,
   if (rank == 0) {
     std::fprintf(stderr,
                  "petsc set-up: %d ranks, %zu spheres, tiles %d x %d x %d: own %.0f-%.0f, ghosts "
-                 "%.0f-%.0f per rank; sub-box and bonds %.3f s, topology %.3f s (rank 0), "
+                 "%.0f-%.0f per rank; sub-box and bonds %.3f s, topology %.3f s, "
                  "operator part %.3f s; peak RSS %.1f MB on rank 0 after the topology, %.1f MB "
                  "max per rank after the set-up\n",
                  ranks, spheres, tiles[0], tiles[1], tiles[2], smallest[0], largest[0],

@@ -1,6 +1,6 @@
 // A rank's part of the bond network, set up on the rank: the spheres of its sub-box and a ghost
-// layer one bond wide, the bonds of its spheres, the topology of the whole network (from a compact
-// edge list gathered on rank 0) and its part of the bond operator.
+// layer one bond wide, the bonds of its spheres, the topology of the whole network
+// (distributed_topology) and its part of the bond operator.
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <array>
@@ -43,10 +43,8 @@ std::optional<std::array<int, 3>> distributed_tile_grid(const Packing& packing,
 /// (distributed_tile_grid): a tile belongs to the rank of its sub-box (SubBoxes), a sphere to the
 /// rank of its tile; the rank keeps its own spheres and the others within one bond length of its
 /// sub-box, frees the sample's packing and phases, searches bonds among the spheres it kept and
-/// keeps those of its own spheres. Topology: each bond once (by the rank of its end i) as 20 bytes
-/// (i, j, image) gathered on rank 0, which runs analyse_topology on the whole graph and sends
-/// every rank the component of each sphere (4 bytes per sphere), so rattlers, floating clusters
-/// and the spanning test are the threaded path's. Collective.
+/// keeps those of its own spheres. Topology: distributed_topology (rattlers, floating clusters
+/// and the spanning test as analyse_topology finds them on the whole network). Collective.
 /// @throws InputError as build_bonds for a network without bonds; NumericalError for one that
 /// does not span the cell (as BondOperator).
 DistributedNetwork set_up_distributed(Sample& sample, const BondGaps& gaps,

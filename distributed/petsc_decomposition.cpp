@@ -87,6 +87,9 @@ Decomposition decompose_part(const detail::OperatorLayout& layout,
     own_original.push_back(excluded[k]);
     own_row.push_back(d.first.back() + before + PetscInt(k));
   }
+  // Never null, even on a rank without spheres: a null petsc array means "natural ordering".
+  own_original.reserve(1);
+  own_row.reserve(1);
   AO ao;
   petsc_check(AOCreateMemoryScalable(PETSC_COMM_WORLD, PetscInt(own_row.size()),
                                      own_original.data(), own_row.data(), &ao),

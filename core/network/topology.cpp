@@ -7,23 +7,11 @@
 #include <stdexcept>
 
 namespace dem {
-namespace {
 
-// Rank of a growing set of integer winding vectors, kept as a row-echelon basis.
-class WindingRank {
- public:
-  void add(Eigen::Vector3d v) {
-    for (int k = 0; k < rank_; ++k) v -= v.dot(basis_[k]) * basis_[k];
-    if (rank_ < 3 && v.norm() > 1e-6) basis_[rank_++] = v.normalized();
-  }
-  int rank() const { return rank_; }
-
- private:
-  Eigen::Vector3d basis_[3];
-  int rank_ = 0;
-};
-
-}  // namespace
+void WindingRank::add(Eigen::Vector3d v) {
+  for (int k = 0; k < rank_; ++k) v -= v.dot(basis_[k]) * basis_[k];
+  if (rank_ < 3 && v.norm() > 1e-6) basis_[rank_++] = v.normalized();
+}
 
 NetworkTopology analyse_topology(std::size_t sphere_count, const std::vector<Bond>& bonds) {
   // Adjacency in CSR form; each bond is an edge i -> j with image n (and j -> i with -n).

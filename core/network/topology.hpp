@@ -1,6 +1,7 @@
 // Connectivity of a bond network: rattlers, floating clusters and the load-carrying spanning part.
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
@@ -19,6 +20,18 @@ struct NetworkTopology {
   std::size_t rattlers = 0;             ///< spheres with no bond [-]
   std::size_t floating_clusters = 0;    ///< bonded clusters that do not span the cell [-]
   std::size_t floating_spheres = 0;     ///< spheres in those clusters [-]
+};
+
+/// Rank of a growing set of integer winding vectors (how far a bond cycle winds around the cell),
+/// kept as an orthonormal basis: a cluster spans the cell when it reaches 3.
+class WindingRank {
+ public:
+  void add(Eigen::Vector3d v);
+  int rank() const { return rank_; }
+
+ private:
+  Eigen::Vector3d basis_[3];
+  int rank_ = 0;
 };
 
 /// @throws std::invalid_argument if a bond names a sphere >= sphere_count.

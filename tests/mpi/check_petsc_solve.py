@@ -73,14 +73,16 @@ def main():
                   f"floating clusters, {network['loaded_spheres']} loaded spheres")
             runs = [("petsc-gamg", 1), ("petsc-gamg", 2), ("petsc-hypre", 2),
                     ("petsc-shell", 1), ("petsc-shell", 2)]
+            if name == "sparse":  # 2 x 2 sub-boxes: clusters across two axes of sub-boxes
+                runs.append(("petsc-shell", 4))
             for solver, ranks in runs:
                 log = []
                 r = result(args, path, solver, ranks, log)
                 held = spheres_per_rank(log[0])
                 if held is None:
                     failures.append(f"{name} {solver} {ranks} ranks: no distributed set-up")
-                elif ranks == 2 and not held[0] < held[1]:
-                    failures.append(f"{name} {solver} 2 ranks: a rank held {held[0]} of "
+                elif ranks > 1 and not held[0] < held[1]:
+                    failures.append(f"{name} {solver} {ranks} ranks: a rank held {held[0]} of "
                                     f"{held[1]} spheres")
                 C = r["stiffness"]["voigt"]
                 error = max(abs(C[i][j] - C0[i][j]) for i in range(6) for j in range(6)) / scale
