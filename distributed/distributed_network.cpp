@@ -196,11 +196,13 @@ DistributedNetwork set_up_distributed(Sample& sample, const BondGaps& gaps,
   if (rank == 0) {
     std::fprintf(stderr,
                  "petsc set-up: %d ranks, %zu spheres, tiles %d x %d x %d: own %.0f-%.0f, ghosts "
-                 "%.0f-%.0f per rank; sub-box and bonds %.3f s, topology %.3f s, "
+                 "%.0f-%.0f per rank; sub-box and bonds %.3f s, topology %.3f s (%zu clusters, %zu "
+                 "edges joined on rank 0), "
                  "operator part %.3f s; peak RSS %.1f MB on rank 0 after the topology, %.1f MB "
                  "max per rank after the set-up\n",
                  ranks, spheres, tiles[0], tiles[1], tiles[2], smallest[0], largest[0],
-                 smallest[1], largest[1], seconds_bonds, seconds_topology, net.seconds_setup,
+                 smallest[1], largest[1], seconds_bonds, seconds_topology, topology.clusters,
+                 topology.edges, net.seconds_setup,
                  peak_topology, largest[3]);
   }
   return net;

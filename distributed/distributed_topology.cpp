@@ -253,13 +253,15 @@ PartTopology distributed_topology(const PartGraph& part, int rank, int ranks) {
   const std::vector<Index> edges = gather_on_zero(cluster_edges(part, c), rank, ranks);
   PartTopology result;
   std::vector<Index> roots, component;
-  std::uint64_t counts[4] = {};
+  std::uint64_t counts[6] = {};
   if (rank == 0) {
     component = join(nodes, edges, roots, result.counts);
     counts[0] = result.counts.spanning_components;
     counts[1] = result.counts.loaded_spheres;
     counts[2] = result.counts.floating_clusters;
     counts[3] = result.counts.floating_spheres;
+    counts[4] = nodes.size() / kNodeWords;
+    counts[5] = edges.size() / kEdgeWords;
   }
   // Every rank learns the component of every cluster (2 words per cluster).
   std::uint64_t m = roots.size();
@@ -268,7 +270,9 @@ PartTopology distributed_topology(const PartGraph& part, int rank, int ranks) {
   component.resize(m);
   MPI_Bcast(roots.data(), static_cast<int>(m), MPI_INT64_T, 0, PETSC_COMM_WORLD);
   MPI_Bcast(component.data(), static_cast<int>(m), MPI_INT64_T, 0, PETSC_COMM_WORLD);
-  MPI_Bcast(counts, 4, MPI_UINT64_T, 0, PETSC_COMM_WORLD);
+  MPI_Bcast(counts, 6, MPI_UINT64_T, 0, PETSC_COMM_WORLD);
+  result.clusters = counts[4];
+  result.edges = counts[5];
   result.counts.spanning_components = counts[0];
   result.counts.loaded_spheres = counts[1];
   result.counts.floating_clusters = counts[2];

@@ -25,6 +25,7 @@ struct PartTopology {
                                ///< without a bond to an own sphere)
   NetworkTopology counts;      ///< of the whole network (its component vector left empty)
   std::size_t loaded_bonds = 0;  ///< bonds of the whole network between loaded spheres
+  std::size_t clusters = 0, edges = 0;  ///< size of the contracted graph rank 0 joined
 };
 
 /// analyse_topology of the whole network, on the parts. Each rank walks the bonds among its own
