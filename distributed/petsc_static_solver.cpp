@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "core/elasticity/voigt.hpp"
@@ -167,13 +168,21 @@ void configure_amg(KSP ksp) {
   if (chosen == PetscMethod::hypre) {
     petsc_check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
     petsc_check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
-    // Nodal coarsening over the 6 dofs of a sphere (the option has no C setter in 3.18).
-    PetscBool set = PETSC_FALSE;
-    petsc_check(PetscOptionsHasName(nullptr, nullptr, "-pc_hypre_boomeramg_nodal_coarsen", &set),
-                "PetscOptionsHasName");
-    if (!set)
-      petsc_check(PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_nodal_coarsen", "1"),
-                  "PetscOptionsSetValue");
+    // Nodal coarsening over the 6 dofs of a sphere (the option has no C setter in 3.18). With
+    // hypre's other defaults the operator complexity was 7.3 at 20k and a 200k solve took 10 GB
+    // and 300 s; the aggressive coarsening below gives complexity 2.3, 4.4 GB and 131 s, with
+    // flat iteration counts. A value the user gives (PETSC_OPTIONS, -options_file) wins.
+    const std::pair<const char*, const char*> defaults[] = {
+        {"-pc_hypre_boomeramg_nodal_coarsen", "1"},
+        {"-pc_hypre_boomeramg_strong_threshold", "0.5"},
+        {"-pc_hypre_boomeramg_agg_nl", "1"},
+        {"-pc_hypre_boomeramg_P_max", "4"},
+        {"-pc_hypre_boomeramg_interp_type", "ext+i"}};
+    for (const auto& [name, value] : defaults) {
+      PetscBool set = PETSC_FALSE;
+      petsc_check(PetscOptionsHasName(nullptr, nullptr, name, &set), "PetscOptionsHasName");
+      if (!set) petsc_check(PetscOptionsSetValue(nullptr, name, value), "PetscOptionsSetValue");
+    }
   } else {
     petsc_check(PCSetType(pc, PCGAMG), "PCSetType(gamg)");
   }
