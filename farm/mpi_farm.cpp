@@ -1,6 +1,7 @@
 // The farm over MPI ranks: items shared round-robin, results gathered by rank 0 and broadcast.
 // SPDX-License-Identifier: MIT
 #include <mpi.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <climits>
@@ -12,6 +13,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "farm/rank_farm.hpp"
 #include "farm/session_end.hpp"
 
@@ -99,6 +101,36 @@ constexpr char kOk = 'R', kInput = 'I', kNumerical = 'N', kOther = 'O';
   throw std::runtime_error(message);
 }
 
+// mpirun binds each rank to one core by default (Open MPI up to 2 ranks): a rank's OpenMP
+// threads then share that core, or, with OMP_NUM_THREADS unset, the rank runs one thread while
+// the node's other cores idle (`mpirun -n 1` ran a 20k surrogate build at half speed). Results
+// do not change; the rank says so once.
+void warn_about_binding() {
+  cpu_set_t mask;
+  if (sched_getaffinity(0, sizeof mask, &mask) != 0) return;
+  const int cores = CPU_COUNT(&mask);
+  const long online = sysconf(_SC_NPROCESSORS_ONLN);
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int ranks_on_node = 1;
+  MPI_Comm_size(node, &ranks_on_node);
+  MPI_Comm_free(&node);
+  const int threads = max_threads();
+  const char* advice = "start it with `mpirun --bind-to none` or `--map-by slot:PE=<threads>`";
+  if (threads > cores) {
+    std::fprintf(
+        stderr,
+        "rank %d: warning: %d OpenMP threads share the %d core(s) this rank is bound to; %s\n",
+        this_rank, threads, cores, advice);
+  } else if (static_cast<long>(ranks_on_node) * cores < online) {
+    std::fprintf(
+        stderr,
+        "rank %d: warning: bound to %d of this node's %ld cores with %d rank(s) on the node, so "
+        "cores stay idle; %s\n",
+        this_rank, cores, online, ranks_on_node, advice);
+  }
+}
+
 }  // namespace
 
 Session::Session(int& argc, char**& argv) {
@@ -109,6 +141,7 @@ Session::Session(int& argc, char**& argv) {
   is_initialised = true;
   MPI_Comm_rank(MPI_COMM_WORLD, &this_rank);
   MPI_Comm_size(MPI_COMM_WORLD, &rank_count);
+  warn_about_binding();
   if (this_rank != 0 && !std::freopen("/dev/null", "w", stdout)) {
     std::fprintf(stderr, "rank %d: cannot silence stdout\n", this_rank);
   }

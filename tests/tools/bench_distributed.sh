@@ -2,7 +2,8 @@
 # Side-by-side benchmark of the static solvers on random packings of N spheres, one table:
 # threaded SSOR-CG (2 threads), then PETSc runs "solver:ranks" from $BENCH_RUNS (default CG +
 # GAMG and matrix-free CG + SSOR per rank, petsc-shell, on 1 and 2 ranks; add petsc-hypre:2 for
-# BoomerAMG), 2 / ranks OpenMP threads per rank.
+# BoomerAMG), 2 / ranks OpenMP threads per rank, unbound (mpirun binds a rank to one core by
+# default, which would put a 1-rank run's two threads on one core).
 # Usage: tests/tools/bench_distributed.sh DEMPC [N ...]   (an MPI build of dempc; default 200000)
 # Per run: iterations, set-up (operator build; PETSc: + matrix assembly or shell set-up |
 # preconditioner set-up), solve time, peak RSS summed over the ranks per sphere. Packings are
@@ -38,7 +39,7 @@ JSON
     "$(echo "$kb/1048576" | bc -l)" "$(echo "$kb*1024/$n" | bc -l)"
   for run in "${runs[@]}"; do
     solver=${run%%:*} ranks=${run##*:}
-    OMP_NUM_THREADS=$((2 / ranks)) mpirun --oversubscribe -n "$ranks" "$dempc" run "$scene" \
+    OMP_NUM_THREADS=$((2 / ranks)) mpirun --oversubscribe --bind-to none -n "$ranks" "$dempc" run "$scene" \
       --solver "$solver" --out "$dir/$solver.json" 2>"$dir/$solver.err" || { echo "$run failed" >&2; continue; }
     line=$(grep '^petsc:' "$dir/$solver.err")
     # "petsc: R ranks, PC, N spheres: assembly A s, preconditioner set-up S s, solve T s,
