@@ -17,10 +17,10 @@ constexpr int kEdgeWords = 5;   // root, root, image
 
 // Clusters of the own spheres joined by bonds between own spheres.
 struct Clusters {
-  std::vector<Index> root;                  // per local sphere: its cluster's root (or a ghost's)
-  std::vector<Eigen::Vector3i> offset;      // per local sphere: its image relative to the root
-  std::vector<Index> nodes;                 // kNodeWords per cluster
-  std::vector<char> bonded;                 // per local sphere: has a bond to an own sphere
+  std::vector<Index> root;              // per local sphere: its cluster's root (or a ghost's)
+  std::vector<Eigen::Vector3i> offset;  // per local sphere: its image relative to the root
+  std::vector<Index> nodes;             // kNodeWords per cluster
+  std::vector<char> bonded;             // per local sphere: has a bond to an own sphere
   std::uint64_t rattlers = 0;
 };
 
@@ -30,28 +30,13 @@ Clusters contract(const PartGraph& g) {
   c.root.assign(n, -1);
   c.offset.assign(n, Eigen::Vector3i::Zero());
   c.bonded.assign(n, 0);
-  std::vector<std::size_t> start(n + 1, 0);
-  for (const Bond& b : g.bonds) {
-    c.bonded[b.i] = c.bonded[b.j] = 1;
-    if (g.own[b.i] && g.own[b.j]) {
-      ++start[b.i + 1];
-      ++start[b.j + 1];
-    }
-  }
-  for (std::size_t p = 0; p < n; ++p) start[p + 1] += start[p];
-  struct Edge {
-    std::uint32_t to;
-    Eigen::Vector3i image;
-  };
-  std::vector<Edge> edges(start.back());
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (const Bond& b : g.bonds) c.bonded[b.i] = c.bonded[b.j] = 1;
+  const ImageGraph own = image_graph(n, [&](auto&& add) {
     for (const Bond& b : g.bonds)
-      if (g.own[b.i] && g.own[b.j]) {
-        edges[fill[b.i]++] = {b.j, b.image};
-        edges[fill[b.j]++] = {b.i, -b.image};
-      }
-  }
+      if (g.own[b.i] && g.own[b.j]) add(b.i, b.j, b.image);
+  });
+  const std::vector<std::size_t>& start = own.start;
+  const std::vector<ImageGraph::Edge>& edges = own.edges;
   std::vector<char> visited(n, 0);
   std::vector<std::uint32_t> queue;
   for (std::size_t first = 0; first < n; ++first) {
@@ -133,8 +118,8 @@ void ask_ghost_roots(const PartGraph& g, Clusters& c, int ranks) {
   for (int r = 0; r < ranks; ++r)
     for (std::size_t l : asked[r]) {
       c.root[l] = reply[4 * k];
-      c.offset[l] = Eigen::Vector3i(int(reply[4 * k + 1]), int(reply[4 * k + 2]),
-                                    int(reply[4 * k + 3]));
+      c.offset[l] =
+          Eigen::Vector3i(int(reply[4 * k + 1]), int(reply[4 * k + 2]), int(reply[4 * k + 3]));
       ++k;
     }
 }
@@ -161,8 +146,8 @@ std::vector<Index> gather_on_zero(const std::vector<Index>& mine, int rank, int 
   MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, PETSC_COMM_WORLD);
   for (int r = 0; r < ranks; ++r) at[r + 1] = at[r] + counts[r];
   std::vector<Index> all(rank == 0 ? at[ranks] : 0);
-  MPI_Gatherv(mine.data(), count, MPI_INT64_T, all.data(), counts.data(), at.data(), MPI_INT64_T,
-              0, PETSC_COMM_WORLD);
+  MPI_Gatherv(mine.data(), count, MPI_INT64_T, all.data(), counts.data(), at.data(), MPI_INT64_T, 0,
+              PETSC_COMM_WORLD);
   return all;
 }
 
@@ -173,8 +158,9 @@ std::vector<Index> join(const std::vector<Index>& nodes, const std::vector<Index
   const std::size_t m = nodes.size() / kNodeWords;
   std::vector<std::size_t> order(m);
   for (std::size_t k = 0; k < m; ++k) order[k] = k;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return nodes[kNodeWords * a] < nodes[kNodeWords * b]; });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return nodes[kNodeWords * a] < nodes[kNodeWords * b];
+  });
   roots.resize(m);
   for (std::size_t k = 0; k < m; ++k) roots[k] = nodes[kNodeWords * order[k]];
   auto node_of = [&](Index root) {
@@ -182,27 +168,15 @@ std::vector<Index> join(const std::vector<Index>& nodes, const std::vector<Index
                                     roots.begin());
   };
   const std::size_t e = edges.size() / kEdgeWords;
-  std::vector<std::size_t> start(m + 1, 0);
-  for (std::size_t k = 0; k < e; ++k) {
-    ++start[node_of(edges[kEdgeWords * k]) + 1];
-    ++start[node_of(edges[kEdgeWords * k + 1]) + 1];
-  }
-  for (std::size_t k = 0; k < m; ++k) start[k + 1] += start[k];
-  struct Link {
-    std::size_t to;
-    Eigen::Vector3i image;
-  };
-  std::vector<Link> links(start.back());
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  const ImageGraph graph = image_graph(m, [&](auto&& add) {
     for (std::size_t k = 0; k < e; ++k) {
       const Index* w = &edges[kEdgeWords * k];
-      const std::size_t a = node_of(w[0]), b = node_of(w[1]);
-      const Eigen::Vector3i image(static_cast<int>(w[2]), static_cast<int>(w[3]), static_cast<int>(w[4]));
-      links[fill[a]++] = {b, image};
-      links[fill[b]++] = {a, -image};
+      add(node_of(w[0]), node_of(w[1]),
+          Eigen::Vector3i(static_cast<int>(w[2]), static_cast<int>(w[3]), static_cast<int>(w[4])));
     }
-  }
+  });
+  const std::vector<std::size_t>& start = graph.start;
+  const std::vector<ImageGraph::Edge>& links = graph.edges;
   std::vector<Index> component(m, -1);
   std::vector<char> visited(m, 0);
   std::vector<Eigen::Vector3i> offset(m, Eigen::Vector3i::Zero());

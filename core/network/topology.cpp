@@ -14,28 +14,15 @@ void WindingRank::add(Eigen::Vector3d v) {
 }
 
 NetworkTopology analyse_topology(std::size_t sphere_count, const std::vector<Bond>& bonds) {
-  // Adjacency in CSR form; each bond is an edge i -> j with image n (and j -> i with -n).
-  std::vector<std::size_t> start(sphere_count + 1, 0);
   for (const Bond& b : bonds) {
     if (b.i >= sphere_count || b.j >= sphere_count) {
       throw std::invalid_argument("analyse_topology: bond names a sphere beyond the packing");
     }
-    ++start[b.i + 1];
-    ++start[b.j + 1];
   }
-  for (std::size_t p = 0; p < sphere_count; ++p) start[p + 1] += start[p];
-  struct Edge {
-    std::uint32_t to;
-    Eigen::Vector3i image;
-  };
-  std::vector<Edge> edges(start.back());
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (const Bond& b : bonds) {
-      edges[fill[b.i]++] = {b.j, b.image};
-      edges[fill[b.j]++] = {b.i, -b.image};
-    }
-  }
+  const ImageGraph graph = image_graph(sphere_count, [&](auto&& add) {
+    for (const Bond& b : bonds) add(b.i, b.j, b.image);
+  });
+  const std::vector<std::size_t>& start = graph.start;
 
   NetworkTopology topo;
   topo.component.assign(sphere_count, -1);
@@ -60,7 +47,7 @@ NetworkTopology analyse_topology(std::size_t sphere_count, const std::vector<Bon
       const std::uint32_t p = queue[head];
       members.push_back(p);
       for (std::size_t e = start[p]; e < start[p + 1]; ++e) {
-        const Edge& edge = edges[e];
+        const ImageGraph::Edge& edge = graph.edges[e];
         const Eigen::Vector3i reached = offset[p] + edge.image;
         if (!visited[edge.to]) {
           visited[edge.to] = 1;
